@@ -1,0 +1,313 @@
+"""Reader for the CULane / ENet-SAD clip layout (spec section 5).
+
+One folder per clip; per frame ``NNNNN``:
+
+- ``NNNNN.jpg``: the camera frame (1640x590 on CULane),
+- ``NNNNN_1_avg.png`` .. ``NNNNN_4_avg.png``: the model's probability maps, read as
+  8-bit grayscale (map 1 far-left .. map 4 far-right),
+- ``NNNNN.exist.txt``: the model's lane-existence flags, one 0/1 per map,
+- ``NNNNN.lines.txt``: ground truth, one lane per line, ``x y x y ...`` in camera pixels
+  (may be empty: no lanes; may be absent: the frame has no ground truth).
+
+The reader only parses the small text files and the camera frame's size; the maps are
+loaded on demand with :func:`load_maps`, which checks them.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "CULANE_CAMERA_SIZE",
+    "CULANE_NUM_MAPS",
+    "ClipFormatError",
+    "Frame",
+    "ImageSize",
+    "SAMPLE_DIR_ENV",
+    "default_sample_dir",
+    "find_clips",
+    "load_maps",
+    "read_clip",
+    "read_frame",
+]
+
+
+class ImageSize(NamedTuple):
+    """Width and height of an image in pixels (OpenCV's order: width first)."""
+
+    width: int
+    height: int
+
+
+#: CULane's camera frame size (Pan et al., "Spatial As Deep", AAAI 2018, CULane dataset:
+#: 1640x590 frames; spec section 5). Used when a frame's ``.jpg`` is absent.
+CULANE_CAMERA_SIZE = ImageSize(width=1640, height=590)
+
+#: Probability maps per frame in CULane-trained SCNN / ENet-SAD outputs (spec section 1).
+CULANE_NUM_MAPS = 4
+
+#: Environment variable that points the tools and tests at the CULane sample.
+SAMPLE_DIR_ENV = "RONELD_SAMPLE_DIR"
+
+_MAP_SUFFIX = "_avg.png"
+_EXIST_SUFFIX = ".exist.txt"
+_LINES_SUFFIX = ".lines.txt"
+_JPG_SUFFIX = ".jpg"
+_FIRST_MAP_GLOB = "*_1" + _MAP_SUFFIX
+
+
+class ClipFormatError(ValueError):
+    """A clip's file is missing, unreadable or malformed; the message names the file."""
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One frame of a CULane / ENet-SAD clip.
+
+    Attributes
+    ----------
+    name : str
+        The frame's file stem, e.g. ``"00030"``.
+    image_path : pathlib.Path
+        The camera frame (``NNNNN.jpg``); it may not exist.
+    map_paths : tuple of pathlib.Path
+        The probability maps ``NNNNN_1_avg.png`` .. ``NNNNN_K_avg.png``, far-left first;
+        they are checked by :func:`load_maps`, not here.
+    exist_path, lines_path : pathlib.Path
+        The existence flags and the ground truth; either may not exist.
+    exist : tuple of bool or None
+        The model's lane-existence flags, one per map, or None without ``.exist.txt``.
+    lanes : list of numpy.ndarray or None
+        Ground-truth lanes, each an (N, 2) float64 array of (x, y) camera pixels; an empty
+        list for an empty ``.lines.txt``, None when there is no ``.lines.txt``.
+    camera_size : ImageSize
+        The camera frame's size, from the ``.jpg`` or :data:`CULANE_CAMERA_SIZE`.
+    """
+
+    name: str
+    image_path: Path
+    map_paths: tuple[Path, ...]
+    exist_path: Path
+    lines_path: Path
+    exist: tuple[bool, ...] | None
+    lanes: list[npt.NDArray[np.float64]] | None
+    camera_size: ImageSize
+
+    @property
+    def has_ground_truth(self) -> bool:
+        """True when the frame has a ``.lines.txt`` (possibly empty)."""
+        return self.lanes is not None
+
+
+def _parse_exist(path: Path, num_maps: int) -> tuple[bool, ...] | None:
+    """Read a ``.exist.txt``: exactly ``num_maps`` flags, each ``0`` or ``1``."""
+    if not path.is_file():
+        return None
+    tokens = path.read_text(encoding="ascii", errors="replace").split()
+    if len(tokens) != num_maps or any(token not in ("0", "1") for token in tokens):
+        raise ClipFormatError(
+            f"{path}: expected {num_maps} existence flags (0 or 1), got {tokens!r}"
+        )
+    return tuple(token == "1" for token in tokens)
+
+
+def _parse_lines(path: Path) -> list[npt.NDArray[np.float64]] | None:
+    """Read a ``.lines.txt``: one lane per non-blank line, ``x y x y ...``."""
+    if not path.is_file():
+        return None
+    lanes: list[npt.NDArray[np.float64]] = []
+    text = path.read_text(encoding="ascii", errors="replace")
+    for number, line in enumerate(text.splitlines(), start=1):
+        tokens = line.split()
+        if not tokens:
+            continue
+        try:
+            values = np.array([float(token) for token in tokens], dtype=np.float64)
+        except ValueError as error:
+            raise ClipFormatError(f"{path}, line {number}: not a number ({error})") from None
+        if values.size % 2 != 0:
+            raise ClipFormatError(
+                f"{path}, line {number}: odd number of coordinates ({values.size}); "
+                "expected x y pairs"
+            )
+        if not np.all(np.isfinite(values)):
+            raise ClipFormatError(f"{path}, line {number}: non-finite coordinate")
+        lanes.append(values.reshape(-1, 2))
+    return lanes
+
+
+def _camera_size(path: Path) -> ImageSize:
+    """Size of the camera frame at ``path``, or CULane's size when there is no file."""
+    if not path.is_file():
+        return CULANE_CAMERA_SIZE
+    image = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if image is None:
+        raise ClipFormatError(f"{path}: cannot decode the camera frame (corrupt or not a JPEG)")
+    return ImageSize(width=int(image.shape[1]), height=int(image.shape[0]))
+
+
+def read_frame(
+    clip_dir: str | os.PathLike[str], name: str, num_maps: int = CULANE_NUM_MAPS
+) -> Frame:
+    """Read one frame's text files and camera size.
+
+    Parameters
+    ----------
+    clip_dir : path-like
+        The clip folder.
+    name : str
+        The frame's stem, e.g. ``"00030"``.
+    num_maps : int, optional
+        Probability maps per frame (CULane: 4).
+
+    Returns
+    -------
+    Frame
+        The frame; its maps are not read (see :func:`load_maps`).
+
+    Raises
+    ------
+    ClipFormatError
+        A malformed ``.exist.txt`` or ``.lines.txt`` or an undecodable ``.jpg``.
+    """
+    folder = Path(clip_dir)
+    exist_path = folder / (name + _EXIST_SUFFIX)
+    lines_path = folder / (name + _LINES_SUFFIX)
+    image_path = folder / (name + _JPG_SUFFIX)
+    map_paths = tuple(folder / f"{name}_{k}{_MAP_SUFFIX}" for k in range(1, num_maps + 1))
+    return Frame(
+        name=name,
+        image_path=image_path,
+        map_paths=map_paths,
+        exist_path=exist_path,
+        lines_path=lines_path,
+        exist=_parse_exist(exist_path, num_maps),
+        lanes=_parse_lines(lines_path),
+        camera_size=_camera_size(image_path),
+    )
+
+
+def _frame_names(folder: Path, num_maps: int) -> list[str]:
+    """Stems of every frame that has at least one of its ``_k_avg.png`` maps."""
+    names: set[str] = set()
+    for k in range(1, num_maps + 1):
+        tail = f"_{k}{_MAP_SUFFIX}"
+        names.update(path.name[: -len(tail)] for path in folder.glob("*" + tail))
+    return sorted(names)
+
+
+def read_clip(clip_dir: str | os.PathLike[str], num_maps: int = CULANE_NUM_MAPS) -> list[Frame]:
+    """Read every frame of a clip, in name order.
+
+    Parameters
+    ----------
+    clip_dir : path-like
+        A folder holding ``NNNNN_k_avg.png`` maps and the frames' other files.
+    num_maps : int, optional
+        Probability maps per frame (CULane: 4).
+
+    Returns
+    -------
+    list of Frame
+        One per frame stem that has any of its maps, sorted by name.
+
+    Raises
+    ------
+    ClipFormatError
+        The folder holds no maps, or a frame's text file or ``.jpg`` is malformed.
+    """
+    folder = Path(clip_dir)
+    if not folder.is_dir():
+        raise ClipFormatError(f"{folder}: not a directory")
+    names = _frame_names(folder, num_maps)
+    if not names:
+        raise ClipFormatError(f"{folder}: no probability maps (*{_MAP_SUFFIX}) in this folder")
+    return [read_frame(folder, name, num_maps) for name in names]
+
+
+def find_clips(data_dir: str | os.PathLike[str]) -> list[Path]:
+    """Find every clip folder under a data directory.
+
+    Parameters
+    ----------
+    data_dir : path-like
+        A dataset root; searched recursively. It counts as a clip itself when it holds
+        ``*_1_avg.png`` maps.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The folders that hold ``*_1_avg.png``, sorted.
+
+    Raises
+    ------
+    FileNotFoundError
+        ``data_dir`` is not a directory.
+    """
+    root = Path(data_dir)
+    if not root.is_dir():
+        raise FileNotFoundError(f"data directory {root} does not exist or is not a directory")
+    return sorted({path.parent for path in root.rglob(_FIRST_MAP_GLOB) if path.is_file()})
+
+
+def load_maps(frame: Frame) -> npt.NDArray[np.uint8]:
+    """Load a frame's probability maps as 8-bit grayscale.
+
+    Parameters
+    ----------
+    frame : Frame
+        The frame whose ``map_paths`` to read.
+
+    Returns
+    -------
+    numpy.ndarray
+        (K, H, W) uint8, map 1 (far-left) first.
+
+    Raises
+    ------
+    ClipFormatError
+        A map is missing or cannot be decoded, or the maps differ in size; the message
+        names the file.
+    """
+    maps: list[npt.NDArray[np.uint8]] = []
+    for path in frame.map_paths:
+        if not path.is_file():
+            raise ClipFormatError(f"{path}: probability map is missing")
+        decoded = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+        if decoded is None:
+            raise ClipFormatError(
+                f"{path}: cannot decode the probability map (corrupt or not a PNG)"
+            )
+        image = np.asarray(decoded, dtype=np.uint8)
+        if maps and image.shape != maps[0].shape:
+            raise ClipFormatError(
+                f"{path}: map is {image.shape[1]}x{image.shape[0]} but "
+                f"{frame.map_paths[0].name} is {maps[0].shape[1]}x{maps[0].shape[0]}"
+            )
+        maps.append(image)
+    return np.stack(maps)
+
+
+def default_sample_dir() -> Path | None:
+    """Locate the CULane sample.
+
+    Returns
+    -------
+    pathlib.Path or None
+        ``$RONELD_SAMPLE_DIR`` when set, else ``<repo>/../shared/data/culane-sample``;
+        None when that folder does not exist.
+    """
+    configured = os.environ.get(SAMPLE_DIR_ENV)
+    if configured:
+        candidate = Path(configured)
+    else:
+        repo = Path(__file__).resolve().parent.parent
+        candidate = repo.parent / "shared" / "data" / "culane-sample"
+    return candidate if candidate.is_dir() else None
