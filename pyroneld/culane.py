@@ -23,6 +23,7 @@ from typing import NamedTuple
 import cv2
 import numpy as np
 import numpy.typing as npt
+from PIL import Image
 
 __all__ = [
     "CULANE_CAMERA_SIZE",
@@ -34,6 +35,7 @@ __all__ = [
     "default_sample_dir",
     "find_clips",
     "load_maps",
+    "map_size",
     "read_clip",
     "read_frame",
 ]
@@ -67,9 +69,9 @@ class ClipFormatError(ValueError):
     """A clip's file is missing, unreadable or malformed; the message names the file."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Frame:
-    """One frame of a CULane / ENet-SAD clip.
+    """One frame of a CULane / ENet-SAD clip (compared by identity: it holds arrays).
 
     Attributes
     ----------
@@ -144,13 +146,20 @@ def _parse_lines(path: Path) -> list[npt.NDArray[np.float64]] | None:
 
 
 def _camera_size(path: Path) -> ImageSize:
-    """Size of the camera frame at ``path``, or CULane's size when there is no file."""
+    """Size of the camera frame at ``path``, or CULane's size when there is no file.
+
+    Only the image header is read (Pillow opens images lazily), not the pixels.
+    """
     if not path.is_file():
         return CULANE_CAMERA_SIZE
-    image = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
-    if image is None:
-        raise ClipFormatError(f"{path}: cannot decode the camera frame (corrupt or not a JPEG)")
-    return ImageSize(width=int(image.shape[1]), height=int(image.shape[0]))
+    try:
+        with Image.open(path) as image:
+            width, height = image.size
+    except OSError as error:  # PIL.UnidentifiedImageError is an OSError
+        raise ClipFormatError(
+            f"{path}: cannot decode the camera frame (corrupt or not an image: {error})"
+        ) from None
+    return ImageSize(width=int(width), height=int(height))
 
 
 def read_frame(
@@ -293,6 +302,24 @@ def load_maps(frame: Frame) -> npt.NDArray[np.uint8]:
             )
         maps.append(image)
     return np.stack(maps)
+
+
+def map_size(maps: npt.NDArray[np.generic]) -> ImageSize:
+    """The size of probability maps, from a (K, H, W) stack or a single (H, W) map.
+
+    Parameters
+    ----------
+    maps : numpy.ndarray
+        (K, H, W) or (H, W) maps.
+
+    Returns
+    -------
+    ImageSize
+        ``(W, H)``.
+    """
+    if maps.ndim not in (2, 3):
+        raise ValueError(f"maps must be (K, H, W) or (H, W), got shape {maps.shape}")
+    return ImageSize(width=int(maps.shape[-1]), height=int(maps.shape[-2]))
 
 
 def default_sample_dir() -> Path | None:

@@ -211,7 +211,7 @@ def match_lanes(ious: npt.ArrayLike) -> FloatArray:
     return matched
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class FrameResult:
     """One scored frame.
 
