@@ -1,0 +1,90 @@
+/*
+ * roneld_config.c - the presets of spec section 3 and the range check of
+ * every configuration field. The defaults are the papers' values; each is
+ * named where it is set.
+ */
+#include "roneld_internal.h"
+
+/* RONELD's match distance: W / 200 (spec 2.6). */
+#define RONELD_MATCH_WIDTH_RATIO_DEFAULT (1.0f / 200.0f)
+/* Variance walk limit: W / 32 px (spec 2.5). */
+#define RONELD_SEARCH_LIMIT_RATIO_DEFAULT (1.0f / 32.0f)
+/* EWMA smoothing coefficient (RONELDv2 paper, section III-B). */
+#define RONELD_ALPHA_DEFAULT 0.5f
+/* k of the k-sigma match (RONELDv2 paper, ablation; spec 2.6). */
+#define RONELD_MATCH_SIGMA_DEFAULT 2.0f
+/* Upper bounds of the check (sanity limits, not from the papers). */
+#define RONELD_MATCH_SIGMA_MAX 100.0f
+#define RONELD_EGO_PSI_MAX 1000.0f
+/* CULane-trained models: maps far-left, ego-left, ego-right, far-right. */
+#define RONELD_EGO_LEFT_DEFAULT 1U
+#define RONELD_EGO_RIGHT_DEFAULT 2U
+
+roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t preset)
+{
+    if (cfg == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    if (preset != RONELD_PRESET_RONELDV2 && preset != RONELD_PRESET_RONELD) {
+        return RONELD_ERR_CONFIG;
+    }
+    cfg->alpha = RONELD_ALPHA_DEFAULT;
+    cfg->match_sigma = RONELD_MATCH_SIGMA_DEFAULT;
+    cfg->match_width_ratio = RONELD_MATCH_WIDTH_RATIO_DEFAULT;
+    cfg->center_ratio = 0.5f;
+    cfg->lane_ratio = 0.0f;
+    cfg->weight_floor = RONELD_EXP_M10_F;
+    cfg->ego_psi = RONELD_E2_F;
+    cfg->search_limit_ratio = RONELD_SEARCH_LIMIT_RATIO_DEFAULT;
+    cfg->ego_left_map = (uint8_t)RONELD_EGO_LEFT_DEFAULT;
+    cfg->ego_right_map = (uint8_t)RONELD_EGO_RIGHT_DEFAULT;
+    cfg->cache_capacity = (uint8_t)RONELD_MAX_TRACKS;
+    cfg->use_subpixel = 1U;
+    if (preset == RONELD_PRESET_RONELDV2) {
+        cfg->weighting = (uint8_t)RONELD_WEIGHTING_EWMA;
+        cfg->use_variance = 1U;
+        cfg->use_sigma_match = 1U;
+        cfg->use_merge = 1U;
+    } else {
+        cfg->weighting = (uint8_t)RONELD_WEIGHTING_LINEAR;
+        cfg->use_variance = 0U;
+        cfg->use_sigma_match = 0U;
+        cfg->use_merge = 0U;
+    }
+    return RONELD_OK;
+}
+
+/* 1 if lo <= v <= hi (false for NaN). */
+static int config_in(float v, float lo, float hi)
+{
+    return v >= lo && v <= hi;
+}
+
+static int config_flag(uint8_t v)
+{
+    return v <= 1U;
+}
+
+roneld_status_t roneld_config_check(const roneld_config_t *cfg)
+{
+    if (cfg == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    int ok = 1;
+    ok &= config_in(cfg->alpha, FLT_MIN, 1.0f);
+    ok &= config_in(cfg->match_sigma, 0.0f, RONELD_MATCH_SIGMA_MAX);
+    ok &= config_in(cfg->match_width_ratio, FLT_MIN, 1.0f);
+    ok &= config_in(cfg->center_ratio, 0.0f, 1.0f);
+    ok &= config_in(cfg->lane_ratio, 0.0f, 1.0f) && cfg->lane_ratio < 1.0f;
+    ok &= config_in(cfg->weight_floor, FLT_MIN, 1.0f);
+    ok &= config_in(cfg->ego_psi, 1.0f, RONELD_EGO_PSI_MAX);
+    ok &= config_in(cfg->search_limit_ratio, FLT_MIN, 1.0f);
+    ok &= cfg->weighting == (uint8_t)RONELD_WEIGHTING_EWMA ||
+          cfg->weighting == (uint8_t)RONELD_WEIGHTING_LINEAR;
+    ok &= config_flag(cfg->use_variance) && config_flag(cfg->use_subpixel);
+    ok &= config_flag(cfg->use_sigma_match) && config_flag(cfg->use_merge);
+    ok &= cfg->ego_left_map < RONELD_MAX_MAPS || cfg->ego_left_map == RONELD_NO_MAP;
+    ok &= cfg->ego_right_map < RONELD_MAX_MAPS || cfg->ego_right_map == RONELD_NO_MAP;
+    ok &= cfg->cache_capacity >= 1U && cfg->cache_capacity <= RONELD_MAX_TRACKS;
+    return ok ? RONELD_OK : RONELD_ERR_CONFIG;
+}

@@ -1,0 +1,163 @@
+/*
+ * roneld_internal.h - helpers shared by the library's source files: map
+ * element access, bilinear sampling, point quantisation, math constants and
+ * the internal assertion macro. Not installed; not part of the API.
+ */
+#ifndef RONELD_INTERNAL_H
+#define RONELD_INTERNAL_H
+
+#include <float.h>
+#include <math.h>
+
+#include "roneld.h"
+#include "roneld_stages.h"
+
+/* Invariant checks of the library's own logic: compiled in only with
+ * -DRONELD_DEBUG (status codes handle everything a caller can get wrong). */
+#ifdef RONELD_DEBUG
+#include <assert.h>
+#define RONELD_ASSERT(cond) assert(cond)
+#else
+#define RONELD_ASSERT(cond) ((void)0)
+#endif
+
+/* "ROND": roneld_init() stamps it, every entry point checks it. */
+#define RONELD_MAGIC 0x524F4E44UL
+
+#define RONELD_E_F 2.71828182845904523536f
+#define RONELD_E2_F 7.38905609893064996f         /* e^2, ego-map factor psi (spec 2.7) */
+#define RONELD_EXP_M10_F 4.53999297624848515e-5f  /* e^-10, weight floor (spec 2.9) */
+#define RONELD_EXP_M_HALF_F 0.606530659712633424f /* e^-1/2, Gaussian 1-sigma level (spec 2.5) */
+
+/* Largest 8-bit map value; float maps are compared on the same scale. */
+#define RONELD_U8_MAX 255U
+#define RONELD_U8_MAX_F 255.0f
+
+/* Fixed-point scales of the cache's points (see roneld_qpoint_t). */
+#define RONELD_Q_POS 16.0f
+#define RONELD_Q_CONF 65535.0f
+#define RONELD_Q_SIGMA 256.0f
+
+/* Row and column of a map element as offsets. */
+static inline size_t roneld_map_offset(const roneld_maps_t *maps, uint32_t map, uint32_t row,
+                                       uint32_t col)
+{
+    return (size_t)map * maps->map_stride + (size_t)row * maps->row_stride +
+           (size_t)col * maps->col_stride;
+}
+
+/* Element value normalised to [0, 1] (8-bit values divided by 255, exactly as
+ * numpy's float32(v) / 255 does, so both input types give identical floats). */
+static inline float roneld_map_value(const roneld_maps_t *maps, uint32_t map, uint32_t row,
+                                     uint32_t col)
+{
+    size_t off = roneld_map_offset(maps, map, row, col);
+    if (maps->dtype == RONELD_DTYPE_U8) {
+        return (float)((const uint8_t *)maps->data)[off] / RONELD_U8_MAX_F;
+    }
+    return ((const float *)maps->data)[off];
+}
+
+/* Element value in the maps' own units (0..255 or [0, 1]). */
+static inline float roneld_map_raw(const roneld_maps_t *maps, uint32_t map, uint32_t row,
+                                   uint32_t col)
+{
+    size_t off = roneld_map_offset(maps, map, row, col);
+    if (maps->dtype == RONELD_DTYPE_U8) {
+        return (float)((const uint8_t *)maps->data)[off];
+    }
+    return ((const float *)maps->data)[off];
+}
+
+/* 1 if (x, y) lies inside the map's pixel centres [0, W-1] x [0, H-1]. */
+static inline int roneld_map_inside(const roneld_maps_t *maps, float x, float y)
+{
+    return x >= 0.0f && y >= 0.0f && x <= (float)(maps->width - 1U) &&
+           y <= (float)(maps->height - 1U);
+}
+
+/* Bilinear sample at (x, y), which must be inside (roneld_map_inside). */
+float roneld_map_bilinear(const roneld_maps_t *maps, uint32_t map, float x, float y);
+
+/* Quantisation of cache points (round to nearest, saturating). */
+static inline uint16_t roneld_q16(float v, float scale)
+{
+    float q = v * scale + 0.5f;
+    if (!(q > 0.0f)) {
+        return 0U;
+    }
+    if (q >= 65535.0f) {
+        return 65535U;
+    }
+    return (uint16_t)q;
+}
+
+static inline float roneld_unq16(uint16_t q, float scale)
+{
+    return (float)q / scale;
+}
+
+/* Root mean square of n values (0 for n == 0). */
+float roneld_rms_f32(const float *v, uint32_t n);
+
+/* Median of n values (mean of the two middle ones for even n); sorts a copy
+ * of at most RONELD_MAX_POINTS values. */
+float roneld_median_f32(const float *v, uint32_t n);
+
+/* Points of one map into work->x/y/c (spec 2.2); returns their number
+ * (<= RONELD_MAX_POINTS, the extraction's own bound). */
+uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                             roneld_work_t *work);
+
+/* What roneld_lane_build_work() found besides the points in `work`. */
+typedef struct roneld_lane_info_s {
+    float a, b;         /* final line x = a*y + b */
+    float sigma;        /* lane sigma, px */
+    float confidence;   /* RMS point confidence */
+    float frame_weight; /* w_f = psi c N */
+    uint32_t n;         /* points kept (0: no lane) */
+    uint32_t n_extracted;
+    uint8_t curve;
+} roneld_lane_info_t;
+
+/* Build the lane of one map (spec 2.2-2.5) into `work` and `info`; the
+ * arguments are trusted (checked by the caller). Returns info->n. */
+uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                                const roneld_config_t *cfg, roneld_work_t *work,
+                                roneld_lane_info_t *info);
+
+/* Variance walk of one point with trusted arguments (spec 2.5). */
+void roneld_point_sigma_work(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
+                             float limit, uint8_t move, uint8_t subpixel, roneld_point_t *point);
+
+/* Store a built lane (work + info) as a detection in compact form. */
+void roneld_track_store(roneld_track_t *det, const roneld_work_t *work,
+                        const roneld_lane_info_t *info, uint32_t map);
+
+/* Copy a cache entry into a caller-facing lane (extent = own points). */
+void roneld_track_export(const roneld_track_t *track, roneld_lane_t *lane);
+
+/* Line x = a*y + b of a track. */
+void roneld_track_line(const roneld_track_t *track, float *a, float *b);
+
+/* Matching of the frame's detections to the cache (spec 2.6), in
+ * roneld_match.c: fills det_match / det_dist. */
+void roneld_match_detections(roneld_tracker_t *t, float height, float width);
+
+/* Weight rule (spec 2.7) with trusted arguments, in roneld_weight.c. */
+float roneld_weight_next_internal(const roneld_config_t *cfg, roneld_weight_event_t event,
+                                  float prev, float frame_weight);
+
+/* Lane-cache update of one frame (spec 2.6-2.9), in roneld_cache.c. */
+void roneld_cache_update(roneld_tracker_t *tracker);
+
+/* Ego selection and curve mode (spec 2.10-2.11), in roneld_select.c:
+ * writes the selected cache slots (-1 for none) and updates the curve mode. */
+void roneld_select_ego(roneld_tracker_t *tracker, float height, float width, int *left,
+                       int *right);
+
+/* Output geometry (spec 2.12), in roneld_output.c. */
+void roneld_output_lanes(const roneld_tracker_t *tracker, float height, int left, int right,
+                         roneld_result_t *result);
+
+#endif /* RONELD_INTERNAL_H */

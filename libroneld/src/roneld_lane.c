@@ -1,0 +1,242 @@
+/*
+ * roneld_lane.c - spec 2.3: building one lane from one map's points, in the
+ * spec's order: extract (2.2) -> discard short lanes -> curve test ->
+ * confidence-weighted fit (2.4) -> outlier removal (straight lanes) ->
+ * confidence-weighted refit -> point variance along that line's normal
+ * (2.5) -> final refit with the RONELDv2 weights c_i / s_i^2.
+ */
+#include "roneld_internal.h"
+
+/* Remove point i of the lane, keeping the order. */
+static void lane_remove(roneld_work_t *w, uint32_t n, uint32_t i)
+{
+    for (uint32_t j = i; j + 1U < n; ++j) {
+        w->x[j] = w->x[j + 1U];
+        w->y[j] = w->y[j + 1U];
+        w->c[j] = w->c[j + 1U];
+        w->s[j] = w->s[j + 1U];
+    }
+}
+
+/* Curve test (2.3): n >= 9 and r^2 of all points below r^2 without the top three. */
+static uint8_t lane_is_curve(const roneld_work_t *w, uint32_t n)
+{
+    if (n < RONELD_MIN_CURVE) {
+        return 0U;
+    }
+    float r2_all;
+    float r2_low;
+    (void)roneld_r2_f32(w->x, w->y, n, &r2_all);
+    (void)roneld_r2_f32(w->x + RONELD_CURVE_TOP_SKIP, w->y + RONELD_CURVE_TOP_SKIP,
+                        n - RONELD_CURVE_TOP_SKIP, &r2_low);
+    return r2_all < r2_low ? 1U : 0U;
+}
+
+/* Outlier removal (2.3): drop the trunc(0.2 n) + 1 points farthest
+ * (horizontally) from the line, never below 3 points. Ties: the later point
+ * goes first, as a stable ascending sort with the tail removed does. */
+static uint32_t lane_drop_outliers(roneld_work_t *w, uint32_t n, float a, float b)
+{
+    uint32_t drop = (uint32_t)(RONELD_OUTLIER_SHARE * (float)n) + 1U;
+    if (n <= RONELD_MIN_STRAIGHT) {
+        return n;
+    }
+    if (drop > n - RONELD_MIN_STRAIGHT) {
+        drop = n - RONELD_MIN_STRAIGHT;
+    }
+    for (uint32_t k = 0U; k < drop; ++k) {
+        uint32_t worst = 0U;
+        float worst_d = -1.0f;
+        for (uint32_t i = 0U; i < n; ++i) {
+            float d = fabsf(w->x[i] - (a * w->y[i] + b));
+            if (d >= worst_d) {
+                worst_d = d;
+                worst = i;
+            }
+        }
+        lane_remove(w, n, worst);
+        --n;
+    }
+    return n;
+}
+
+/* Unit normal of point i: of the line for straight lanes, of the local
+ * direction p[i+1] - p[i-1] (one-sided at the ends) for curves. Oriented
+ * with a positive x component. */
+static void lane_normal(const float *x, const float *y, uint32_t n, uint32_t i, uint8_t curve,
+                        float a, float *nx, float *ny)
+{
+    float dx = a;
+    float dy = 1.0f;
+    if (curve && n >= 2U) {
+        uint32_t lo = i > 0U ? i - 1U : 0U;
+        uint32_t hi = i + 1U < n ? i + 1U : n - 1U;
+        dx = x[hi] - x[lo];
+        dy = y[hi] - y[lo];
+    }
+    float len = sqrtf(dx * dx + dy * dy);
+    if (!(len > 0.0f)) {
+        dx = 0.0f;
+        dy = 1.0f;
+        len = 1.0f;
+    }
+    /* normal to (dx, dy) is (dy, -dx) */
+    *nx = dy / len;
+    *ny = -dx / len;
+    if (*nx < 0.0f) {
+        *nx = -*nx;
+        *ny = -*ny;
+    }
+}
+
+/* Keep points ordered top to bottom after the variance step moved them. */
+static void lane_sort_rows(roneld_work_t *w, uint32_t n)
+{
+    for (uint32_t i = 1U; i < n; ++i) {
+        float x = w->x[i];
+        float y = w->y[i];
+        float c = w->c[i];
+        float s = w->s[i];
+        uint32_t j = i;
+        while (j > 0U && w->y[j - 1U] > y) {
+            w->x[j] = w->x[j - 1U];
+            w->y[j] = w->y[j - 1U];
+            w->c[j] = w->c[j - 1U];
+            w->s[j] = w->s[j - 1U];
+            --j;
+        }
+        w->x[j] = x;
+        w->y[j] = y;
+        w->c[j] = c;
+        w->s[j] = s;
+    }
+}
+
+/* Point variance (2.5) of every point, then the sigma-weighted refit. */
+static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_config_t *cfg,
+                          roneld_work_t *w, uint32_t n, uint8_t curve, float *a, float *b,
+                          float *sigma)
+{
+    float nxs[RONELD_MAX_POINTS];
+    float nys[RONELD_MAX_POINTS];
+    float limit = cfg->search_limit_ratio * (float)maps->width;
+    uint8_t move = cfg->use_variance;
+    uint8_t subpixel = (uint8_t)(cfg->use_variance && cfg->use_subpixel);
+    /* all normals from the points as they were before any of them moved */
+    for (uint32_t i = 0U; i < n; ++i) {
+        lane_normal(w->x, w->y, n, i, curve, *a, &nxs[i], &nys[i]);
+    }
+    for (uint32_t i = 0U; i < n; ++i) {
+        roneld_point_t p;
+        p.x = w->x[i];
+        p.y = w->y[i];
+        p.confidence = w->c[i];
+        p.sigma = 0.0f;
+        roneld_point_sigma_work(maps, map, nxs[i], nys[i], limit, move, subpixel, &p);
+        w->x[i] = p.x;
+        w->y[i] = p.y;
+        w->c[i] = p.confidence;
+        w->s[i] = p.sigma;
+    }
+    *sigma = roneld_rms_f32(w->s, n);
+    if (!cfg->use_variance) {
+        return;
+    }
+    lane_sort_rows(w, n);
+    /* Decision (spec 2.5): s_i = max(sigma_i, median sigma, 0.5 px) caps each
+     * point's weight at the lane's median, so an isolated noise pixel (sigma
+     * near 0) cannot tip the lane. */
+    float med = roneld_median_f32(w->s, n);
+    float wt[RONELD_MAX_POINTS];
+    for (uint32_t i = 0U; i < n; ++i) {
+        float s = w->s[i] > med ? w->s[i] : med;
+        s = s > RONELD_SIGMA_FLOOR_PX ? s : RONELD_SIGMA_FLOOR_PX;
+        wt[i] = w->c[i] / (s * s);
+    }
+    (void)roneld_fit_line_f32(w->x, w->y, wt, n, a, b);
+}
+
+uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                                const roneld_config_t *cfg, roneld_work_t *work,
+                                roneld_lane_info_t *info)
+{
+    uint32_t n = roneld_extract_work(maps, map, threshold_raw, work);
+    info->n_extracted = n;
+    info->n = 0U;
+    if (n <= RONELD_MIN_STRAIGHT) {
+        return 0U;
+    }
+    uint8_t curve = lane_is_curve(work, n);
+    float a;
+    float b;
+    /* confidences are >= T > 0, so the fit cannot fail */
+    (void)roneld_fit_line_f32(work->x, work->y, work->c, n, &a, &b);
+    if (!curve) {
+        n = lane_drop_outliers(work, n, a, b);
+        (void)roneld_fit_line_f32(work->x, work->y, work->c, n, &a, &b);
+    }
+    float sigma;
+    lane_variance(maps, map, cfg, work, n, curve, &a, &b, &sigma);
+    float conf = roneld_rms_f32(work->c, n);
+    float psi = (map == cfg->ego_left_map || map == cfg->ego_right_map) ? cfg->ego_psi : 1.0f;
+    info->a = a;
+    info->b = b;
+    info->sigma = sigma;
+    info->confidence = conf;
+    info->frame_weight = psi * conf * (float)n;
+    info->curve = curve;
+    info->n = n;
+    return n;
+}
+
+roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                                  const roneld_config_t *cfg, roneld_lane_t *lane)
+{
+    roneld_status_t st = roneld_maps_check(maps);
+    if (st != RONELD_OK) {
+        return st;
+    }
+    st = roneld_config_check(cfg);
+    if (st != RONELD_OK) {
+        return st;
+    }
+    if (lane == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    if (map >= maps->count) {
+        return RONELD_ERR_MAP_COUNT;
+    }
+    if (!(threshold_raw > 0.0f) || !(threshold_raw <= FLT_MAX)) {
+        return RONELD_ERR_ARG;
+    }
+    roneld_work_t work;
+    roneld_lane_info_t info;
+    uint32_t n = roneld_lane_build_work(maps, map, threshold_raw, cfg, &work, &info);
+    /* zero every byte, padding included, so results compare bytewise */
+    unsigned char *raw = (unsigned char *)lane;
+    for (size_t i = 0U; i < sizeof(*lane); ++i) {
+        raw[i] = 0U;
+    }
+    if (n > 0U) {
+        lane->present = 1U;
+        lane->a = info.a;
+        lane->b = info.b;
+        roneld_line_to_hesse_f32(info.a, info.b, &lane->r, &lane->theta);
+        lane->sigma = info.sigma;
+        lane->confidence = info.confidence;
+        lane->weight = info.frame_weight;
+        lane->is_curve = info.curve;
+        lane->seen = 1U;
+        lane->map_index = (uint8_t)map;
+        lane->n_points = (uint8_t)n;
+        for (uint32_t i = 0U; i < n; ++i) {
+            lane->points[i].x = work.x[i];
+            lane->points[i].y = work.y[i];
+            lane->points[i].confidence = work.c[i];
+            lane->points[i].sigma = work.s[i];
+        }
+        lane->top_y = work.y[0];
+        lane->bottom_y = work.y[n - 1U];
+    }
+    return RONELD_OK;
+}

@@ -1,0 +1,116 @@
+/*
+ * roneld_maps.c - the input descriptor: filling it for CHW/HWC tensors,
+ * checking it (sizes, dtype, strides against the buffer length, overflow),
+ * and bilinear sampling used by the variance walk (spec 2.5).
+ */
+#include "roneld_internal.h"
+
+static roneld_status_t maps_fill(roneld_maps_t *maps, roneld_dtype_t dtype, const void *data,
+                                 uint32_t count, uint32_t height, uint32_t width)
+{
+    if (maps == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    maps->data = data;
+    maps->dtype = dtype;
+    maps->count = count;
+    maps->height = height;
+    maps->width = width;
+    maps->length = (size_t)count * (size_t)height * (size_t)width;
+    return RONELD_OK;
+}
+
+roneld_status_t roneld_maps_chw(roneld_maps_t *maps, roneld_dtype_t dtype, const void *data,
+                                uint32_t count, uint32_t height, uint32_t width)
+{
+    roneld_status_t st = maps_fill(maps, dtype, data, count, height, width);
+    if (st == RONELD_OK) {
+        maps->map_stride = (size_t)height * (size_t)width;
+        maps->row_stride = width;
+        maps->col_stride = 1U;
+    }
+    return st;
+}
+
+roneld_status_t roneld_maps_hwc(roneld_maps_t *maps, roneld_dtype_t dtype, const void *data,
+                                uint32_t count, uint32_t height, uint32_t width)
+{
+    roneld_status_t st = maps_fill(maps, dtype, data, count, height, width);
+    if (st == RONELD_OK) {
+        maps->map_stride = 1U;
+        maps->row_stride = (size_t)width * (size_t)count;
+        maps->col_stride = count;
+    }
+    return st;
+}
+
+/* *acc += n * stride, reporting overflow of size_t. */
+static int maps_add_span(size_t *acc, uint32_t n, size_t stride)
+{
+    if (n != 0U && stride > SIZE_MAX / n) {
+        return 0;
+    }
+    size_t span = (size_t)n * stride;
+    if (*acc > SIZE_MAX - span) {
+        return 0;
+    }
+    *acc += span;
+    return 1;
+}
+
+roneld_status_t roneld_maps_check(const roneld_maps_t *maps)
+{
+    if (maps == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    if (maps->dtype != RONELD_DTYPE_U8 && maps->dtype != RONELD_DTYPE_F32) {
+        return RONELD_ERR_DTYPE;
+    }
+    if (maps->count == 0U || maps->count > RONELD_MAX_MAPS) {
+        return RONELD_ERR_MAP_COUNT;
+    }
+    if (maps->width == 0U || maps->height == 0U || maps->width > RONELD_MAX_WIDTH ||
+        maps->height > RONELD_MAX_HEIGHT) {
+        return RONELD_ERR_MAP_SIZE;
+    }
+    if (maps->data == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    /* float data must be aligned for float loads */
+    if (maps->dtype == RONELD_DTYPE_F32 && ((uintptr_t)maps->data % sizeof(float)) != 0U) {
+        return RONELD_ERR_STRIDE;
+    }
+    size_t last = 0U; /* offset of the farthest element the strides address */
+    if (!maps_add_span(&last, maps->count - 1U, maps->map_stride) ||
+        !maps_add_span(&last, maps->height - 1U, maps->row_stride) ||
+        !maps_add_span(&last, maps->width - 1U, maps->col_stride)) {
+        return RONELD_ERR_STRIDE;
+    }
+    if (last >= maps->length) {
+        return RONELD_ERR_STRIDE;
+    }
+    /* byte offsets must also fit (the element pointer arithmetic multiplies by the size) */
+    size_t elem = maps->dtype == RONELD_DTYPE_F32 ? sizeof(float) : 1U;
+    if (maps->length > SIZE_MAX / elem) {
+        return RONELD_ERR_STRIDE;
+    }
+    return RONELD_OK;
+}
+
+float roneld_map_bilinear(const roneld_maps_t *maps, uint32_t map, float x, float y)
+{
+    RONELD_ASSERT(roneld_map_inside(maps, x, y));
+    uint32_t x0 = (uint32_t)x;
+    uint32_t y0 = (uint32_t)y;
+    float fx = x - (float)x0;
+    float fy = y - (float)y0;
+    uint32_t x1 = x0 + 1U < maps->width ? x0 + 1U : x0;
+    uint32_t y1 = y0 + 1U < maps->height ? y0 + 1U : y0;
+    float v00 = roneld_map_value(maps, map, y0, x0);
+    float v01 = roneld_map_value(maps, map, y0, x1);
+    float v10 = roneld_map_value(maps, map, y1, x0);
+    float v11 = roneld_map_value(maps, map, y1, x1);
+    float top = v00 + (v01 - v00) * fx;
+    float bot = v10 + (v11 - v10) * fx;
+    return top + (bot - top) * fy;
+}

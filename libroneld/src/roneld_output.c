@@ -1,0 +1,168 @@
+/*
+ * roneld_output.c - spec 2.12: the drawn extent of the selected lanes (from
+ * the bottom row up to the higher of their top points, or the horizon), the
+ * curve drawing in curve mode, and sampling a lane's drawn polyline for the
+ * caller (a straight line, or the monotone cubic PCHIP curve through its
+ * points, as scipy.interpolate.PchipInterpolator defines it).
+ */
+#include "roneld_internal.h"
+
+void roneld_output_lanes(const roneld_tracker_t *t, float height, int left, int right,
+                         roneld_result_t *result)
+{
+    float top = height * (1.0f - t->cfg.lane_ratio);
+    int sel[2];
+    sel[RONELD_SIDE_LEFT] = left;
+    sel[RONELD_SIDE_RIGHT] = right;
+    for (uint32_t s = 0U; s < 2U; ++s) {
+        if (sel[s] >= 0) {
+            float y = roneld_unq16(t->tracks[sel[s]].pts[0].y_q4, RONELD_Q_POS);
+            top = y < top ? y : top;
+        }
+    }
+    for (uint32_t s = 0U; s < 2U; ++s) {
+        roneld_lane_t *lane = &result->lanes[s];
+        if (sel[s] < 0) {
+            unsigned char *raw = (unsigned char *)lane;
+            for (size_t i = 0U; i < sizeof(*lane); ++i) {
+                raw[i] = 0U;
+            }
+            continue;
+        }
+        const roneld_track_t *tr = &t->tracks[sel[s]];
+        roneld_track_export(tr, lane);
+        if (t->curve_mode && tr->n >= RONELD_CURVE_DRAW_MIN) {
+            /* a curve between its own top and bottom points */
+            lane->drawn_as_curve = 1U;
+        } else {
+            lane->drawn_as_curve = 0U;
+            lane->top_y = top;
+            lane->bottom_y = height - 1.0f;
+        }
+    }
+}
+
+static int output_sign(float v)
+{
+    return (v > 0.0f) - (v < 0.0f);
+}
+
+/* PCHIP end slope (scipy's three-point formula with its shape limits). */
+static float output_pchip_end(float h0, float h1, float m0, float m1)
+{
+    float d = ((2.0f * h0 + h1) * m0 - h0 * m1) / (h0 + h1);
+    if (output_sign(d) != output_sign(m0)) {
+        return 0.0f;
+    }
+    if (output_sign(m0) != output_sign(m1) && fabsf(d) > 3.0f * fabsf(m0)) {
+        return 3.0f * m0;
+    }
+    return d;
+}
+
+/* Knots (y strictly increasing) of a lane's curve and their PCHIP slopes dx/dy. */
+static uint32_t output_pchip_setup(const roneld_lane_t *lane, float *ys, float *xs, float *ms)
+{
+    uint32_t n = 0U;
+    for (uint32_t i = 0U; i < lane->n_points; ++i) {
+        float y = lane->points[i].y;
+        if (n > 0U && !(y > ys[n - 1U])) {
+            continue; /* keep y strictly increasing */
+        }
+        ys[n] = y;
+        xs[n] = lane->points[i].x;
+        ++n;
+    }
+    if (n < 2U) {
+        return n;
+    }
+    float del[RONELD_MAX_POINTS];
+    float h[RONELD_MAX_POINTS];
+    for (uint32_t k = 0U; k + 1U < n; ++k) {
+        h[k] = ys[k + 1U] - ys[k];
+        del[k] = (xs[k + 1U] - xs[k]) / h[k];
+    }
+    if (n == 2U) {
+        ms[0] = del[0];
+        ms[1] = del[0];
+        return n;
+    }
+    for (uint32_t k = 1U; k + 1U < n; ++k) {
+        if (del[k - 1U] * del[k] <= 0.0f) {
+            ms[k] = 0.0f;
+        } else {
+            float w1 = 2.0f * h[k] + h[k - 1U];
+            float w2 = h[k] + 2.0f * h[k - 1U];
+            ms[k] = (w1 + w2) / (w1 / del[k - 1U] + w2 / del[k]);
+        }
+    }
+    ms[0] = output_pchip_end(h[0], h[1], del[0], del[1]);
+    ms[n - 1U] = output_pchip_end(h[n - 2U], h[n - 3U], del[n - 2U], del[n - 3U]);
+    return n;
+}
+
+/* Cubic Hermite value at y on knots ys/xs with slopes ms (n >= 2). */
+static float output_pchip_eval(const float *ys, const float *xs, const float *ms, uint32_t n,
+                               float y)
+{
+    uint32_t k = 0U;
+    while (k + 2U < n && y > ys[k + 1U]) {
+        ++k;
+    }
+    float h = ys[k + 1U] - ys[k];
+    float t = (y - ys[k]) / h;
+    float t2 = t * t;
+    float t3 = t2 * t;
+    float h00 = 2.0f * t3 - 3.0f * t2 + 1.0f;
+    float h10 = t3 - 2.0f * t2 + t;
+    float h01 = -2.0f * t3 + 3.0f * t2;
+    float h11 = t3 - t2;
+    return h00 * xs[k] + h10 * h * ms[k] + h01 * xs[k + 1U] + h11 * h * ms[k + 1U];
+}
+
+roneld_status_t roneld_lane_polyline(const roneld_lane_t *lane, float row_step, float *xy,
+                                     size_t capacity, size_t *count)
+{
+    if (lane == NULL || count == NULL || (xy == NULL && capacity > 0U)) {
+        return RONELD_ERR_NULL;
+    }
+    float step = row_step == 0.0f ? RONELD_POLYLINE_ROW_STEP : row_step;
+    if (!lane->present || !(step > 0.0f) || !(step <= FLT_MAX) ||
+        !(lane->top_y <= lane->bottom_y) || !(lane->bottom_y - lane->top_y <= FLT_MAX) ||
+        lane->n_points > RONELD_MAX_POINTS) {
+        return RONELD_ERR_ARG;
+    }
+    float ys[RONELD_MAX_POINTS];
+    float xs[RONELD_MAX_POINTS];
+    float ms[RONELD_MAX_POINTS];
+    uint32_t nk = 0U;
+    if (lane->drawn_as_curve) {
+        nk = output_pchip_setup(lane, ys, xs, ms);
+        if (nk < 2U) {
+            return RONELD_ERR_ARG;
+        }
+    }
+    float span = lane->bottom_y - lane->top_y;
+    float steps_f = span / step;
+    if (!(steps_f < (float)SIZE_MAX / 2.0f)) {
+        return RONELD_ERR_ARG;
+    }
+    size_t steps = (size_t)steps_f;
+    /* samples at bottom, bottom - step, ...; plus the top end unless it is on the grid */
+    size_t need = steps + 1U;
+    if (lane->bottom_y - (float)steps * step > lane->top_y) {
+        ++need;
+    }
+    if (need > capacity) {
+        *count = need;
+        return RONELD_ERR_BUFFER;
+    }
+    for (size_t i = 0U; i < need; ++i) {
+        float y = i + 1U == need ? lane->top_y : lane->bottom_y - (float)i * step;
+        float x = nk >= 2U ? output_pchip_eval(ys, xs, ms, nk, y) : lane->a * y + lane->b;
+        xy[2U * i] = x;
+        xy[2U * i + 1U] = y;
+    }
+    *count = need;
+    return RONELD_OK;
+}

@@ -1,0 +1,148 @@
+/*
+ * roneld_tracker.c - the tracker's entry points: init, reset, process (one
+ * frame through spec 2.1 -> 2.12, in that order) and read access to the
+ * lane cache. All checks that can fail happen before any state changes, so
+ * an error leaves the tracker and the result as they were.
+ */
+#include "roneld_internal.h"
+
+static void tracker_clear(roneld_tracker_t *t)
+{
+    t->frame = 0U;
+    t->next_id = 1U;
+    t->width = 0U;
+    t->height = 0U;
+    t->curve_mode = 0U;
+    t->curve_pos = 0U;
+    t->n_tracks = 0U;
+    t->n_dets = 0U;
+    for (uint32_t i = 0U; i < RONELD_CURVE_HISTORY; ++i) {
+        t->curve_hist[i] = 0U;
+    }
+}
+
+static roneld_status_t tracker_check(const roneld_tracker_t *t)
+{
+    if (t == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    if (t->magic_ != RONELD_MAGIC || roneld_config_check(&t->cfg) != RONELD_OK ||
+        t->n_tracks > t->cfg.cache_capacity || t->curve_pos >= RONELD_CURVE_HISTORY) {
+        return RONELD_ERR_STATE;
+    }
+    return RONELD_OK;
+}
+
+roneld_status_t roneld_init(roneld_tracker_t *tracker, const roneld_config_t *cfg)
+{
+    if (tracker == NULL || cfg == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    roneld_status_t st = roneld_config_check(cfg);
+    if (st != RONELD_OK) {
+        return st;
+    }
+    /* zero every byte so that the state is reproducible bit for bit */
+    unsigned char *raw = (unsigned char *)tracker;
+    for (size_t i = 0U; i < sizeof(*tracker); ++i) {
+        raw[i] = 0U;
+    }
+    tracker->cfg = *cfg;
+    tracker_clear(tracker);
+    tracker->magic_ = RONELD_MAGIC;
+    return RONELD_OK;
+}
+
+roneld_status_t roneld_reset(roneld_tracker_t *tracker)
+{
+    roneld_status_t st = tracker_check(tracker);
+    if (st != RONELD_OK) {
+        return st;
+    }
+    tracker_clear(tracker);
+    return RONELD_OK;
+}
+
+roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *maps,
+                               roneld_result_t *result)
+{
+    roneld_status_t st = tracker_check(tracker);
+    if (st != RONELD_OK) {
+        return st;
+    }
+    if (maps == NULL || result == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    float threshold;
+    float threshold_raw;
+    /* 2.1, with every check of the maps (descriptor and values) */
+    st = roneld_threshold(maps, &threshold, &threshold_raw);
+    if (st != RONELD_OK) {
+        return st;
+    }
+    if (tracker->width != 0U &&
+        (maps->width != tracker->width || maps->height != tracker->height)) {
+        return RONELD_ERR_GEOMETRY;
+    }
+    /* nothing can fail from here on */
+    roneld_tracker_t *t = tracker;
+    t->width = (uint16_t)maps->width;
+    t->height = (uint16_t)maps->height;
+    t->frame += 1U;
+    float height = (float)maps->height;
+    float width = (float)maps->width;
+
+    uint8_t n_points[RONELD_MAX_MAPS];
+    t->n_dets = 0U;
+    for (uint32_t k = 0U; k < maps->count; ++k) {
+        roneld_lane_info_t info;
+        uint32_t n = roneld_lane_build_work(maps, k, threshold_raw, &t->cfg, &t->work, &info);
+        n_points[k] = (uint8_t)info.n_extracted;
+        if (n > 0U) {
+            roneld_track_store(&t->dets[t->n_dets], &t->work, &info, k);
+            t->n_dets = (uint8_t)(t->n_dets + 1U);
+        }
+    }
+    roneld_match_detections(t, height, width); /* 2.6 */
+    roneld_cache_update(t);                    /* 2.7 - 2.9 */
+    int left;
+    int right;
+    roneld_select_ego(t, height, width, &left, &right); /* 2.10, 2.11 */
+    roneld_output_lanes(t, height, left, right, result); /* 2.12 */
+
+    result->frame = t->frame;
+    result->threshold = threshold;
+    result->curve_mode = t->curve_mode;
+    result->n_detected = t->n_dets;
+    result->n_tracked = t->n_tracks;
+    result->reserved_ = 0U;
+    for (uint32_t k = 0U; k < RONELD_MAX_MAPS; ++k) {
+        result->n_points[k] = k < maps->count ? n_points[k] : 0U;
+    }
+    return RONELD_OK;
+}
+
+uint32_t roneld_tracker_track_count(const roneld_tracker_t *tracker)
+{
+    if (tracker_check(tracker) != RONELD_OK) {
+        return 0U;
+    }
+    return tracker->n_tracks;
+}
+
+roneld_status_t roneld_tracker_track(const roneld_tracker_t *tracker, uint32_t index,
+                                     roneld_lane_t *lane)
+{
+    roneld_status_t st = tracker_check(tracker);
+    if (st != RONELD_OK) {
+        return st;
+    }
+    if (lane == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    if (index >= tracker->n_tracks) {
+        return RONELD_ERR_ARG;
+    }
+    roneld_track_export(&tracker->tracks[index], lane);
+    return RONELD_OK;
+}

@@ -1,0 +1,168 @@
+/*
+ * roneld_variance.c - spec 2.5 (RONELDv2 "lane point variance"): walk along
+ * the normal of the lane through a point, hill-climb to the local maximum
+ * c_d, and measure on each side the distance at which the confidence falls to
+ * exp(-1/2) c_d (one standard deviation of a Gaussian ridge). sigma is the
+ * mean of the two distances. Optionally the peak is refined to sub-pixel by a
+ * parabola through the logarithms of the three samples around it.
+ */
+#include "roneld_internal.h"
+
+/* Length tolerance of the unit normal argument. */
+#define VARIANCE_UNIT_TOL 1e-3f
+
+typedef struct variance_walk_s {
+    const roneld_maps_t *maps;
+    uint32_t map;
+    float x0, y0; /* original point */
+    float nx, ny; /* unit normal */
+    int32_t limit; /* steps */
+} variance_walk_t;
+
+/* Sample at offset s (steps) along the normal; 0 if outside the map. */
+static int variance_sample(const variance_walk_t *w, int32_t s, float *v)
+{
+    float x = w->x0 + (float)s * w->nx;
+    float y = w->y0 + (float)s * w->ny;
+    if (!roneld_map_inside(w->maps, x, y)) {
+        return 0;
+    }
+    *v = roneld_map_bilinear(w->maps, w->map, x, y);
+    return 1;
+}
+
+/* Hill-climb from offset *s0 (confidence *cd): a sample higher than c_d met
+ * on either side before the crossing below exp(-1/2) c_d becomes the new
+ * point; repeat. Moves stay within the limit of the original point. */
+static void variance_climb(const variance_walk_t *w, int32_t *s0, float *cd)
+{
+    int32_t guard = 2 * w->limit + 1; /* each move strictly raises c_d; bound the loop all the same */
+    int moved = 1;
+    while (moved && guard-- > 0) {
+        moved = 0;
+        for (int32_t side = 1; side >= -1 && !moved; side -= 2) {
+            float level = RONELD_EXP_M_HALF_F * *cd;
+            for (int32_t t = 1; t <= w->limit; ++t) {
+                int32_t s = *s0 + side * t;
+                float v;
+                if (s > w->limit || s < -w->limit || !variance_sample(w, s, &v)) {
+                    break;
+                }
+                if (v > *cd) {
+                    *s0 = s;
+                    *cd = v;
+                    moved = 1;
+                    break;
+                }
+                if (v <= level) {
+                    break;
+                }
+            }
+        }
+    }
+}
+
+/* Distance from offset s0 along `side` at which the confidence falls to
+ * `level`, interpolated linearly between the bracketing samples; the
+ * distance reached when the limit or the map edge comes first. */
+static float variance_crossing(const variance_walk_t *w, int32_t s0, int32_t side, float cd,
+                               float level)
+{
+    float prev = cd;
+    for (int32_t t = 1; t <= w->limit; ++t) {
+        float v;
+        if (!variance_sample(w, s0 + side * t, &v)) {
+            return (float)(t - 1);
+        }
+        if (v <= level) {
+            float drop = prev - v;
+            float frac = drop > 0.0f ? (prev - level) / drop : 0.0f;
+            return (float)(t - 1) + frac;
+        }
+        prev = v;
+    }
+    return (float)w->limit;
+}
+
+/* Sub-pixel peak offset in (-0.5, 0.5) steps from the log-parabola through
+ * the samples at s0 - 1, s0, s0 + 1; 0 when a sample is missing or 0, or the
+ * parabola is not concave. */
+static float variance_subpixel(const variance_walk_t *w, int32_t s0, float cd)
+{
+    float vm;
+    float vp;
+    if (!(cd > 0.0f) || !variance_sample(w, s0 - 1, &vm) || !variance_sample(w, s0 + 1, &vp) ||
+        !(vm > 0.0f) || !(vp > 0.0f)) {
+        return 0.0f;
+    }
+    float lm = logf(vm);
+    float l0 = logf(cd);
+    float lp = logf(vp);
+    float curv = lm - 2.0f * l0 + lp;
+    if (!(curv < 0.0f)) {
+        return 0.0f;
+    }
+    float d = 0.5f * (lm - lp) / curv;
+    if (d > RONELD_SUBPIXEL_CLAMP_PX) {
+        d = RONELD_SUBPIXEL_CLAMP_PX;
+    } else if (d < -RONELD_SUBPIXEL_CLAMP_PX) {
+        d = -RONELD_SUBPIXEL_CLAMP_PX;
+    }
+    return d;
+}
+
+roneld_status_t roneld_point_sigma(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
+                                   float limit, uint8_t move, uint8_t subpixel,
+                                   roneld_point_t *point)
+{
+    roneld_status_t st = roneld_maps_check(maps);
+    if (st != RONELD_OK) {
+        return st;
+    }
+    if (point == NULL) {
+        return RONELD_ERR_NULL;
+    }
+    if (map >= maps->count) {
+        return RONELD_ERR_MAP_COUNT;
+    }
+    float len2 = nx * nx + ny * ny;
+    if (!(fabsf(len2 - 1.0f) <= VARIANCE_UNIT_TOL) || !roneld_map_inside(maps, point->x, point->y) ||
+        !(limit >= 0.0f) || !(limit <= (float)RONELD_MAX_WIDTH)) {
+        return RONELD_ERR_ARG;
+    }
+    roneld_point_sigma_work(maps, map, nx, ny, limit, move, subpixel, point);
+    return RONELD_OK;
+}
+
+void roneld_point_sigma_work(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
+                             float limit, uint8_t move, uint8_t subpixel, roneld_point_t *point)
+{
+    variance_walk_t w;
+    w.maps = maps;
+    w.map = map;
+    w.x0 = point->x;
+    w.y0 = point->y;
+    w.nx = nx;
+    w.ny = ny;
+    w.limit = (int32_t)limit;
+
+    int32_t s0 = 0;
+    float cd = roneld_map_bilinear(maps, map, point->x, point->y);
+    if (move) {
+        variance_climb(&w, &s0, &cd);
+    }
+    float level = RONELD_EXP_M_HALF_F * cd;
+    float d_plus = variance_crossing(&w, s0, 1, cd, level);
+    float d_minus = variance_crossing(&w, s0, -1, cd, level);
+    float offset = (float)s0;
+    if (move && subpixel) {
+        /* both distances shift by the same amount, so sigma is unchanged */
+        offset += variance_subpixel(&w, s0, cd);
+    }
+    if (move) {
+        point->x = w.x0 + offset * nx;
+        point->y = w.y0 + offset * ny;
+        point->confidence = cd;
+    }
+    point->sigma = 0.5f * (d_plus + d_minus);
+}
