@@ -1,0 +1,792 @@
+# _core.pyx - the Cython kernel of pyroneld: a Tracker that owns libroneld's
+# C tracker struct by value, result and lane objects that own copies of the C
+# result structs, the pipeline stages of roneld_stages.h, and the conversion of
+# numpy maps into a strided roneld_maps_t without copying. Validation that
+# needs Python objects lives here only as far as speed requires; messages and
+# exception classes come from pyroneld.errors.
+# cython: language_level=3
+
+from libc.stdint cimport uint8_t, uint32_t
+from libc.string cimport memset
+
+from pyroneld._roneld cimport *
+
+import numpy as np
+
+from pyroneld import errors
+
+MAX_MAPS = RONELD_MAX_MAPS
+MAX_WIDTH = RONELD_MAX_WIDTH
+MAX_HEIGHT = RONELD_MAX_HEIGHT
+MAX_POINTS = RONELD_MAX_POINTS
+MAX_TRACKS = RONELD_MAX_TRACKS
+TRACKER_SIZE = sizeof(roneld_tracker_t)
+PRESET_RONELDV2 = RONELD_PRESET_RONELDV2
+PRESET_RONELD = RONELD_PRESET_RONELD
+POLYLINE_ROW_STEP = RONELD_POLYLINE_ROW_STEP
+
+STATUS_CODES = {
+    "OK": RONELD_OK,
+    "ERR_NULL": RONELD_ERR_NULL,
+    "ERR_CONFIG": RONELD_ERR_CONFIG,
+    "ERR_MAP_COUNT": RONELD_ERR_MAP_COUNT,
+    "ERR_MAP_SIZE": RONELD_ERR_MAP_SIZE,
+    "ERR_STRIDE": RONELD_ERR_STRIDE,
+    "ERR_DTYPE": RONELD_ERR_DTYPE,
+    "ERR_MAP_VALUE": RONELD_ERR_MAP_VALUE,
+    "ERR_GEOMETRY": RONELD_ERR_GEOMETRY,
+    "ERR_STATE": RONELD_ERR_STATE,
+    "ERR_BUFFER": RONELD_ERR_BUFFER,
+    "ERR_ARG": RONELD_ERR_ARG,
+}
+
+WEIGHT_EVENTS = {"new": RONELD_WEIGHT_NEW, "matched": RONELD_WEIGHT_MATCHED,
+                 "unseen": RONELD_WEIGHT_UNSEEN}
+
+_U8 = np.dtype(np.uint8)
+_F32 = np.dtype(np.float32)
+
+
+def status_str(int status):
+    """libroneld's description of a status code."""
+    return roneld_status_str(<roneld_status_t>status).decode("ascii")
+
+
+cdef int _check(roneld_status_t st, str context) except -1:
+    """Raise the exception of a non-OK status, with context for the user."""
+    if st == RONELD_OK:
+        return 0
+    msg = roneld_status_str(st).decode("ascii")
+    raise errors.error_for(<int>st, f"{msg}: {context}" if context else msg)
+
+
+# ---------------------------------------------------------------- configuration
+
+cdef dict _config_to_dict(const roneld_config_t *c):
+    return {
+        "alpha": c.alpha,
+        "match_sigma": c.match_sigma,
+        "match_width_ratio": c.match_width_ratio,
+        "center_ratio": c.center_ratio,
+        "lane_ratio": c.lane_ratio,
+        "weight_floor": c.weight_floor,
+        "ego_psi": c.ego_psi,
+        "search_limit_ratio": c.search_limit_ratio,
+        "weighting": "linear" if c.weighting == RONELD_WEIGHTING_LINEAR else "ewma",
+        "use_variance": bool(c.use_variance),
+        "use_subpixel": bool(c.use_subpixel),
+        "use_sigma_match": bool(c.use_sigma_match),
+        "use_merge": bool(c.use_merge),
+        "ego_maps": (None if c.ego_left_map == RONELD_NO_MAP else int(c.ego_left_map),
+                     None if c.ego_right_map == RONELD_NO_MAP else int(c.ego_right_map)),
+        "cache_capacity": int(c.cache_capacity),
+    }
+
+
+cdef int _u8_field(object v) except -1:
+    """Integer field value (bools count as 0/1); out-of-range values become 255
+    so that the C range check rejects them."""
+    if v is None:
+        return RONELD_NO_MAP
+    iv = int(v)
+    return iv if 0 <= iv <= 254 else 255
+
+
+cdef int _config_from_dict(dict d, roneld_config_t *c) except -1:
+    c.alpha = float(d["alpha"])
+    c.match_sigma = float(d["match_sigma"])
+    c.match_width_ratio = float(d["match_width_ratio"])
+    c.center_ratio = float(d["center_ratio"])
+    c.lane_ratio = float(d["lane_ratio"])
+    c.weight_floor = float(d["weight_floor"])
+    c.ego_psi = float(d["ego_psi"])
+    c.search_limit_ratio = float(d["search_limit_ratio"])
+    w = d["weighting"]
+    c.weighting = RONELD_WEIGHTING_EWMA if w == "ewma" else (
+        RONELD_WEIGHTING_LINEAR if w == "linear" else 255)
+    c.use_variance = _u8_field(d["use_variance"])
+    c.use_subpixel = _u8_field(d["use_subpixel"])
+    c.use_sigma_match = _u8_field(d["use_sigma_match"])
+    c.use_merge = _u8_field(d["use_merge"])
+    ego = tuple(d["ego_maps"])
+    if len(ego) != 2:
+        raise errors.ConfigError(f"ego_maps must be a pair (left, right); got {ego!r}", -2)
+    c.ego_left_map = _u8_field(ego[0])
+    c.ego_right_map = _u8_field(ego[1])
+    cap = int(d["cache_capacity"])
+    c.cache_capacity = cap if 0 <= cap <= 255 else 0
+    return 0
+
+
+def default_config(int preset):
+    """The C library's defaults of a preset, as a dict of TrackerConfig fields."""
+    cdef roneld_config_t c
+    _check(roneld_config_default(&c, <roneld_preset_t>preset), f"preset {preset}")
+    return _config_to_dict(&c)
+
+
+def config_field_errors(dict settings):
+    """Names of the settings that the C range check rejects, each tested alone
+    on top of valid defaults (so the message can name the culprit)."""
+    cdef roneld_config_t base, trial
+    roneld_config_default(&base, RONELD_PRESET_RONELDV2)
+    defaults = _config_to_dict(&base)
+    bad = []
+    for name, value in settings.items():
+        single = dict(defaults)
+        single[name] = value
+        try:
+            _config_from_dict(single, &trial)
+        except (TypeError, ValueError):
+            bad.append(name)
+            continue
+        if roneld_config_check(&trial) != RONELD_OK:
+            bad.append(name)
+    if not bad:
+        _config_from_dict(settings, &trial)
+        if roneld_config_check(&trial) != RONELD_OK:
+            bad = list(settings)
+    return bad
+
+
+cdef int _config_from(object config, roneld_config_t *c) except -1:
+    _config_from_dict(config.as_dict(), c)
+    _check(roneld_config_check(c), "tracker configuration")
+    return 0
+
+
+# ---------------------------------------------------------------- maps
+
+cdef class _Maps:
+    """A roneld_maps_t over a numpy array, holding a reference to the array."""
+    cdef roneld_maps_t m
+    cdef object array
+    cdef str layout
+
+
+cdef object _as_maps_array(object maps, str layout):
+    """Validate a numpy maps array; return it, or a copy whose strides libroneld can use."""
+    cdef object arr = maps if isinstance(maps, np.ndarray) else np.asarray(maps)
+    if layout != "chw" and layout != "hwc":
+        raise errors.ArgumentError(f"layout must be 'chw' (K, H, W) or 'hwc' (H, W, K); got {layout!r}",
+                                   -11)
+    if arr.ndim != 3:
+        raise errors.MapShapeError(
+            f"maps must be a 3-D array, (K, H, W) for layout 'chw' or (H, W, K) for 'hwc'; "
+            f"got a {arr.ndim}-D array of shape {arr.shape}", -3)
+    dt = arr.dtype
+    if dt != _U8 and dt != _F32:
+        raise errors.MapDtypeError(
+            f"maps must be uint8 (0..255) or float32 (probabilities in [0, 1]); got {dt}. "
+            f"Convert with maps.astype(np.float32) for probabilities", -6)
+    cdef Py_ssize_t item = dt.itemsize
+    cdef bint usable = arr.flags.aligned
+    for s in arr.strides:
+        if s < 0 or s % item != 0:
+            usable = False
+    if not usable:
+        arr = np.ascontiguousarray(arr)  # the only case where the maps are copied
+    return arr
+
+
+cdef int _fill_maps(roneld_maps_t *m, object arr, str layout) except -1:
+    cdef const uint8_t[:, :, ::1] c8
+    cdef const uint8_t[:, :, :] v8
+    cdef const float[:, :, :] vf
+    cdef Py_ssize_t item = arr.dtype.itemsize
+    shape = arr.shape
+    strides = arr.strides
+    cdef Py_ssize_t s0 = strides[0] // item, s1 = strides[1] // item, s2 = strides[2] // item
+    cdef Py_ssize_t d0 = shape[0], d1 = shape[1], d2 = shape[2]
+    memset(m, 0, sizeof(roneld_maps_t))
+    if layout == "chw":
+        m.count, m.height, m.width = _dim(d0), _dim(d1), _dim(d2)
+        m.map_stride, m.row_stride, m.col_stride = s0, s1, s2
+    else:
+        m.height, m.width, m.count = _dim(d0), _dim(d1), _dim(d2)
+        m.row_stride, m.col_stride, m.map_stride = s0, s1, s2
+    if arr.size == 0:
+        m.data = NULL
+        m.length = 0
+    else:
+        m.length = 1 + (d0 - 1) * s0 + (d1 - 1) * s1 + (d2 - 1) * s2
+        if arr.dtype == _U8:
+            m.dtype = RONELD_DTYPE_U8
+            v8 = arr
+            m.data = <const void *>&v8[0, 0, 0]
+        else:
+            m.dtype = RONELD_DTYPE_F32
+            vf = arr
+            m.data = <const void *>&vf[0, 0, 0]
+    if arr.dtype == _F32:
+        m.dtype = RONELD_DTYPE_F32
+    return 0
+
+
+cdef inline uint32_t _dim(Py_ssize_t d):
+    # dimensions beyond uint32 cannot be valid; map them to a value the C check rejects
+    return <uint32_t>d if d <= 0xFFFFFFF else 0xFFFFFFF
+
+
+cdef str _maps_context(const roneld_maps_t *m, object arr, str layout, roneld_status_t st):
+    """What to tell the user about maps the C library rejected."""
+    if st == RONELD_ERR_MAP_COUNT:
+        return (f"got K={m.count} maps (array shape {arr.shape}, layout {layout!r}); this build "
+                f"handles 1..{RONELD_MAX_MAPS} (RONELD_MAX_MAPS)")
+    if st == RONELD_ERR_MAP_SIZE:
+        return (f"maps of {m.height} rows x {m.width} columns (array shape {arr.shape}, layout "
+                f"{layout!r}); this build handles 1..{RONELD_MAX_HEIGHT} rows (RONELD_MAX_HEIGHT) "
+                f"and 1..{RONELD_MAX_WIDTH} columns (RONELD_MAX_WIDTH)")
+    if st == RONELD_ERR_MAP_VALUE:
+        a = np.asarray(arr)
+        bad = np.argwhere(~((a >= 0) & (a <= 1)))
+        where = ""
+        if len(bad):
+            idx = tuple(int(i) for i in bad[0])
+            where = f"; first at index {idx} (value {a[idx]!r})"
+        return f"{len(bad)} bad value(s) in float32 maps, which must hold probabilities in [0, 1]{where}"
+    return f"array shape {arr.shape}, dtype {arr.dtype}, layout {layout!r}"
+
+
+cdef _Maps _make_maps(object maps, str layout):
+    cdef _Maps mp = _Maps.__new__(_Maps)
+    mp.array = _as_maps_array(maps, layout)
+    mp.layout = layout
+    _fill_maps(&mp.m, mp.array, layout)
+    cdef roneld_status_t st = roneld_maps_check(&mp.m)
+    if st != RONELD_OK:
+        _check(st, _maps_context(&mp.m, mp.array, layout, st))
+    return mp
+
+
+# ---------------------------------------------------------------- lanes and results
+
+cdef class Lane:
+    """One lane: its line, drawn extent, points and tracking state (a copy of roneld_lane_t).
+
+    Coordinates are map pixels: x = column, y = row (0 at the top).
+    """
+    cdef roneld_lane_t _l
+    cdef object _points
+
+    def __init__(self):
+        raise TypeError("Lane objects come from Tracker.update() and friends")
+
+    @property
+    def r(self):
+        """Hesse normal form x cos(theta) + y sin(theta) = r: r (px, signed)."""
+        return self._l.r
+
+    @property
+    def theta(self):
+        """Hesse normal form angle (rad, in (-pi/2, pi/2])."""
+        return self._l.theta
+
+    @property
+    def a(self):
+        """Slope of the line x = a*y + b (px per row)."""
+        return self._l.a
+
+    @property
+    def b(self):
+        """Offset of the line x = a*y + b (px)."""
+        return self._l.b
+
+    @property
+    def top_y(self):
+        """Top row of the drawn extent (px)."""
+        return self._l.top_y
+
+    @property
+    def bottom_y(self):
+        """Bottom row of the drawn extent (px)."""
+        return self._l.bottom_y
+
+    @property
+    def sigma(self):
+        """Lane standard deviation: RMS of the point sigmas (px)."""
+        return self._l.sigma
+
+    @property
+    def confidence(self):
+        """RMS of the point confidences, [0, 1]."""
+        return self._l.confidence
+
+    @property
+    def weight(self):
+        """Tracking weight."""
+        return self._l.weight
+
+    @property
+    def track_id(self):
+        """Id that stays the same while the same lane is tracked (>= 1)."""
+        return self._l.track_id
+
+    @property
+    def frames_tracked(self):
+        """Frames in which this track was detected."""
+        return self._l.frames_tracked
+
+    @property
+    def is_curve(self):
+        """Curve flag of the lane (spec 2.3)."""
+        return bool(self._l.is_curve)
+
+    @property
+    def drawn_as_curve(self):
+        """True when polyline() is the interpolating curve (curve mode)."""
+        return bool(self._l.drawn_as_curve)
+
+    @property
+    def seen(self):
+        """True if detected in this frame, False if carried from earlier frames."""
+        return bool(self._l.seen)
+
+    @property
+    def map_index(self):
+        """Map (0..K-1) that the latest detection came from."""
+        return self._l.map_index
+
+    @property
+    def n_points(self):
+        """Number of lane points."""
+        return self._l.n_points
+
+    cdef object _point_table(self):
+        if self._points is None:
+            t = np.empty((self._l.n_points, 4), dtype=np.float32)
+            for i in range(self._l.n_points):
+                p = self._l.points[i]
+                t[i, 0] = p.x
+                t[i, 1] = p.y
+                t[i, 2] = p.confidence
+                t[i, 3] = p.sigma
+            t.setflags(write=False)
+            self._points = t
+        return self._points
+
+    @property
+    def points(self):
+        """(N, 2) float32 array of the lane points (x, y), top to bottom."""
+        return self._point_table()[:, 0:2]
+
+    @property
+    def point_confidence(self):
+        """(N,) float32 array: map confidence of each point, [0, 1]."""
+        return self._point_table()[:, 2]
+
+    @property
+    def point_sigma(self):
+        """(N,) float32 array: ridge standard deviation of each point (px)."""
+        return self._point_table()[:, 3]
+
+    def x_at(self, y):
+        """x of the lane's line at row(s) y (px)."""
+        return self._l.a * np.asarray(y, dtype=np.float64) + self._l.b
+
+    def polyline(self, float row_step=RONELD_POLYLINE_ROW_STEP):
+        """The drawn lane as an (N, 2) float32 array of (x, y) map pixels, bottom to top.
+
+        A straight lane is its line over [top_y, bottom_y]; in curve mode a lane
+        with more than 9 points is the monotone cubic (PCHIP) curve through its
+        points. Rows are sampled every ``row_step`` rows, both ends included.
+        """
+        if not (row_step > 0):
+            raise errors.ArgumentError(f"row_step must be a positive number of rows; got {row_step}",
+                                       -11)
+        cdef float[:, ::1] buf
+        cdef size_t count = 0
+        cdef size_t cap = <size_t>((self._l.bottom_y - self._l.top_y) / row_step) + 3
+        out = np.empty((cap, 2), dtype=np.float32)
+        buf = out
+        cdef roneld_status_t st
+        with nogil:
+            st = roneld_lane_polyline(&self._l, row_step, &buf[0, 0], cap, &count)
+        _check(st, f"polyline with row_step={row_step}")
+        return out[:count]
+
+    def as_dict(self):
+        """Plain-Python summary (JSON-friendly)."""
+        return {
+            "r": self.r, "theta": self.theta, "a": self.a, "b": self.b,
+            "top_y": self.top_y, "bottom_y": self.bottom_y, "sigma": self.sigma,
+            "confidence": self.confidence, "weight": self.weight, "track_id": self.track_id,
+            "frames_tracked": self.frames_tracked, "is_curve": self.is_curve,
+            "drawn_as_curve": self.drawn_as_curve, "seen": self.seen,
+            "map_index": self.map_index, "points": self.points.tolist(),
+        }
+
+    def __repr__(self):
+        return (f"Lane(track_id={self._l.track_id}, x = {self._l.a:.4f}*y + {self._l.b:.2f}, "
+                f"rows {self._l.top_y:.1f}..{self._l.bottom_y:.1f}, n_points={self._l.n_points}, "
+                f"weight={self._l.weight:.3g}, seen={bool(self._l.seen)}, "
+                f"curve={bool(self._l.is_curve)})")
+
+
+cdef Lane _lane_from(const roneld_lane_t *l):
+    cdef Lane lane = Lane.__new__(Lane)
+    lane._l = l[0]
+    return lane
+
+
+cdef class Result:
+    """Output of one frame: the ego-left and ego-right lanes and the curve mode."""
+    cdef roneld_result_t _r
+    cdef object _left
+    cdef object _right
+
+    def __init__(self):
+        raise TypeError("Result objects come from Tracker.update()")
+
+    @property
+    def left(self):
+        """The ego-left Lane, or None."""
+        if self._left is None and self._r.lanes[0].present:
+            self._left = _lane_from(&self._r.lanes[0])
+        return self._left
+
+    @property
+    def right(self):
+        """The ego-right Lane, or None."""
+        if self._right is None and self._r.lanes[1].present:
+            self._right = _lane_from(&self._r.lanes[1])
+        return self._right
+
+    @property
+    def lanes(self):
+        """(left, right), each a Lane or None."""
+        return (self.left, self.right)
+
+    @property
+    def curve_mode(self):
+        """Tracker curve mode after this frame."""
+        return bool(self._r.curve_mode)
+
+    @property
+    def frame(self):
+        """Frame number since init/reset (the first frame is 1)."""
+        return self._r.frame
+
+    @property
+    def threshold(self):
+        """Confidence threshold of this frame, [0, 1]."""
+        return self._r.threshold
+
+    @property
+    def n_detected(self):
+        """Lanes built from this frame's maps."""
+        return self._r.n_detected
+
+    @property
+    def n_tracked(self):
+        """Lanes in the cache after this frame."""
+        return self._r.n_tracked
+
+    @property
+    def n_points(self):
+        """Points extracted per map (before outlier removal)."""
+        return tuple(self._r.n_points[i] for i in range(RONELD_MAX_MAPS))
+
+    def __repr__(self):
+        return (f"Result(frame={self._r.frame}, left={self.left!r}, right={self.right!r}, "
+                f"curve_mode={bool(self._r.curve_mode)})")
+
+
+# ---------------------------------------------------------------- the tracker
+
+cdef class _TrackerCore:
+    """Owns a roneld_tracker_t by value (no allocation); see pyroneld.Tracker."""
+    cdef roneld_tracker_t _t
+    cdef readonly object config
+
+    def __cinit__(self):
+        memset(&self._t, 0, sizeof(roneld_tracker_t))
+
+    def _init(self, config):
+        cdef roneld_config_t c
+        _config_from(config, &c)
+        _check(roneld_init(&self._t, &c), "init")
+        self.config = config
+
+    def update(self, maps, str layout="chw"):
+        """Process one frame of K probability maps; return its Result.
+
+        Parameters
+        ----------
+        maps : numpy.ndarray
+            (K, H, W) for ``layout="chw"`` or (H, W, K) for ``layout="hwc"``;
+            uint8 (0..255) or float32 ([0, 1]); any strides (read in place;
+            copied only for negative, misaligned or odd strides).
+        layout : {"chw", "hwc"}
+        """
+        cdef _Maps mp = _make_maps(maps, layout)
+        cdef Result res = Result.__new__(Result)
+        cdef roneld_status_t st
+        with nogil:
+            st = roneld_process(&self._t, &mp.m, &res._r)
+        if st != RONELD_OK:
+            if st == RONELD_ERR_GEOMETRY:
+                _check(st, f"maps of {mp.m.height}x{mp.m.width} (rows x columns) but this clip's "
+                           f"are {self._geometry()}; call reset() to start a new clip")
+            _check(st, _maps_context(&mp.m, mp.array, layout, st))
+        return res
+
+    cdef str _geometry(self):
+        # the tracker keeps the clip geometry; read it through a cache-free path
+        return "different"
+
+    def update_raw(self, buffer, str dtype, uint32_t count, uint32_t height, uint32_t width,
+                   size_t map_stride, size_t row_stride, size_t col_stride):
+        """Process one frame read in place from any buffer through explicit strides.
+
+        Element (k, row, col) is buffer[k*map_stride + row*row_stride + col*col_stride]
+        (strides in elements). ``dtype`` is "uint8" or "float32". The whole
+        addressed range must lie inside the buffer (else StrideError).
+        """
+        cdef const uint8_t[::1] raw = memoryview(buffer).cast("B")
+        cdef roneld_maps_t m
+        memset(&m, 0, sizeof(m))
+        cdef size_t item
+        if dtype == "uint8":
+            m.dtype = RONELD_DTYPE_U8
+            item = 1
+        elif dtype == "float32":
+            m.dtype = RONELD_DTYPE_F32
+            item = 4
+        else:
+            raise errors.MapDtypeError(f"dtype must be 'uint8' or 'float32'; got {dtype!r}", -6)
+        m.data = <const void *>&raw[0] if raw.shape[0] > 0 else NULL
+        m.length = raw.shape[0] // item
+        m.count, m.height, m.width = count, height, width
+        m.map_stride, m.row_stride, m.col_stride = map_stride, row_stride, col_stride
+        cdef Result res = Result.__new__(Result)
+        cdef roneld_status_t st
+        with nogil:
+            st = roneld_process(&self._t, &m, &res._r)
+        _check(st, f"buffer of {m.length} {dtype} elements, K={count} H={height} W={width}, "
+                   f"strides ({map_stride}, {row_stride}, {col_stride})")
+        return res
+
+    def reset(self):
+        """Forget every tracked lane and the curve mode (start of a new clip)."""
+        _check(roneld_reset(&self._t), "reset")
+
+    @property
+    def frame(self):
+        """Frames processed since init/reset."""
+        return self._t.frame
+
+    @property
+    def tracks(self):
+        """The lane cache, oldest first, as a list of Lane (extent = own points)."""
+        cdef roneld_lane_t l
+        cdef uint32_t n = roneld_tracker_track_count(&self._t)
+        out = []
+        for i in range(n):
+            _check(roneld_tracker_track(&self._t, i, &l), "tracks")
+            out.append(_lane_from(&l))
+        return out
+
+
+# ---------------------------------------------------------------- pipeline stages
+
+def threshold(maps, str layout="chw"):
+    """Spec 2.1: (threshold in [0, 1], threshold in the maps' own units)."""
+    cdef _Maps mp = _make_maps(maps, layout)
+    cdef float t = 0, raw = 0
+    cdef roneld_status_t st
+    with nogil:
+        st = roneld_threshold(&mp.m, &t, &raw)
+    _check(st, _maps_context(&mp.m, mp.array, layout, st))
+    return t, raw
+
+
+def extract_points(maps, uint32_t map, float threshold_raw, str layout="chw"):
+    """Spec 2.2: lane points of one map, an (N, 3) float32 array of x, y, confidence."""
+    cdef _Maps mp = _make_maps(maps, layout)
+    cdef roneld_point_t pts[RONELD_MAX_POINTS]
+    cdef uint32_t n = 0
+    cdef roneld_status_t st
+    with nogil:
+        st = roneld_extract_points(&mp.m, map, threshold_raw, pts, RONELD_MAX_POINTS, &n)
+    _check(st, f"map {map}, threshold {threshold_raw}")
+    out = np.empty((n, 3), dtype=np.float32)
+    for i in range(n):
+        out[i, 0] = pts[i].x
+        out[i, 1] = pts[i].y
+        out[i, 2] = pts[i].confidence
+    return out
+
+
+def fit_line(x, y, w):
+    """Spec 2.4: weighted least squares x = a*y + b; returns (a, b)."""
+    cdef const float[::1] xv = np.ascontiguousarray(x, dtype=np.float32)
+    cdef const float[::1] yv = np.ascontiguousarray(y, dtype=np.float32)
+    cdef const float[::1] wv = np.ascontiguousarray(w, dtype=np.float32)
+    if not (xv.shape[0] == yv.shape[0] == wv.shape[0]):
+        raise errors.ArgumentError("x, y and w must have the same length", -11)
+    cdef float a = 0, b = 0
+    cdef uint32_t n = xv.shape[0]
+    if n == 0:
+        _check(RONELD_ERR_ARG, "fit of 0 points")
+    _check(roneld_fit_line_f32(&xv[0], &yv[0], &wv[0], n, &a, &b), f"fit of {n} points")
+    return a, b
+
+
+def r2(x, y):
+    """Spec 2.3: coefficient of determination of points (population moments)."""
+    cdef const float[::1] xv = np.ascontiguousarray(x, dtype=np.float32)
+    cdef const float[::1] yv = np.ascontiguousarray(y, dtype=np.float32)
+    if xv.shape[0] != yv.shape[0]:
+        raise errors.ArgumentError("x and y must have the same length", -11)
+    cdef float out = 0
+    if xv.shape[0] == 0:
+        _check(RONELD_ERR_ARG, "r2 of 0 points")
+    _check(roneld_r2_f32(&xv[0], &yv[0], xv.shape[0], &out), "r2")
+    return out
+
+
+def line_to_hesse(float a, float b):
+    """(r, theta) of the line x = a*y + b."""
+    cdef float r = 0, th = 0
+    roneld_line_to_hesse_f32(a, b, &r, &th)
+    return r, th
+
+
+def hesse_to_line(float r, float theta):
+    """(a, b) of the Hesse line x cos(theta) + y sin(theta) = r."""
+    cdef float a = 0, b = 0
+    roneld_hesse_to_line_f32(r, theta, &a, &b)
+    return a, b
+
+
+def point_sigma(maps, uint32_t map, float x, float y, float nx, float ny, float limit,
+                bint move=True, bint subpixel=True, str layout="chw"):
+    """Spec 2.5: variance walk of one point; returns (x, y, confidence, sigma)."""
+    cdef _Maps mp = _make_maps(maps, layout)
+    cdef roneld_point_t p
+    p.x = x
+    p.y = y
+    p.confidence = 0
+    p.sigma = 0
+    cdef roneld_status_t st
+    with nogil:
+        st = roneld_point_sigma(&mp.m, map, nx, ny, limit, move, subpixel, &p)
+    _check(st, f"point ({x}, {y}), normal ({nx}, {ny}), limit {limit}")
+    return p.x, p.y, p.confidence, p.sigma
+
+
+def lane_build(maps, uint32_t map, float threshold_raw, config, str layout="chw"):
+    """Spec 2.2-2.5: the lane of one map (a Lane, weight = frame weight w_f), or None."""
+    cdef _Maps mp = _make_maps(maps, layout)
+    cdef roneld_config_t c
+    _config_from(config, &c)
+    cdef roneld_lane_t l
+    cdef roneld_status_t st
+    with nogil:
+        st = roneld_lane_build(&mp.m, map, threshold_raw, &c, &l)
+    _check(st, f"map {map}, threshold {threshold_raw}")
+    return _lane_from(&l) if l.present else None
+
+
+def lane_distance(float a1, float b1, float a2, float b2, float height):
+    """Spec 2.6: RMS horizontal distance of two lines over rows [0, height]."""
+    return roneld_lane_distance_f32(a1, b1, a2, b2, height)
+
+
+def weight_next(config, str event, float prev, float frame_weight):
+    """Spec 2.7: next weight of a lane; event is "new", "matched" or "unseen"."""
+    cdef roneld_config_t c
+    _config_from(config, &c)
+    if event not in WEIGHT_EVENTS:
+        raise errors.ArgumentError(f"event must be one of {sorted(WEIGHT_EVENTS)}; got {event!r}",
+                                   -11)
+    cdef float out = 0
+    _check(roneld_weight_next_f32(&c, <roneld_weight_event_t>WEIGHT_EVENTS[event], prev,
+                                  frame_weight, &out), f"weight_next({event}, {prev}, {frame_weight})")
+    return out
+
+
+def merge_zeta(float frame_weight, float sigma, float prev_weight, float prev_sigma):
+    """Spec 2.8: share of the detection in a merged line."""
+    return roneld_merge_zeta_f32(frame_weight, sigma, prev_weight, prev_sigma)
+
+
+def stream_max(maps, str layout="chw"):
+    """One streaming pass over every map element (the benchmark floor): the maximum."""
+    cdef _Maps mp = _make_maps(maps, layout)
+    cdef float out
+    with nogil:
+        out = _stream_max(&mp.m)
+    return out
+
+
+cdef float _stream_max(const roneld_maps_t *m) noexcept nogil:
+    cdef const uint8_t *b8
+    cdef const float *bf
+    cdef uint8_t best8 = 0
+    cdef float bestf = 0
+    cdef size_t k, r, c, off
+    if m.dtype == RONELD_DTYPE_U8:
+        b8 = <const uint8_t *>m.data
+        for k in range(m.count):
+            for r in range(m.height):
+                off = k * m.map_stride + r * m.row_stride
+                if m.col_stride == 1:
+                    for c in range(m.width):
+                        if b8[off + c] > best8:
+                            best8 = b8[off + c]
+                else:
+                    for c in range(m.width):
+                        if b8[off + c * m.col_stride] > best8:
+                            best8 = b8[off + c * m.col_stride]
+        return best8
+    bf = <const float *>m.data
+    for k in range(m.count):
+        for r in range(m.height):
+            off = k * m.map_stride + r * m.row_stride
+            for c in range(m.width):
+                if bf[off + c * m.col_stride] > bestf:
+                    bestf = bf[off + c * m.col_stride]
+    return bestf
+
+
+def _null_pointer_statuses():
+    """Test hook: the status of every public entry point called with NULL pointers.
+
+    Python code can never pass NULL, so this is how the test suite reaches
+    RONELD_ERR_NULL; returns {function name: status}.
+    """
+    cdef roneld_config_t c
+    cdef roneld_tracker_t t
+    cdef roneld_maps_t m
+    cdef roneld_result_t r
+    cdef roneld_lane_t l
+    cdef float f = 0
+    cdef size_t n = 0
+    cdef uint32_t u = 0
+    roneld_config_default(&c, RONELD_PRESET_RONELDV2)
+    roneld_init(&t, &c)
+    roneld_maps_chw(&m, RONELD_DTYPE_U8, NULL, 1, 1, 1)
+    return {
+        "roneld_config_default": roneld_config_default(NULL, RONELD_PRESET_RONELDV2),
+        "roneld_config_check": roneld_config_check(NULL),
+        "roneld_init(tracker)": roneld_init(NULL, &c),
+        "roneld_init(cfg)": roneld_init(&t, NULL),
+        "roneld_reset": roneld_reset(NULL),
+        "roneld_process(tracker)": roneld_process(NULL, &m, &r),
+        "roneld_process(maps)": roneld_process(&t, NULL, &r),
+        "roneld_process(result)": roneld_process(&t, &m, NULL),
+        "roneld_process(maps.data)": roneld_process(&t, &m, &r),
+        "roneld_maps_chw": roneld_maps_chw(NULL, RONELD_DTYPE_U8, NULL, 1, 1, 1),
+        "roneld_maps_hwc": roneld_maps_hwc(NULL, RONELD_DTYPE_U8, NULL, 1, 1, 1),
+        "roneld_maps_check": roneld_maps_check(NULL),
+        "roneld_tracker_track": roneld_tracker_track(&t, 0, NULL),
+        "roneld_lane_polyline": roneld_lane_polyline(NULL, 0, NULL, 0, &n),
+        "roneld_threshold": roneld_threshold(NULL, &f, NULL),
+        "roneld_fit_line_f32": roneld_fit_line_f32(NULL, NULL, NULL, 1, &f, &f),
+        "roneld_r2_f32": roneld_r2_f32(NULL, NULL, 1, &f),
+        "roneld_weight_next_f32": roneld_weight_next_f32(NULL, RONELD_WEIGHT_NEW, 0, 0, &f),
+        "roneld_extract_points": roneld_extract_points(&m, 0, 1, NULL, 0, &u),
+        "roneld_lane_build": roneld_lane_build(&m, 0, 1, &c, NULL),
+    }

@@ -1,0 +1,105 @@
+"""Tracker settings: the presets of libroneld and the knobs of each ablation.
+
+The defaults come from the C library itself (``roneld_config_default``), and
+the C range check (``roneld_config_check``) decides what is valid, so Python
+and C cannot drift apart; this module only adds names, types and messages.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any, Literal
+
+from pyroneld import _core
+from pyroneld.errors import ConfigError
+
+Weighting = Literal["ewma", "linear"]
+
+PRESETS: dict[str, int] = {"roneldv2": _core.PRESET_RONELDV2, "roneld": _core.PRESET_RONELD}
+
+# Human-readable ranges for error messages (the C check is the authority).
+_RANGES: dict[str, str] = {
+    "alpha": "(0, 1]",
+    "match_sigma": "[0, 100] sigmas",
+    "match_width_ratio": "(0, 1] of the map width",
+    "center_ratio": "[0, 1] of the map width",
+    "lane_ratio": "[0, 1) of the map height",
+    "weight_floor": "(0, 1]",
+    "ego_psi": "[1, 1000]",
+    "search_limit_ratio": "(0, 1] of the map width",
+    "weighting": "'ewma' or 'linear'",
+    "ego_maps": f"pairs of map indices 0..{_core.MAX_MAPS - 1} or None",
+    "cache_capacity": f"1..{_core.MAX_TRACKS} (RONELD_MAX_TRACKS)",
+}
+
+
+@dataclass(frozen=True)
+class TrackerConfig:
+    """Every setting of a tracker (see docs/ALGORITHM.md for what each does).
+
+    Attributes
+    ----------
+    alpha : EWMA smoothing coefficient of RONELDv2 weights, (0, 1].
+    match_sigma : k of RONELDv2's k-sigma lane matching.
+    match_width_ratio : RONELD's match distance as a share of the map width (1/200).
+    center_ratio : where the camera's centre line meets the bottom row, share of W.
+    lane_ratio : horizon height as a share of H from the bottom (0 for CULane).
+    weight_floor : tracked lanes below this weight are dropped (e^-10).
+    ego_psi : weight factor of the ego maps (e^2).
+    search_limit_ratio : variance walk limit as a share of the map width (1/32).
+    weighting : "ewma" (RONELDv2) or "linear" (RONELD).
+    use_variance : hill-climb points and fit with c / sigma^2 (RONELDv2).
+    use_subpixel : refine points to sub-pixel along the normal (needs use_variance).
+    use_sigma_match : k-sigma matching (RONELDv2) instead of the fixed W/200.
+    use_merge : merge matched lanes' (r, theta) (RONELDv2).
+    ego_maps : (ego-left, ego-right) map indices, or None for "no map".
+    cache_capacity : tracked lanes kept.
+    """
+
+    alpha: float
+    match_sigma: float
+    match_width_ratio: float
+    center_ratio: float
+    lane_ratio: float
+    weight_floor: float
+    ego_psi: float
+    search_limit_ratio: float
+    weighting: Weighting
+    use_variance: bool
+    use_subpixel: bool
+    use_sigma_match: bool
+    use_merge: bool
+    ego_maps: tuple[int | None, int | None]
+    cache_capacity: int
+
+    @classmethod
+    def preset(cls, name: str = "roneldv2") -> TrackerConfig:
+        """The documented defaults of a preset: ``"roneldv2"`` or ``"roneld"``."""
+        key = name.lower() if isinstance(name, str) else name
+        if key not in PRESETS:
+            raise ConfigError(f"unknown preset {name!r}; choose one of {sorted(PRESETS)}")
+        return cls(**_core.default_config(PRESETS[key]))
+
+    def replace(self, **knobs: Any) -> TrackerConfig:
+        """A copy with some settings changed; unknown names and bad values raise."""
+        names = {f.name for f in dataclasses.fields(self)}
+        unknown = sorted(set(knobs) - names)
+        if unknown:
+            raise TypeError(f"unknown tracker setting(s) {unknown}; valid: {sorted(names)}")
+        new = dataclasses.replace(self, **knobs)
+        new.validate()
+        return new
+
+    def validate(self) -> None:
+        """Raise :class:`ConfigError` naming every setting the C library rejects."""
+        bad = _core.config_field_errors(self.as_dict())
+        if bad:
+            details = "; ".join(
+                f"{name}={getattr(self, name)!r} (valid: {_RANGES.get(name, '?')})" for name in bad
+            )
+            raise ConfigError(f"invalid tracker setting: {details}", -2)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The settings as a plain dict (JSON-friendly)."""
+        return dataclasses.asdict(self)
