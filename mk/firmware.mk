@@ -125,3 +125,16 @@ else
 	@echo "test-m7: SKIPPED: needs $(ARM_CC) and $(QEMU_ARM)" \
 	  "(Debian: gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)"
 endif
+
+# ---------------------------------------------------------------- worst-case cost (host, callgrind)
+WC_PY := $(if $(wildcard $(VPY)),$(VPY),$(PYTHON))
+
+build/worst/worst_case: tools/embedded/worst_case.c tools/embedded/synth_maps.c \
+		tools/embedded/synth_maps.h build/host/libroneld.a
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -O2 -g -Wall -Wextra -Werror $(LIB_CPPFLAGS) -Itools/embedded \
+	  tools/embedded/worst_case.c tools/embedded/synth_maps.c build/host/libroneld.a -lm -o $@
+
+worst-case: build/worst/worst_case
+	@command -v valgrind >/dev/null || { echo "worst-case: valgrind not found (Debian: valgrind)"; exit 1; }
+	$(WC_PY) tools/embedded/worst_case.py --driver $< --outdir build/worst

@@ -24,11 +24,13 @@
 #define SYNTH_DROPOUT_PERIOD 5U    /* the last map is blank every 5th frame */
 #define SYNTH_SALT_SHARE 10U       /* salt-and-pepper: 10 % of the pixels */
 #define SYNTH_SHORT_LANE 0.30f     /* scattered lanes: length, share of H */
+#define SYNTH_RAMP_SIGMA 0.04f     /* ramp: ridge sigma, share of W */
+#define SYNTH_RAMP_FLOOR 0.6f      /* ramp: brightness at the bottom row, share of the top's */
 #define SYNTH_U8_MAX 255U
 #define SYNTH_THRESHOLD_DIVISOR 3U /* docs/ALGORITHM.md 2.1: T = max / 3 */
 
 static const char *const synth_names[SYNTH_KIND_COUNT] = {
-    "drive", "all255", "saltpepper", "checkerboard", "rowsabove", "scattered",
+    "drive", "all255", "saltpepper", "checkerboard", "rowsabove", "scattered", "ramp",
 };
 
 const char *synth_kind_name(synth_kind_t kind)
@@ -166,6 +168,34 @@ static void synth_scattered(uint8_t *maps, uint32_t count, uint32_t height, uint
     }
 }
 
+/*
+ * Ridges of the left-lane slant (x grows upwards) that are wide and get
+ * brighter upwards. The lane normal points right and down (roneld_lane.c
+ * lane_normal), so the higher samples lie on the side the variance walk
+ * tries second: every hill-climb step first walks the whole search limit on
+ * the other side, the most expensive pattern of spec 2.5's climb.
+ */
+static void synth_ramp(uint8_t *maps, uint32_t count, uint32_t height, uint32_t width)
+{
+    const float w = (float)width;
+    const float h = (float)height;
+    for (uint32_t k = 0U; k < count; k++) {
+        uint8_t *map = &maps[(size_t)k * height * width];
+        float x_bottom = w * (0.1f + 0.8f * (float)k / (float)count);
+        float x_top = x_bottom + 0.25f * w;
+        float sigma = SYNTH_RAMP_SIGMA * w;
+        for (uint32_t row = 0U; row < height; row++) {
+            float t = ((h - 1.0f) - (float)row) / (h - 1.0f + 1.0f);
+            float xc = x_bottom + (x_top - x_bottom) * t;
+            float peak = (float)SYNTH_U8_MAX * (SYNTH_RAMP_FLOOR + (1.0f - SYNTH_RAMP_FLOOR) * t);
+            for (uint32_t col = 0U; col < width; col++) {
+                float d = ((float)col - xc) / sigma;
+                synth_put_max(&map[(size_t)row * width + col], peak * expf(-0.5f * d * d));
+            }
+        }
+    }
+}
+
 void synth_frame(uint8_t *maps, uint32_t count, uint32_t height, uint32_t width, synth_kind_t kind,
                  uint32_t frame, uint32_t seed)
 {
@@ -202,6 +232,9 @@ void synth_frame(uint8_t *maps, uint32_t count, uint32_t height, uint32_t width,
         break;
     case SYNTH_SCATTERED_LANES:
         synth_scattered(maps, count, height, width, &state);
+        break;
+    case SYNTH_RAMP:
+        synth_ramp(maps, count, height, width);
         break;
     case SYNTH_DRIVE:
     default:

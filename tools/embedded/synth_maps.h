@@ -23,6 +23,7 @@ typedef enum synth_kind_e {
     SYNTH_CHECKERBOARD,    /* alternating 0 / 255 pixels */
     SYNTH_ROWS_ABOVE,      /* every pixel one step above the threshold, one 255 */
     SYNTH_SCATTERED_LANES, /* 4 short lanes at random places: fills the lane cache */
+    SYNTH_RAMP,            /* wide left-leaning ridges brightening upwards: long hill-climbs */
     SYNTH_KIND_COUNT
 } synth_kind_t;
 
