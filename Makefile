@@ -19,7 +19,7 @@ STRICT_CFLAGS := -std=c99 -Wall -Wextra -pedantic -Wconversion -Wdouble-promotio
 HOST_CFLAGS ?= -O2 -g
 LIB_CPPFLAGS := -Ilibroneld/include
 
-.PHONY: all lib lib-clang test demo clean venv check-heap sizeof format lint
+.PHONY: all lib lib-clang test demo clean venv check-heap sizeof format lint test-m7-if-available
 all: lib
 
 # ---------------------------------------------------------------- host library
@@ -42,6 +42,56 @@ build/host-clang/libroneld.a: $(patsubst libroneld/src/%.c,build/host-clang/obj/
 	$(AR) rcs $@ $^
 
 lib-clang: build/host-clang/libroneld.a
+
+# ---------------------------------------------------------------- memory report
+build/host/roneld_sizeof: tools/roneld_sizeof.c $(LIB_HDRS)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror $(LIB_CPPFLAGS) $< -o $@
+
+sizeof: build/host/roneld_sizeof
+	@$<
+
+# No heap, ever: the library's objects must not reference an allocator.
+check-heap: lib
+	@if nm -u build/host/obj/*.o | grep -E '\b(malloc|calloc|realloc|free)$$'; then \
+	    echo "libroneld references a heap function" >&2; exit 1; \
+	else echo "check-heap: libroneld references no heap function"; fi
+
+# ---------------------------------------------------------------- Python
+# The venv is created on first use; the package is reinstalled on every run so
+# the tests always exercise what `pip install .` builds.
+$(VPY):
+	$(PYTHON) -m venv $(VENV)
+	$(VPIP) install --quiet --upgrade pip
+
+venv: $(VPY)
+	$(VPIP) install --quiet '.[test]'
+
+# clang is part of the promise (warning-free with gcc and clang); CI installs it.
+CLANG := $(shell command -v clang 2>/dev/null)
+
+test: lib check-heap sizeof venv
+ifdef CLANG
+	$(MAKE) --no-print-directory lib-clang
+else
+	@echo "test: clang not found, skipping the clang build (CI installs it)"
+endif
+	$(VENV)/bin/pytest
+	$(MAKE) --no-print-directory test-m7-if-available
+
+# Issue 7's emulated Cortex-M run, when its tools are installed (mk/firmware.mk).
+test-m7-if-available:
+	@if command -v arm-none-eabi-gcc >/dev/null && command -v qemu-system-arm >/dev/null \
+	    && $(MAKE) -n test-m7 >/dev/null 2>&1; then $(MAKE) --no-print-directory test-m7; \
+	else echo "test-m7: skipped (needs arm-none-eabi-gcc, qemu-system-arm and mk/firmware.mk)"; fi
+
+format:
+	clang-format -i libroneld/include/*.h libroneld/src/*.c libroneld/src/*.h tools/*.c
+	$(VENV)/bin/ruff format pyroneld ldw_demo tests tools setup.py
+
+lint:
+	clang-format --dry-run --Werror libroneld/include/*.h libroneld/src/*.c libroneld/src/*.h
+	$(VENV)/bin/ruff check pyroneld ldw_demo tests tools setup.py
 
 clean:
 	rm -rf build out pyroneld/_core.c pyroneld/*.so *.egg-info

@@ -546,15 +546,14 @@ cdef class _TrackerCore:
         cdef const uint8_t[::1] raw = memoryview(buffer).cast("B")
         cdef roneld_maps_t m
         memset(&m, 0, sizeof(m))
-        cdef size_t item
+        cdef size_t item = 1
         if dtype == "uint8":
             m.dtype = RONELD_DTYPE_U8
-            item = 1
         elif dtype == "float32":
             m.dtype = RONELD_DTYPE_F32
             item = 4
         else:
-            raise errors.MapDtypeError(f"dtype must be 'uint8' or 'float32'; got {dtype!r}", -6)
+            m.dtype = <roneld_dtype_t>255  # the C check rejects it (RONELD_ERR_DTYPE)
         m.data = <const void *>&raw[0] if raw.shape[0] > 0 else NULL
         m.length = raw.shape[0] // item
         m.count, m.height, m.width = count, height, width
@@ -563,8 +562,9 @@ cdef class _TrackerCore:
         cdef roneld_status_t st
         with nogil:
             st = roneld_process(&self._t, &m, &res._r)
-        _check(st, f"buffer of {m.length} {dtype} elements, K={count} H={height} W={width}, "
-                   f"strides ({map_stride}, {row_stride}, {col_stride})")
+        _check(st, f"buffer of {m.length} {dtype!r} elements, K={count} H={height} W={width}, "
+                   f"strides ({map_stride}, {row_stride}, {col_stride}); dtype must be 'uint8' "
+                   f"or 'float32'")
         return res
 
     def reset(self):
@@ -601,15 +601,22 @@ def threshold(maps, str layout="chw"):
     return t, raw
 
 
-def extract_points(maps, uint32_t map, float threshold_raw, str layout="chw"):
-    """Spec 2.2: lane points of one map, an (N, 3) float32 array of x, y, confidence."""
+def extract_points(maps, uint32_t map, float threshold_raw, str layout="chw",
+                   uint32_t capacity=RONELD_MAX_POINTS):
+    """Spec 2.2: lane points of one map, an (N, 3) float32 array of x, y, confidence.
+
+    ``capacity`` (at most MAX_POINTS) bounds the points returned; more raise
+    OutputBufferError, as the C function reports RONELD_ERR_BUFFER.
+    """
     cdef _Maps mp = _make_maps(maps, layout)
     cdef roneld_point_t pts[RONELD_MAX_POINTS]
     cdef uint32_t n = 0
     cdef roneld_status_t st
+    if capacity > RONELD_MAX_POINTS:
+        capacity = RONELD_MAX_POINTS
     with nogil:
-        st = roneld_extract_points(&mp.m, map, threshold_raw, pts, RONELD_MAX_POINTS, &n)
-    _check(st, f"map {map}, threshold {threshold_raw}")
+        st = roneld_extract_points(&mp.m, map, threshold_raw, pts, capacity, &n)
+    _check(st, f"map {map}, threshold {threshold_raw}, capacity {capacity}")
     out = np.empty((n, 3), dtype=np.float32)
     for i in range(n):
         out[i, 0] = pts[i].x

@@ -88,15 +88,15 @@ typedef enum roneld_dtype_e {
  * lie inside it.
  */
 typedef struct roneld_maps_s {
-    const void *data;      /* element (0, 0, 0); uint8_t or float, see dtype */
-    size_t length;         /* elements readable from data */
-    roneld_dtype_t dtype;  /* element type */
-    uint32_t count;        /* K, number of maps: 1..RONELD_MAX_MAPS */
-    uint32_t height;       /* H, rows: 1..RONELD_MAX_HEIGHT */
-    uint32_t width;        /* W, columns: 1..RONELD_MAX_WIDTH */
-    size_t map_stride;     /* elements between maps */
-    size_t row_stride;     /* elements between rows */
-    size_t col_stride;     /* elements between columns */
+    const void *data;     /* element (0, 0, 0); uint8_t or float, see dtype */
+    size_t length;        /* elements readable from data */
+    roneld_dtype_t dtype; /* element type */
+    uint32_t count;       /* K, number of maps: 1..RONELD_MAX_MAPS */
+    uint32_t height;      /* H, rows: 1..RONELD_MAX_HEIGHT */
+    uint32_t width;       /* W, columns: 1..RONELD_MAX_WIDTH */
+    size_t map_stride;    /* elements between maps */
+    size_t row_stride;    /* elements between rows */
+    size_t col_stride;    /* elements between columns */
 } roneld_maps_t;
 
 /*
@@ -184,16 +184,16 @@ typedef struct roneld_point_s {
 
 /* A lane as reported to the caller. */
 typedef struct roneld_lane_s {
-    float r;          /* Hesse normal form x*cos(theta) + y*sin(theta) = r: r in px (signed) */
-    float theta;      /* rad, in (-pi/2, pi/2] */
-    float a;          /* the same line as x = a*y + b: px per row */
-    float b;          /* px */
-    float top_y;      /* drawn extent: top row (px, fractional), <= bottom_y */
-    float bottom_y;   /* drawn extent: bottom row, H - 1 */
-    float sigma;      /* lane standard deviation (RMS of point sigmas), px */
-    float confidence; /* RMS of point confidences, [0, 1] */
-    float weight;     /* tracking weight (spec 2.7), >= 0 */
-    uint32_t track_id;       /* stable while the same lane is tracked; >= 1 */
+    float r;           /* Hesse normal form x*cos(theta) + y*sin(theta) = r: r in px (signed) */
+    float theta;       /* rad, in (-pi/2, pi/2] */
+    float a;           /* the same line as x = a*y + b: px per row */
+    float b;           /* px */
+    float top_y;       /* drawn extent: top row (px, fractional), <= bottom_y */
+    float bottom_y;    /* drawn extent: bottom row, H - 1 */
+    float sigma;       /* lane standard deviation (RMS of point sigmas), px */
+    float confidence;  /* RMS of point confidences, [0, 1] */
+    float weight;      /* tracking weight (spec 2.7), >= 0 */
+    uint32_t track_id; /* stable while the same lane is tracked; >= 1 */
     uint32_t frames_tracked; /* frames in which the track was detected (saturates) */
     uint8_t present;         /* 1 if this lane exists; other fields are 0 otherwise */
     uint8_t is_curve;        /* curve flag of the lane (spec 2.3) */
@@ -209,12 +209,12 @@ typedef enum roneld_side_e { RONELD_SIDE_LEFT = 0, RONELD_SIDE_RIGHT = 1 } ronel
 
 /* Output of one frame. */
 typedef struct roneld_result_s {
-    roneld_lane_t lanes[2];        /* [RONELD_SIDE_LEFT], [RONELD_SIDE_RIGHT] */
-    uint32_t frame;                /* frame number since init/reset, first frame 1 */
-    float threshold;               /* confidence threshold of this frame, [0, 1] (spec 2.1) */
-    uint8_t curve_mode;            /* tracker curve mode after this frame (spec 2.11) */
-    uint8_t n_detected;            /* lanes built from this frame's maps, 0..K */
-    uint8_t n_tracked;             /* lanes in the cache after this frame */
+    roneld_lane_t lanes[2]; /* [RONELD_SIDE_LEFT], [RONELD_SIDE_RIGHT] */
+    uint32_t frame;         /* frame number since init/reset, first frame 1 */
+    float threshold;        /* confidence threshold of this frame, [0, 1] (spec 2.1) */
+    uint8_t curve_mode;     /* tracker curve mode after this frame (spec 2.11) */
+    uint8_t n_detected;     /* lanes built from this frame's maps, 0..K */
+    uint8_t n_tracked;      /* lanes in the cache after this frame */
     uint8_t reserved_;
     uint8_t n_points[RONELD_MAX_MAPS]; /* points extracted per map, before outlier removal */
 } roneld_result_t;

@@ -81,6 +81,6 @@
 
 /* Row maxima are kept per pair of rows (see docs/ALGORITHM.md, "Speed"). */
 #define RONELD_ROWMAX_ROWS 2U
-#define RONELD_ROWMAX_LEN ((RONELD_MAX_HEIGHT + RONELD_ROWMAX_ROWS - 1U) / RONELD_ROWMAX_ROWS)
+#define RONELD_ROWMAX_LEN  ((RONELD_MAX_HEIGHT + RONELD_ROWMAX_ROWS - 1U) / RONELD_ROWMAX_ROWS)
 
 #endif /* RONELD_LIMITS_H */

@@ -16,18 +16,18 @@ extern "C" {
 #endif
 
 /* Spec constants (docs/ALGORITHM.md; values from RONELD's published method). */
-#define RONELD_MIN_STRAIGHT 3U          /* lanes with <= 3 points are discarded (2.3) */
-#define RONELD_MIN_CURVE 9U             /* curve test needs >= 9 points (2.3) */
-#define RONELD_CURVE_TOP_SKIP 3U        /* r^2 compared without the top three points (2.3) */
-#define RONELD_STRIDE_DIVISOR 20U       /* block height = H / 20 rows (2.2) */
-#define RONELD_WINDOW_DIVISOR 4.0f      /* search window = point +- W/4 (2.2) */
-#define RONELD_OUTLIER_SHARE 0.2f       /* drop trunc(0.2 n) + 1 points (2.3) */
-#define RONELD_THRESHOLD_DIVISOR 3U     /* T = max / 3 (2.1) */
-#define RONELD_CURVE_ON_SUM 15U         /* curve mode on at >= 15 curves in 10 frames (2.11) */
-#define RONELD_CURVE_OFF_SUM 10U        /* curve mode off at <= 10 (2.11) */
-#define RONELD_CURVE_DRAW_MIN 10U       /* in curve mode, lanes with > 9 points are curves (2.12) */
-#define RONELD_SIGMA_FLOOR_PX 0.5f      /* lowest s_i in the sigma-weighted fit (2.5) */
-#define RONELD_SUBPIXEL_CLAMP_PX 0.5f   /* sub-pixel offset clamp (2.5) */
+#define RONELD_MIN_STRAIGHT      3U   /* lanes with <= 3 points are discarded (2.3) */
+#define RONELD_MIN_CURVE         9U   /* curve test needs >= 9 points (2.3) */
+#define RONELD_CURVE_TOP_SKIP    3U   /* r^2 compared without the top three points (2.3) */
+#define RONELD_STRIDE_DIVISOR    20U  /* block height = H / 20 rows (2.2) */
+#define RONELD_WINDOW_DIVISOR    4.0f /* search window = point +- W/4 (2.2) */
+#define RONELD_OUTLIER_SHARE     0.2f /* drop trunc(0.2 n) + 1 points (2.3) */
+#define RONELD_THRESHOLD_DIVISOR 3U   /* T = max / 3 (2.1) */
+#define RONELD_CURVE_ON_SUM      15U  /* curve mode on at >= 15 curves in 10 frames (2.11) */
+#define RONELD_CURVE_OFF_SUM     10U  /* curve mode off at <= 10 (2.11) */
+#define RONELD_CURVE_DRAW_MIN    10U  /* in curve mode, lanes with > 9 points are curves (2.12) */
+#define RONELD_SIGMA_FLOOR_PX    0.5f /* lowest s_i in the sigma-weighted fit (2.5) */
+#define RONELD_SUBPIXEL_CLAMP_PX 0.5f /* sub-pixel offset clamp (2.5) */
 
 /*
  * 2.1: adaptive threshold over all K maps, in normalised units [0, 1].
@@ -39,8 +39,7 @@ extern "C" {
  * (0..255 for U8, [0, 1] for F32).
  * Returns RONELD_OK or an error of roneld_maps_check() or RONELD_ERR_MAP_VALUE.
  */
-roneld_status_t roneld_threshold(const roneld_maps_t *maps, float *threshold,
-                                 float *threshold_raw);
+roneld_status_t roneld_threshold(const roneld_maps_t *maps, float *threshold, float *threshold_raw);
 
 /*
  * 2.2: lane points of map `map` at `threshold_raw` (the maps' own units, as
@@ -50,9 +49,8 @@ roneld_status_t roneld_threshold(const roneld_maps_t *maps, float *threshold,
  * (map >= K), RONELD_ERR_ARG (threshold not finite or <= 0) or
  * RONELD_ERR_BUFFER (more points than capacity; `count` = points found so far).
  */
-roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map,
-                                      float threshold_raw, roneld_point_t *points,
-                                      uint32_t capacity, uint32_t *count);
+roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                                      roneld_point_t *points, uint32_t capacity, uint32_t *count);
 
 /*
  * 2.4: weighted least squares fit of x = a*y + b. Weights must be > 0.

@@ -15,9 +15,9 @@
 #define RONELD_MATCH_SIGMA_DEFAULT 2.0f
 /* Upper bounds of the check (sanity limits, not from the papers). */
 #define RONELD_MATCH_SIGMA_MAX 100.0f
-#define RONELD_EGO_PSI_MAX 1000.0f
+#define RONELD_EGO_PSI_MAX     1000.0f
 /* CULane-trained models: maps far-left, ego-left, ego-right, far-right. */
-#define RONELD_EGO_LEFT_DEFAULT 1U
+#define RONELD_EGO_LEFT_DEFAULT  1U
 #define RONELD_EGO_RIGHT_DEFAULT 2U
 
 roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t preset)

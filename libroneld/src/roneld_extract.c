@@ -22,8 +22,7 @@ static int extract_row_has(const roneld_maps_t *maps, uint32_t k, uint32_t r, ui
 /* Highest pixel of rows [r0, r1) x columns [left, right); ties: first in
  * row-major order. */
 static void extract_block_max(const roneld_maps_t *maps, uint32_t k, uint32_t r0, uint32_t r1,
-                              uint32_t left, uint32_t right, uint32_t *bx, uint32_t *by,
-                              float *bv)
+                              uint32_t left, uint32_t right, uint32_t *bx, uint32_t *by, float *bv)
 {
     float best = -1.0f;
     uint32_t x = left;
@@ -86,9 +85,8 @@ uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, float thre
     return n;
 }
 
-roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map,
-                                      float threshold_raw, roneld_point_t *points,
-                                      uint32_t capacity, uint32_t *count)
+roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                                      roneld_point_t *points, uint32_t capacity, uint32_t *count)
 {
     roneld_status_t st = roneld_maps_check(maps);
     if (st != RONELD_OK) {

@@ -24,18 +24,18 @@
 /* "ROND": roneld_init() stamps it, every entry point checks it. */
 #define RONELD_MAGIC 0x524F4E44UL
 
-#define RONELD_E_F 2.71828182845904523536f
-#define RONELD_E2_F 7.38905609893064996f         /* e^2, ego-map factor psi (spec 2.7) */
-#define RONELD_EXP_M10_F 4.53999297624848515e-5f  /* e^-10, weight floor (spec 2.9) */
-#define RONELD_EXP_M_HALF_F 0.606530659712633424f /* e^-1/2, Gaussian 1-sigma level (spec 2.5) */
+#define RONELD_E_F          2.71828182845904523536f
+#define RONELD_E2_F         7.38905609893064996f    /* e^2, ego-map factor psi (spec 2.7) */
+#define RONELD_EXP_M10_F    4.53999297624848515e-5f /* e^-10, weight floor (spec 2.9) */
+#define RONELD_EXP_M_HALF_F 0.606530659712633424f   /* e^-1/2, Gaussian 1-sigma level (spec 2.5) */
 
 /* Largest 8-bit map value; float maps are compared on the same scale. */
-#define RONELD_U8_MAX 255U
+#define RONELD_U8_MAX   255U
 #define RONELD_U8_MAX_F 255.0f
 
 /* Fixed-point scales of the cache's points (see roneld_qpoint_t). */
-#define RONELD_Q_POS 16.0f
-#define RONELD_Q_CONF 65535.0f
+#define RONELD_Q_POS   16.0f
+#define RONELD_Q_CONF  65535.0f
 #define RONELD_Q_SIGMA 256.0f
 
 /* Row and column of a map element as offsets. */
@@ -153,8 +153,7 @@ void roneld_cache_update(roneld_tracker_t *tracker);
 
 /* Ego selection and curve mode (spec 2.10-2.11), in roneld_select.c:
  * writes the selected cache slots (-1 for none) and updates the curve mode. */
-void roneld_select_ego(roneld_tracker_t *tracker, float height, float width, int *left,
-                       int *right);
+void roneld_select_ego(roneld_tracker_t *tracker, float height, float width, int *left, int *right);
 
 /* Output geometry (spec 2.12), in roneld_output.c. */
 void roneld_output_lanes(const roneld_tracker_t *tracker, float height, int left, int right,

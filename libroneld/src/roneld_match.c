@@ -60,7 +60,8 @@ void roneld_match_detections(roneld_tracker_t *t, float height, float width)
             if (k == i || t->det_match[k] != t->det_match[i]) {
                 continue;
             }
-            int k_wins = t->det_dist[k] < t->det_dist[i] || (t->det_dist[k] == t->det_dist[i] && k < i);
+            int k_wins =
+                t->det_dist[k] < t->det_dist[i] || (t->det_dist[k] == t->det_dist[i] && k < i);
             if (k_wins) {
                 t->det_match[i] = -1;
                 break;

@@ -107,7 +107,7 @@ roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *m
     roneld_cache_update(t);                    /* 2.7 - 2.9 */
     int left;
     int right;
-    roneld_select_ego(t, height, width, &left, &right); /* 2.10, 2.11 */
+    roneld_select_ego(t, height, width, &left, &right);  /* 2.10, 2.11 */
     roneld_output_lanes(t, height, left, right, result); /* 2.12 */
 
     result->frame = t->frame;

@@ -14,8 +14,8 @@
 typedef struct variance_walk_s {
     const roneld_maps_t *maps;
     uint32_t map;
-    float x0, y0; /* original point */
-    float nx, ny; /* unit normal */
+    float x0, y0;  /* original point */
+    float nx, ny;  /* unit normal */
     int32_t limit; /* steps */
 } variance_walk_t;
 
@@ -36,7 +36,8 @@ static int variance_sample(const variance_walk_t *w, int32_t s, float *v)
  * point; repeat. Moves stay within the limit of the original point. */
 static void variance_climb(const variance_walk_t *w, int32_t *s0, float *cd)
 {
-    int32_t guard = 2 * w->limit + 1; /* each move strictly raises c_d; bound the loop all the same */
+    int32_t guard =
+        2 * w->limit + 1; /* each move strictly raises c_d; bound the loop all the same */
     int moved = 1;
     while (moved && guard-- > 0) {
         moved = 0;
@@ -126,8 +127,9 @@ roneld_status_t roneld_point_sigma(const roneld_maps_t *maps, uint32_t map, floa
         return RONELD_ERR_MAP_COUNT;
     }
     float len2 = nx * nx + ny * ny;
-    if (!(fabsf(len2 - 1.0f) <= VARIANCE_UNIT_TOL) || !roneld_map_inside(maps, point->x, point->y) ||
-        !(limit >= 0.0f) || !(limit <= (float)RONELD_MAX_WIDTH)) {
+    if (!(fabsf(len2 - 1.0f) <= VARIANCE_UNIT_TOL) ||
+        !roneld_map_inside(maps, point->x, point->y) || !(limit >= 0.0f) ||
+        !(limit <= (float)RONELD_MAX_WIDTH)) {
         return RONELD_ERR_ARG;
     }
     roneld_point_sigma_work(maps, map, nx, ny, limit, move, subpixel, point);

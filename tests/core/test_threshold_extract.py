@@ -1,0 +1,96 @@
+"""Spec 2.1 (adaptive threshold) and 2.2 (lane point extraction) on hand-made maps."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pyroneld import stages
+
+
+def test_threshold_is_max_over_all_maps_integer_divided_by_3() -> None:
+    maps = np.zeros((4, 10, 12), np.uint8)
+    maps[3, 5, 5] = 254  # the maximum sits on one map only; T applies to all
+    maps[0, 1, 1] = 100
+    norm, raw = stages.threshold(maps)
+    assert raw == 84.0  # 254 // 3, integer division
+    assert norm == pytest.approx(84 / 255, abs=1e-7)
+
+
+@pytest.mark.parametrize("peak", [0, 1, 2])
+def test_threshold_is_at_least_one(peak: int) -> None:
+    maps = np.zeros((2, 8, 8), np.uint8)
+    maps[0, 0, 0] = peak
+    _, raw = stages.threshold(maps)
+    assert raw == 1.0
+
+
+def test_float_threshold_follows_the_8bit_rule() -> None:
+    maps8 = np.zeros((4, 10, 12), np.uint8)
+    maps8[2, 4, 4] = 254
+    norm8, _ = stages.threshold(maps8)
+    normf, rawf = stages.threshold(maps8.astype(np.float32) / 255)
+    assert normf == norm8  # an 8-bit map divided by 255 gets exactly the same threshold
+    assert rawf == np.float32(84) / np.float32(255)
+    # a genuinely float map: round(255 * 0.5) = 128 -> 128 // 3 = 42
+    mapsf = np.zeros((1, 4, 4), np.float32)
+    mapsf[0, 0, 0] = 0.5
+    assert stages.threshold(mapsf)[0] == pytest.approx(42 / 255, abs=1e-7)
+
+
+def _extraction_map() -> np.ndarray:
+    """H = 60 (block of 60 // 20 = 3 rows), W = 80 (window +- 20 columns)."""
+    m = np.zeros((1, 60, 80), np.uint8)
+    m[0, 5, 10] = 200  # opens the first block, rows 5..7
+    m[0, 6, 12] = 220  # the block's maximum: the first point (12, 6)
+    m[0, 8, 14] = 250  # row 8 is skipped after the block: never seen
+    m[0, 12, 50] = 255  # outside the window [0, 32): ignored (but sets T = 85)
+    m[0, 14, 30] = 100  # next row with a value >= T inside the window: block rows 14..16
+    m[0, 16, 31] = 100  # a tie later in row-major order: the first one wins
+    m[0, 20, 49] = 90  # window now [10, 50): inside, a point
+    m[0, 30, 28] = 200  # window now [29, 69): outside, ignored
+    return m
+
+
+def test_row_scan_blocks_and_window_recentring() -> None:
+    m = _extraction_map()
+    _, raw = stages.threshold(m)
+    assert raw == 85.0
+    pts = stages.extract_points(m, 0, raw)
+    np.testing.assert_array_equal(pts[:, :2], [[12, 6], [30, 14], [49, 20]])
+    np.testing.assert_allclose(pts[:, 2], np.float32([220, 100, 90]) / np.float32(255))
+
+
+def test_extraction_is_the_same_for_float_maps() -> None:
+    m = _extraction_map()
+    _, raw8 = stages.threshold(m)
+    f = m.astype(np.float32) / 255
+    _, rawf = stages.threshold(f)
+    np.testing.assert_array_equal(
+        stages.extract_points(m, 0, raw8), stages.extract_points(f, 0, rawf)
+    )
+
+
+def test_window_reaches_image_edges() -> None:
+    # a point at column 2: the window becomes [max(0, 2 - 20), 2 + 20) = [0, 22)
+    m = np.zeros((1, 60, 80), np.uint8)
+    m[0, 0, 2] = 255
+    m[0, 10, 21] = 255  # inside [0, 22)
+    m[0, 20, 42] = 255  # window after (21, 10) is [1, 41): outside
+    pts = stages.extract_points(m, 0, 85)
+    np.testing.assert_array_equal(pts[:, :2], [[2, 0], [21, 10]])
+
+
+def test_small_maps_use_a_block_of_one_row() -> None:
+    # H = 10 < 20: H // 20 = 0 -> stride 1; a point every second row at most
+    m = np.zeros((1, 10, 8), np.uint8)
+    m[0, :, 4] = 255
+    pts = stages.extract_points(m, 0, 85)
+    np.testing.assert_array_equal(pts[:, 1], [0, 2, 4, 6, 8])
+
+
+def test_extraction_never_exceeds_twenty_points() -> None:
+    rng = np.random.default_rng(1)
+    for h in (20, 39, 40, 59, 351, 384):
+        m = rng.integers(200, 256, size=(1, h, 16), dtype=np.uint8)
+        assert len(stages.extract_points(m, 0, 1)) <= 20
