@@ -138,3 +138,30 @@ build/worst/worst_case: tools/embedded/worst_case.c tools/embedded/synth_maps.c 
 worst-case: build/worst/worst_case
 	@command -v valgrind >/dev/null || { echo "worst-case: valgrind not found (Debian: valgrind)"; exit 1; }
 	$(WC_PY) tools/embedded/worst_case.py --driver $< --outdir build/worst
+
+# ---------------------------------------------------------------- fuzzing (clang libFuzzer)
+FUZZ_SECONDS ?= 60
+FUZZ_CC ?= clang
+FUZZ_MAX_LEN := 16384
+FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_INPUTS = $(shell find fuzz/regressions fuzz/corpus -type f ! -name '*.md' | sort)
+
+build/fuzz/fuzz_roneld: fuzz/fuzz_roneld.c $(LIB_SRCS) $(LIB_HDRS)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) -std=c99 -g -O1 -fsanitize=fuzzer $(FUZZ_SAN) $(LIB_CPPFLAGS) \
+	  fuzz/fuzz_roneld.c $(LIB_SRCS) -lm -o $@
+
+build/fuzz/replay: fuzz/fuzz_roneld.c fuzz/replay_main.c $(LIB_SRCS) $(LIB_HDRS)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -g -O1 $(FUZZ_SAN) $(LIB_CPPFLAGS) fuzz/replay_main.c fuzz/fuzz_roneld.c \
+	  $(LIB_SRCS) -lm -o $@
+
+fuzz-regress: build/fuzz/replay
+	$< $(FUZZ_INPUTS)
+
+fuzz: build/fuzz/fuzz_roneld
+	@mkdir -p build/fuzz/corpus build/fuzz/artifacts
+	$< $(FUZZ_INPUTS) 2>&1 | tail -1
+	$< -max_total_time=$(FUZZ_SECONDS) -max_len=$(FUZZ_MAX_LEN) -timeout=10 -rss_limit_mb=2048 \
+	  -artifact_prefix=build/fuzz/artifacts/ -print_final_stats=1 build/fuzz/corpus fuzz/corpus \
+	  || { echo "fuzz: FAILED: crash input in build/fuzz/artifacts/; copy it to fuzz/regressions/"; exit 1; }

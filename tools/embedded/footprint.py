@@ -51,9 +51,7 @@ DOUBLE_RE = re.compile(
 PUSH_RE = re.compile(r"^\s*[0-9a-f]+:\s+(push|stmdb|vpush|stmfd)(\.w)?\s+(sp!,\s*)?\{([^}]*)\}")
 SUB_SP_RE = re.compile(r"^\s*[0-9a-f]+:\s+sub(\.w|w)?\s+sp,\s*(sp,\s*)?#(\d+)")
 SUB_SP_REG_RE = re.compile(r"^\s*[0-9a-f]+:\s+sub(\.w)?\s+sp,\s*(sp,\s*)?(r\d+|ip|fp|sl|lr)\b")
-PREINDEX_RE = re.compile(
-    r"^\s*[0-9a-f]+:\s+(str|strd|vstr|vstmdb)\S*\s+[^\[]*\[sp,\s*#-(\d+)\]!"
-)
+PREINDEX_RE = re.compile(r"^\s*[0-9a-f]+:\s+(str|strd|vstr|vstmdb)\S*\s+[^\[]*\[sp,\s*#-(\d+)\]!")
 CALL_RE = re.compile(r"^\s*[0-9a-f]+:\s+(bl|blx|b\.w|b)\s+[0-9a-f]+\s+<([\w.$]+)>")
 INDIRECT_RE = re.compile(r"^\s*[0-9a-f]+:\s+(blx)\s+(r\d+|ip|lr|sl|fp)\b")
 FUNC_RE = re.compile(r"^([0-9a-f]+)\s+<([\w.$]+)>:$")
@@ -136,7 +134,9 @@ def library_graph(objdir: Path) -> dict[str, Function]:
             fn.dynamic = "dynamic" in kind and "bounded" not in kind
             funcs[name] = fn
     for ci in sorted(objdir.glob("*.ci")):
-        for m in re.finditer(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"', ci.read_text()):
+        for m in re.finditer(
+            r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"', ci.read_text()
+        ):
             # static functions are titled "file.c:name"
             src, dst = m.group(1).rsplit(":", 1)[-1], m.group(2).rsplit(":", 1)[-1]
             if src in funcs:
@@ -147,13 +147,14 @@ def library_graph(objdir: Path) -> dict[str, Function]:
     return funcs
 
 
-def worst_path(name: str, graph: dict[str, Function], memo: dict[str, tuple[int, list[str]]],
-               stack: list[str]) -> tuple[int, list[str]]:
+def worst_path(
+    name: str, graph: dict[str, Function], memo: dict[str, tuple[int, list[str]]], stack: list[str]
+) -> tuple[int, list[str]]:
     """Deepest stack from `name` down, and the path; exits on recursion."""
     if name in memo:
         return memo[name]
     if name in stack:
-        sys.exit(f"footprint: FAIL: recursion {' -> '.join(stack[stack.index(name):] + [name])}")
+        sys.exit(f"footprint: FAIL: recursion {' -> '.join(stack[stack.index(name) :] + [name])}")
     fn = graph.get(name)
     if fn is None:
         sys.exit(f"footprint: FAIL: no stack information for {name} (called from {stack[-1]})")
@@ -204,8 +205,10 @@ def public_functions(headers: Path) -> set[str]:
 
 def forbidden(symbols: set[str]) -> tuple[list[str], list[str]]:
     """Heap and double-precision symbols among `symbols`."""
-    return (sorted(s for s in symbols if HEAP_RE.match(s)),
-            sorted(s for s in symbols if DOUBLE_RE.match(s)))
+    return (
+        sorted(s for s in symbols if HEAP_RE.match(s)),
+        sorted(s for s in symbols if DOUBLE_RE.match(s)),
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -227,11 +230,20 @@ def main(argv: list[str] | None = None) -> int:
     failures: list[str] = []
 
     # 1. heap and double precision, in the library and in the linked image
-    lib_undef = {ln.split()[-1] for ln in run([f"{pre}nm", "-u", str(args.lib)]).splitlines()
-                 if ln.strip().startswith("U ")}
-    elf_syms = {ln.split()[-1] for ln in run([f"{pre}nm", str(args.elf)]).splitlines()
-                if len(ln.split()) >= 2}
-    for where, syms in (("libroneld.a references", lib_undef), ("the linked image holds", elf_syms)):
+    lib_undef = {
+        ln.split()[-1]
+        for ln in run([f"{pre}nm", "-u", str(args.lib)]).splitlines()
+        if ln.strip().startswith("U ")
+    }
+    elf_syms = {
+        ln.split()[-1]
+        for ln in run([f"{pre}nm", str(args.elf)]).splitlines()
+        if len(ln.split()) >= 2
+    }
+    for where, syms in (
+        ("libroneld.a references", lib_undef),
+        ("the linked image holds", elf_syms),
+    ):
         heap, double = forbidden(syms)
         if heap:
             failures.append(f"heap: {where} {', '.join(heap)}")
@@ -295,16 +307,20 @@ def main(argv: list[str] | None = None) -> int:
         f"  {'sizeof(roneld_result_t) (caller)':<34}{result:>8}",
         f"  {'worst-case stack':<34}{deepest[0]:>8}{args.max_stack:>9}",
         f"  deepest path: {' -> '.join(deepest[1])}",
-        f"  frames per function on it: "
+        "  frames per function on it: "
         + ", ".join(f"{n} {graph[n].frame}{'' if graph[n].exact else '*'}" for n in deepest[1]),
         "  (* = bound from the disassembly of newlib/libgcc; others from -fstack-usage)",
         f"  newlib/libgcc functions reached: {', '.join(externals) or 'none'}",
         "  stack per public function: "
-        + ", ".join(f"{n} {per_entry[n]}" for n in sorted(per_entry, key=per_entry.get, reverse=True)),
+        + ", ".join(
+            f"{n} {per_entry[n]}" for n in sorted(per_entry, key=per_entry.get, reverse=True)
+        ),
     ]
     if sizes["data"] or sizes["bss"]:
-        failures.append(f"static data {sizes['data']} B, bss {sizes['bss']} B: state must live "
-                        "in roneld_tracker_t (no global mutable state)")
+        failures.append(
+            f"static data {sizes['data']} B, bss {sizes['bss']} B: state must live "
+            "in roneld_tracker_t (no global mutable state)"
+        )
     lines.append("  result: " + ("PASS" if not failures else "FAIL"))
     lines.extend(f"  FAIL: {f}" for f in failures)
     text = "\n".join(lines) + "\n"

@@ -77,8 +77,11 @@ def bound_terms(k: int, h: int, w: int) -> tuple[int, int, int]:
     """The three terms of the stated bound for K maps of H x W."""
     limit = w // LIMIT_DIVISOR
     samples = 4 * limit * limit + 4 * limit + 2
-    return (C_PIX * k * h * w, C_WALK * k * MAX_POINTS * samples,
-            C_FIXED + C_TRACK * (k + CACHE) * CACHE)
+    return (
+        C_PIX * k * h * w,
+        C_WALK * k * MAX_POINTS * samples,
+        C_FIXED + C_TRACK * (k + CACHE) * CACHE,
+    )
 
 
 def inclusive(listing: str) -> dict[str, int]:
@@ -91,8 +94,9 @@ def inclusive(listing: str) -> dict[str, int]:
     return costs
 
 
-def measure(driver: Path, outdir: Path, kind: str, geometry: tuple[int, int, int],
-            raw: Path | None) -> list[Frame]:
+def measure(
+    driver: Path, outdir: Path, kind: str, geometry: tuple[int, int, int], raw: Path | None
+) -> list[Frame]:
     """Run the driver under callgrind; one Frame per measured frame."""
     k, h, w = geometry
     tag = f"{kind}-{k}x{h}x{w}"
@@ -100,10 +104,20 @@ def measure(driver: Path, outdir: Path, kind: str, geometry: tuple[int, int, int
         old.unlink()
     warmup = WARMUP.get(kind, DEFAULT_WARMUP)
     measured = SAMPLE_FRAMES if kind == "sample" else MEASURED
-    cmd = ["valgrind", "--tool=callgrind", "--collect-atstart=no",
-           f"--callgrind-out-file={outdir / f'cg.{tag}.out'}", str(driver),
-           "raw" if kind == "sample" else kind, str(k), str(h), str(w),
-           str(0 if kind == "sample" else warmup), str(measured), "1"]
+    cmd = [
+        "valgrind",
+        "--tool=callgrind",
+        "--collect-atstart=no",
+        f"--callgrind-out-file={outdir / f'cg.{tag}.out'}",
+        str(driver),
+        "raw" if kind == "sample" else kind,
+        str(k),
+        str(h),
+        str(w),
+        str(0 if kind == "sample" else warmup),
+        str(measured),
+        "1",
+    ]
     if raw is not None:
         cmd.append(str(raw))
     proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
@@ -113,12 +127,24 @@ def measure(driver: Path, outdir: Path, kind: str, geometry: tuple[int, int, int
     parts = sorted(outdir.glob(f"cg.{tag}.out.*"), key=lambda p: int(p.suffix[1:]))
     frames = []
     for part, n_tracks in zip(parts, tracks, strict=True):
-        listing = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(part)],
-                                 capture_output=True, text=True, check=True).stdout
+        listing = subprocess.run(
+            ["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(part)],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
         costs = inclusive(listing)
-        frames.append(Frame(kind, geometry, costs.get("roneld_process", 0),
-                            sum(costs.get(f, 0) for f in SCAN_FUNCS),
-                            sum(costs.get(f, 0) for f in WALK_FUNCS), n_tracks, listing))
+        frames.append(
+            Frame(
+                kind,
+                geometry,
+                costs.get("roneld_process", 0),
+                sum(costs.get(f, 0) for f in SCAN_FUNCS),
+                sum(costs.get(f, 0) for f in WALK_FUNCS),
+                n_tracks,
+                listing,
+            )
+        )
     return frames
 
 
@@ -136,8 +162,10 @@ def sample_raw(sample_dir: Path, out: Path, geometry: tuple[int, int, int]) -> P
         return None
     frames = []
     for png in pngs:
-        maps = [cv2.imread(str(png).replace("_1_avg", f"_{i + 1}_avg"), cv2.IMREAD_GRAYSCALE)
-                for i in range(k)]
+        maps = [
+            cv2.imread(str(png).replace("_1_avg", f"_{i + 1}_avg"), cv2.IMREAD_GRAYSCALE)
+            for i in range(k)
+        ]
         if any(m is None or m.shape != (h, w) for m in maps):
             return None  # other geometry than this run's
         frames.append(np.stack(maps))
@@ -151,8 +179,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--driver", type=Path, required=True, help="the built worst_case driver")
     ap.add_argument("--outdir", type=Path, required=True, help="folder for callgrind output")
     default_sample = Path(__file__).resolve().parents[2].parent / "shared/data/culane-sample"
-    ap.add_argument("--sample-dir", type=Path,
-                    default=Path(os.environ.get("RONELD_SAMPLE_DIR", default_sample)))
+    ap.add_argument(
+        "--sample-dir", type=Path, default=Path(os.environ.get("RONELD_SAMPLE_DIR", default_sample))
+    )
     args = ap.parse_args(argv)
     args.outdir.mkdir(parents=True, exist_ok=True)
     frames: list[Frame] = []
@@ -163,14 +192,18 @@ def main(argv: list[str] | None = None) -> int:
                 raw = sample_raw(args.sample_dir, args.outdir / "sample.u8", geometry)
                 if raw is None:
                     if geometry == GEOMETRIES[0]:
-                        print(f"worst-case: CULane sample not found at {args.sample_dir} "
-                              "(set RONELD_SAMPLE_DIR); typical = synthetic drives only")
+                        print(
+                            f"worst-case: CULane sample not found at {args.sample_dir} "
+                            "(set RONELD_SAMPLE_DIR); typical = synthetic drives only"
+                        )
                     continue
             frames.extend(measure(args.driver, args.outdir, kind, geometry, raw))
 
     failures: list[str] = []
-    print(f"{'frames':<14}{'K x H x W':>12}{'mean':>12}{'max':>12}{'scan':>11}{'walk':>10}"
-          f"{'other':>10}{'tracks':>7}{'bound':>12}{'x typ':>7}")
+    print(
+        f"{'frames':<14}{'K x H x W':>12}{'mean':>12}{'max':>12}{'scan':>11}{'walk':>10}"
+        f"{'other':>10}{'tracks':>7}{'bound':>12}{'x typ':>7}"
+    )
     for geometry in GEOMETRIES:
         k, h, w = geometry
         terms = bound_terms(k, h, w)
@@ -183,21 +216,28 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             worst = max(mine, key=lambda f: f.total)
             mean = sum(f.total for f in mine) / len(mine)
-            print(f"{kind:<14}{f'{k}x{h}x{w}':>12}{mean:>12,.0f}{worst.total:>12,}"
-                  f"{worst.scan:>11,}{worst.walk:>10,}{worst.other:>10,}{worst.tracks:>7}"
-                  f"{sum(terms):>12,}{worst.total / typ_mean:>7.2f}")
+            print(
+                f"{kind:<14}{f'{k}x{h}x{w}':>12}{mean:>12,.0f}{worst.total:>12,}"
+                f"{worst.scan:>11,}{worst.walk:>10,}{worst.other:>10,}{worst.tracks:>7}"
+                f"{sum(terms):>12,}{worst.total / typ_mean:>7.2f}"
+            )
             for f in mine:
-                for name, got, limit in (("scan", f.scan, terms[0]), ("walk", f.walk, terms[1]),
-                                         ("other", f.other, terms[2]),
-                                         ("total", f.total, sum(terms))):
+                for name, got, limit in (
+                    ("scan", f.scan, terms[0]),
+                    ("walk", f.walk, terms[1]),
+                    ("other", f.other, terms[2]),
+                    ("total", f.total, sum(terms)),
+                ):
                     if got > limit:
                         failures.append(f"{kind} {k}x{h}x{w}: {name} {got:,} > bound {limit:,}")
                         print(f.listing[:6000])
         adversarial = [f for f in here if f.kind in ADVERSARIAL]
         worst_adv = max(adversarial, key=lambda f: f.total)
         ratio = worst_adv.total / typ_mean
-        print(f"{k}x{h}x{w}: typical mean {typ_mean:,.0f}, worst adversarial "
-              f"{worst_adv.total:,} ({worst_adv.kind}), ratio {ratio:.2f} (limit {MAX_RATIO})")
+        print(
+            f"{k}x{h}x{w}: typical mean {typ_mean:,.0f}, worst adversarial "
+            f"{worst_adv.total:,} ({worst_adv.kind}), ratio {ratio:.2f} (limit {MAX_RATIO})"
+        )
         if ratio > MAX_RATIO:
             failures.append(f"{k}x{h}x{w}: adversarial/typical {ratio:.2f} > {MAX_RATIO}")
             print(worst_adv.listing[:6000])

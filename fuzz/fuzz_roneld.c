@@ -1,0 +1,344 @@
+/*
+ * fuzz_roneld.c - libFuzzer harness over libroneld's public API (issue 7).
+ *
+ * The first FUZZ_HEADER bytes of an input choose the map geometry (K, H, W,
+ * some at or just past the compile-time limits), the element type, the
+ * layout (CHW, HWC, padded custom strides, zero strides, a buffer one element
+ * too short), the preset and config knobs, the float encoding (value / 255,
+ * raw bit patterns, injected NaN / infinity / out-of-range values) and the
+ * number of frames; the rest is map content, tiled over the buffer. The
+ * buffer is allocated with exactly `length` elements so that AddressSanitizer
+ * sees any read outside it.
+ *
+ * Oracles (each violation aborts, which libFuzzer reports as a crash):
+ *   - on an error, the tracker and the result are unchanged (roneld.h);
+ *   - on success, every reported number is finite and in its documented range;
+ *   - roneld_tracker_track() and roneld_lane_polyline() succeed on what
+ *     roneld_process() reported, within RONELD_POLYLINE_MAX(), and fail with
+ *     the documented codes on bad arguments.
+ * Build and run: make fuzz (FUZZ_SECONDS); replay: make fuzz-regress.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "roneld.h"
+#include "roneld_stages.h"
+
+#define FUZZ_HEADER 16U
+#define FUZZ_SMALL_H 48U    /* usual heights 1..48: fast, still >= 20 rows for the stride */
+#define FUZZ_SMALL_W 96U    /* usual widths 1..96 */
+#define FUZZ_MAX_FRAMES 4U
+#define FUZZ_MAX_PAD 3U     /* extra elements per row / map in padded layouts */
+#define FUZZ_HALF_PI 1.57079637f
+#define FUZZ_ANGLE_TOL 1e-5f
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+#define FUZZ_CHECK(cond)                                                                          \
+    do {                                                                                           \
+        if (!(cond)) {                                                                             \
+            fprintf(stderr, "fuzz_roneld: check failed at line %d: %s\n", __LINE__, #cond);     \
+            abort();                                                                               \
+        }                                                                                          \
+    } while (0)
+
+typedef struct fuzz_input_s {
+    const uint8_t *head;
+    const uint8_t *body;
+    size_t body_len;
+} fuzz_input_t;
+
+static uint8_t fuzz_byte(const fuzz_input_t *in, size_t i)
+{
+    return (in->body_len == 0U) ? 0U : in->body[i % in->body_len];
+}
+
+static int fuzz_finite(float v)
+{
+    return isfinite(v) != 0;
+}
+
+/* Map geometry from header bytes 0..4: mostly small, sometimes at the limits. */
+static void fuzz_geometry(const uint8_t *h, uint32_t *k, uint32_t *height, uint32_t *width)
+{
+    *k = (uint32_t)(h[0] % (RONELD_MAX_MAPS + 2U)); /* 0 and MAX + 1 are invalid */
+    uint32_t hh = (uint32_t)h[1] | ((uint32_t)h[2] << 8);
+    uint32_t ww = (uint32_t)h[3] | ((uint32_t)h[4] << 8);
+    switch (h[2] >> 6) {
+    case 3U:
+        *height = RONELD_MAX_HEIGHT + (hh & 1U); /* the limit, or one past it */
+        break;
+    case 2U:
+        *height = 0U;
+        break;
+    default:
+        *height = 1U + hh % FUZZ_SMALL_H;
+        break;
+    }
+    switch (h[4] >> 6) {
+    case 3U:
+        *width = (*height > FUZZ_SMALL_H) ? (1U + ww % FUZZ_SMALL_W)
+                                          : (RONELD_MAX_WIDTH + (ww & 1U));
+        break;
+    case 2U:
+        *width = 0U;
+        break;
+    default:
+        *width = 1U + ww % FUZZ_SMALL_W;
+        break;
+    }
+}
+
+/* Strides and buffer length from header byte 6 (layout) and 7 (padding). */
+static void fuzz_layout(const uint8_t *h, roneld_maps_t *m, uint32_t k, uint32_t height,
+                        uint32_t width)
+{
+    const size_t kk = (k == 0U) ? 1U : k;
+    const size_t row_pad = h[7] % (FUZZ_MAX_PAD + 1U);
+    const size_t map_pad = (h[7] >> 4) % (FUZZ_MAX_PAD + 1U);
+    size_t hh = (height == 0U) ? 1U : height;
+    size_t ww = (width == 0U) ? 1U : width;
+    switch (h[6] % 5U) {
+    case 0U: /* CHW */
+        m->col_stride = 1U;
+        m->row_stride = ww;
+        m->map_stride = ww * hh;
+        break;
+    case 1U: /* HWC */
+        m->col_stride = kk;
+        m->row_stride = ww * kk;
+        m->map_stride = 1U;
+        break;
+    case 2U: /* padded CHW, as a cropped tensor */
+        m->col_stride = 1U;
+        m->row_stride = ww + row_pad;
+        m->map_stride = (ww + row_pad) * hh + map_pad;
+        break;
+    case 3U: /* zero strides: every map / column reads the same elements */
+        m->col_stride = (h[7] & 1U) ? 0U : 1U;
+        m->row_stride = ww;
+        m->map_stride = 0U;
+        break;
+    default: /* transposed: columns far apart */
+        m->col_stride = hh;
+        m->row_stride = 1U;
+        m->map_stride = ww * hh;
+        break;
+    }
+    size_t last = (kk - 1U) * m->map_stride + (hh - 1U) * m->row_stride + (ww - 1U) * m->col_stride;
+    m->length = last + 1U;
+    if ((h[6] & 0x80U) && (m->length > 1U)) {
+        m->length -= 1U; /* one element short: must be RONELD_ERR_STRIDE */
+    }
+}
+
+static void fuzz_config(const uint8_t *h, roneld_config_t *cfg)
+{
+    (void)roneld_config_default(cfg, (roneld_preset_t)(h[9] & 1U));
+    if (h[9] & 0x02U) {
+        cfg->alpha = (float)(h[10] % 101U) / 100.0f; /* 0 is invalid */
+    }
+    if (h[9] & 0x04U) {
+        cfg->match_sigma = (float)h[11] / 8.0f;
+    }
+    if (h[9] & 0x08U) {
+        cfg->cache_capacity = (uint8_t)(h[12] % (RONELD_MAX_TRACKS + 2U)); /* 0, MAX + 1 invalid */
+    }
+    if (h[9] & 0x10U) {
+        cfg->use_variance = (uint8_t)(h[13] & 1U);
+        cfg->use_subpixel = (uint8_t)((h[13] >> 1) & 1U);
+        cfg->use_sigma_match = (uint8_t)((h[13] >> 2) & 1U);
+        cfg->use_merge = (uint8_t)((h[13] >> 3) & 1U);
+        cfg->weighting = (uint8_t)((h[13] >> 4) & 1U);
+    }
+    if (h[9] & 0x20U) {
+        cfg->center_ratio = (float)h[10] / 255.0f;
+        cfg->lane_ratio = (float)(h[11] % 100U) / 100.0f;
+        cfg->ego_left_map = (uint8_t)(h[12] % 6U);
+        cfg->ego_right_map = (h[12] & 0x80U) ? (uint8_t)RONELD_NO_MAP : (uint8_t)(h[13] % 6U);
+    }
+    if (h[9] & 0x40U) {
+        cfg->search_limit_ratio = (float)(h[10] + 1U) / 256.0f;
+        cfg->weight_floor = (float)(h[11] + 1U) / 256.0f;
+    }
+}
+
+/* Fill the buffer for frame `f`: bytes, or floats by the encoding of header byte 15. */
+static void fuzz_fill(const fuzz_input_t *in, void *buf, size_t length, roneld_dtype_t dtype,
+                      uint32_t f)
+{
+    const size_t shift = (size_t)f * 7U; /* frames differ a little */
+    if (dtype == RONELD_DTYPE_U8) {
+        uint8_t *b = buf;
+        for (size_t i = 0U; i < length; i++) {
+            b[i] = fuzz_byte(in, i + shift);
+        }
+        return;
+    }
+    float *v = buf;
+    const uint8_t enc = in->head[15];
+    for (size_t i = 0U; i < length; i++) {
+        if ((enc & 3U) == 1U) { /* raw bit patterns: NaN, infinities, negatives, huge */
+            uint32_t bits = (uint32_t)fuzz_byte(in, 4U * i + shift) |
+                            ((uint32_t)fuzz_byte(in, 4U * i + 1U + shift) << 8) |
+                            ((uint32_t)fuzz_byte(in, 4U * i + 2U + shift) << 16) |
+                            ((uint32_t)fuzz_byte(in, 4U * i + 3U + shift) << 24);
+            memcpy(&v[i], &bits, sizeof(bits));
+        } else {
+            v[i] = (float)fuzz_byte(in, i + shift) / 255.0f;
+        }
+    }
+    if (((enc & 3U) == 2U) && (length > 0U)) { /* one special value */
+        static const float special[4] = {NAN, INFINITY, -0.25f, 1.0009766f};
+        v[(size_t)(enc >> 2) % length] = special[(enc >> 6) & 3U];
+    }
+}
+
+/* `tracked`: the lane comes from the tracker (track id set), not from roneld_lane_build. */
+static void fuzz_check_lane(const roneld_lane_t *l, uint32_t k, uint32_t height, float step,
+                            int tracked)
+{
+    FUZZ_CHECK(l->present <= 1U);
+    if (l->present == 0U) {
+        return;
+    }
+    FUZZ_CHECK(l->n_points <= RONELD_MAX_POINTS);
+    FUZZ_CHECK(l->map_index < k);
+    FUZZ_CHECK(!tracked || l->track_id >= 1U);
+    FUZZ_CHECK(l->is_curve <= 1U && l->drawn_as_curve <= 1U && l->seen <= 1U);
+    const float f[] = {l->r, l->theta, l->a, l->b, l->top_y, l->bottom_y, l->sigma, l->confidence,
+                       l->weight};
+    for (size_t i = 0U; i < sizeof(f) / sizeof(f[0]); i++) {
+        FUZZ_CHECK(fuzz_finite(f[i]));
+    }
+    FUZZ_CHECK(l->theta > -FUZZ_HALF_PI - FUZZ_ANGLE_TOL && l->theta <= FUZZ_HALF_PI + FUZZ_ANGLE_TOL);
+    FUZZ_CHECK(l->confidence >= 0.0f && l->confidence <= 1.0f);
+    FUZZ_CHECK(l->weight >= 0.0f && l->sigma >= 0.0f);
+    FUZZ_CHECK(l->top_y <= l->bottom_y);
+    for (uint32_t i = 0U; i < l->n_points; i++) {
+        const roneld_point_t *p = &l->points[i];
+        FUZZ_CHECK(fuzz_finite(p->x) && fuzz_finite(p->y) && fuzz_finite(p->sigma));
+        FUZZ_CHECK(p->confidence >= 0.0f && p->confidence <= 1.0f);
+        FUZZ_CHECK(p->y >= -0.5f && p->y <= (float)height - 0.5f);
+    }
+    /* the polyline fits in the documented capacity */
+    float used_step = (step == 0.0f) ? RONELD_POLYLINE_ROW_STEP : step;
+    size_t cap = RONELD_POLYLINE_MAX(height, used_step);
+    float *xy = malloc(2U * cap * sizeof(float));
+    FUZZ_CHECK(xy != NULL);
+    size_t n = 0U;
+    roneld_status_t st = roneld_lane_polyline(l, step, xy, cap, &n);
+    FUZZ_CHECK(st == RONELD_OK);
+    FUZZ_CHECK(n >= 1U && n <= cap);
+    for (size_t i = 0U; i < 2U * n; i++) {
+        FUZZ_CHECK(fuzz_finite(xy[i]));
+    }
+    if (n > 1U) {
+        size_t need = 0U;
+        FUZZ_CHECK(roneld_lane_polyline(l, step, xy, n - 1U, &need) == RONELD_ERR_BUFFER);
+        FUZZ_CHECK(need == n);
+    }
+    FUZZ_CHECK(roneld_lane_polyline(l, -1.0f, xy, cap, &n) == RONELD_ERR_ARG);
+    free(xy);
+}
+
+static void fuzz_check_result(const roneld_tracker_t *t, const roneld_result_t *res,
+                              const roneld_config_t *cfg, uint32_t k, uint32_t height, float step)
+{
+    FUZZ_CHECK(res->curve_mode <= 1U);
+    FUZZ_CHECK(res->n_detected <= k);
+    FUZZ_CHECK(res->n_tracked <= cfg->cache_capacity);
+    FUZZ_CHECK(fuzz_finite(res->threshold) && res->threshold >= 0.0f && res->threshold <= 1.0f);
+    fuzz_check_lane(&res->lanes[RONELD_SIDE_LEFT], k, height, step, 1);
+    fuzz_check_lane(&res->lanes[RONELD_SIDE_RIGHT], k, height, step, 1);
+    uint32_t count = roneld_tracker_track_count(t);
+    FUZZ_CHECK(count == res->n_tracked);
+    roneld_lane_t lane;
+    for (uint32_t i = 0U; i < count; i++) {
+        FUZZ_CHECK(roneld_tracker_track(t, i, &lane) == RONELD_OK);
+        fuzz_check_lane(&lane, k, height, step, 1);
+    }
+    FUZZ_CHECK(roneld_tracker_track(t, count, &lane) == RONELD_ERR_ARG);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    static uint8_t zero_head[FUZZ_HEADER];
+    static roneld_tracker_t tracker, tracker_copy;
+    static roneld_result_t res, res_copy;
+    fuzz_input_t in;
+    in.head = (size >= FUZZ_HEADER) ? data : zero_head;
+    in.body = (size >= FUZZ_HEADER) ? data + FUZZ_HEADER : data;
+    in.body_len = (size >= FUZZ_HEADER) ? size - FUZZ_HEADER : size;
+    const uint8_t *h = in.head;
+
+    uint32_t k, height, width;
+    fuzz_geometry(h, &k, &height, &width);
+    roneld_dtype_t dtype = (roneld_dtype_t)(h[5] & 1U);
+    roneld_maps_t maps;
+    memset(&maps, 0, sizeof(maps));
+    fuzz_layout(h, &maps, k, height, width);
+    maps.count = k;
+    maps.height = height;
+    maps.width = width;
+    maps.dtype = (h[5] & 0x80U) ? (roneld_dtype_t)(2 + (h[5] & 0x0F)) : dtype;
+    const size_t elem = (dtype == RONELD_DTYPE_U8) ? 1U : sizeof(float);
+    void *buf = malloc(maps.length * elem);
+    FUZZ_CHECK(buf != NULL);
+    maps.data = buf;
+
+    roneld_config_t cfg;
+    fuzz_config(h, &cfg);
+    const float step = (float)(h[8] % 12U) * 0.75f; /* 0 = default step */
+    roneld_status_t st = roneld_init(&tracker, &cfg);
+    FUZZ_CHECK((st == RONELD_OK) == (roneld_config_check(&cfg) == RONELD_OK));
+    if (st != RONELD_OK) {
+        FUZZ_CHECK(st == RONELD_ERR_CONFIG);
+        free(buf);
+        return 0;
+    }
+    const uint32_t frames = 1U + h[14] % FUZZ_MAX_FRAMES;
+    uint32_t ok_frames = 0U;
+    uint32_t last_ok = 0U;
+    for (uint32_t f = 0U; f < frames; f++) {
+        fuzz_fill(&in, buf, maps.length, dtype, f);
+        memcpy(&tracker_copy, &tracker, sizeof(tracker));
+        memcpy(&res_copy, &res, sizeof(res));
+        st = roneld_process(&tracker, &maps, &res);
+        if (st != RONELD_OK) {
+            /* roneld.h: on an error the tracker state and `result` are unchanged */
+            FUZZ_CHECK(memcmp(&tracker_copy, &tracker, sizeof(tracker)) == 0);
+            FUZZ_CHECK(memcmp(&res_copy, &res, sizeof(res)) == 0);
+            FUZZ_CHECK(st < 0 && st >= RONELD_ERR_ARG);
+            FUZZ_CHECK(roneld_status_str(st) != NULL);
+            continue;
+        }
+        ok_frames++;
+        last_ok = f;
+        FUZZ_CHECK(res.frame == ok_frames);
+        FUZZ_CHECK(roneld_maps_check(&maps) == RONELD_OK);
+        fuzz_check_result(&tracker, &res, &cfg, k, height, step);
+    }
+    /* a reset forgets the lanes, keeps the config; the next frame counts from 1 */
+    FUZZ_CHECK(roneld_reset(&tracker) == RONELD_OK);
+    FUZZ_CHECK(roneld_tracker_track_count(&tracker) == 0U);
+    if (ok_frames > 0U) {
+        fuzz_fill(&in, buf, maps.length, dtype, last_ok); /* a frame it accepted */
+        FUZZ_CHECK(roneld_process(&tracker, &maps, &res) == RONELD_OK);
+        FUZZ_CHECK(res.frame == 1U);
+        /* the stage functions accept what roneld_process accepted */
+        float thr = 0.0f, thr_raw = 0.0f;
+        FUZZ_CHECK(roneld_threshold(&maps, &thr, &thr_raw) == RONELD_OK);
+        roneld_point_t pts[RONELD_MAX_POINTS];
+        uint32_t n = 0U;
+        st = roneld_extract_points(&maps, 0U, thr_raw, pts, (uint32_t)(h[8] % 4U), &n);
+        FUZZ_CHECK(st == RONELD_OK || st == RONELD_ERR_BUFFER);
+        roneld_lane_t lane;
+        FUZZ_CHECK(roneld_lane_build(&maps, k - 1U, thr_raw, &cfg, &lane) == RONELD_OK);
+        fuzz_check_lane(&lane, k, height, step, 0);
+    }
+    free(buf);
+    return 0;
+}
