@@ -1,0 +1,383 @@
+"""What makes a network's maps hard to track, each with its own knob.
+
+- per-pixel (or per-cell) additive noise, a Gaussian blur, frame-to-frame flicker of the ridges;
+- worn paint (missed dashes, road-fixed: the same dash is missed in every frame) and per-frame
+  dropouts of stretches of a ridge;
+- spurious blobs, and false lines on the road: arrows and text in the lane, tar seams, the old
+  markings left visible in road works;
+- occlusion by a vehicle ahead;
+- the response of the network itself (peak, ridge width, far field) through
+  :class:`~pyroneld.synth.render.ResponseModel`; :func:`unfamiliar_response` and
+  :func:`night_response` are the degraded ones.
+
+Randomness is deterministic: per-frame effects draw from ``numpy.random.default_rng((seed,
+frame, salt))`` and road-fixed ones hash ``(seed, object, index)``, so a frame can be rendered
+on its own, in any order, and comes out the same.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+from pyroneld.synth.camera import CameraModel
+from pyroneld.synth.render import Blob, Box, ResponseModel
+from pyroneld.synth.road import Marking, MarkingKind, MarkingStyle, Road
+from pyroneld.synth.scene import MarkingRows, world_to_vehicle
+from pyroneld.synth.vehicle import VehicleState
+
+FloatArray = NDArray[np.float64]
+
+# Length of the road-fixed stretches in which solid paint is worn or not (m): one dash period of
+# the default broken line (MUTCD 3.05 m + 9.14 m).
+WORN_STRETCH_M = 12.19
+# Road-works paint: temporary markings are wide, 0.30 m (issue 4's upper bound; cf. MUTCD 3A.05
+# wide lines, at least twice the normal width).
+THICK_MARKING_M = 0.30
+# Painted arrows and text are about 5 m long (MUTCD figure 3B-24: 7.5 m arrows on freeways;
+# shorter in towns) and are drawn as a ~0.5 m wide response in the lane centre.
+ARROW_LENGTH_M = 5.0
+ARROW_WIDTH_M = 0.30
+# Tar seams: crack sealant lines tens of metres long, slightly askew to the lane.
+SEAM_LENGTH_M = 60.0
+SEAM_MAX_SLOPE = 0.03
+# Salts that keep the random streams of different effects apart.
+_SALT_FRAME = 0x5EED
+_SALT_WORN = 0x3011
+_SALT_ARROW = 0xA770
+_SALT_SEAM = 0x5EA3
+
+
+@dataclass(frozen=True)
+class Occluder:
+    """A vehicle ahead: its rear at ``gap`` m (+ ``gap_amplitude`` sin(2 pi t / ``period``)),
+    centred ``lateral`` m left of the centre of the lane the ego vehicle started in (+
+    ``lateral_amplitude`` sin(pi t / ``period``)); ``width`` x ``height`` m (a compact car)."""
+
+    gap: float = 12.0
+    gap_amplitude: float = 4.0
+    lateral: float = 0.0
+    lateral_amplitude: float = 1.2
+    period: float = 11.0
+    width: float = 1.8
+    height: float = 1.5
+
+    def position(self, t: float) -> tuple[float, float]:
+        """Gap (m) and lateral offset (m) at time ``t``."""
+        gap = self.gap + self.gap_amplitude * np.sin(2.0 * np.pi * t / self.period)
+        lat = self.lateral + self.lateral_amplitude * np.sin(np.pi * t / self.period)
+        return float(gap), float(lat)
+
+
+@dataclass(frozen=True)
+class FalseLine:
+    """A line on the road that the network responds to although it is not a lane marking.
+
+    It is drawn, with relative gain ``gain``, into the map of the road marking it lies closest
+    to (seen from the vehicle's current lane).
+    """
+
+    marking: Marking
+    gain: float
+
+
+@dataclass(frozen=True)
+class Nuisances:
+    """Knobs, all off by default.
+
+    Parameters
+    ----------
+    pixel_noise
+        Standard deviation of additive noise (probability units).
+    noise_cell_px
+        Side of the square cells that share one noise value (px); 1 = independent pixels.
+    flicker
+        Standard deviation of a per-frame random gain of each ridge (relative).
+    worn_prob
+        Probability that a dash (dashed lines) or a 12 m stretch (solid lines) is missed by the
+        network in every frame (worn paint).
+    dropout_prob
+        Probability per frame and ridge that a stretch of ``dropout_length_m`` m is missed.
+    miss_gain
+        Response left on a missed stretch (relative).
+    blobs_per_map
+        Mean number of spurious blobs per map and frame (Poisson).
+    blob_gain
+        Range of blob peaks relative to the response peak.
+    blur_sigma
+        Gaussian blur of the maps (px, 0 = off).
+    arrow_spacing_m
+        Distance between arrows/text painted in the lane centre (m, 0 = none).
+    arrow_gain
+        Range of the network's response to them (relative).
+    seams_per_km
+        Tar seams per km (0 = none).
+    seam_gain
+        Range of the response to seams (relative).
+    ghost_offset_m
+        Road works: old markings left ``ghost_offset_m`` to the right of every real one (m, 0 =
+        none), drawn with ``ghost_gain``; real markings become ``THICK_MARKING_M`` wide.
+    occluders
+        Vehicles ahead that hide the markings behind them.
+    """
+
+    pixel_noise: float = 0.0
+    noise_cell_px: int = 1
+    flicker: float = 0.0
+    worn_prob: float = 0.0
+    dropout_prob: float = 0.0
+    dropout_length_m: tuple[float, float] = (4.0, 20.0)
+    miss_gain: float = 0.05
+    blobs_per_map: float = 0.0
+    blob_gain: tuple[float, float] = (0.3, 0.8)
+    blur_sigma: float = 0.0
+    arrow_spacing_m: float = 0.0
+    arrow_gain: tuple[float, float] = (0.4, 0.8)
+    seams_per_km: float = 0.0
+    seam_gain: tuple[float, float] = (0.3, 0.6)
+    ghost_offset_m: float = 0.0
+    ghost_gain: float = 0.55
+    occluders: tuple[Occluder, ...] = ()
+
+    def __post_init__(self) -> None:
+        for name in ("worn_prob", "dropout_prob"):
+            p = getattr(self, name)
+            if not 0.0 <= p <= 1.0:
+                raise ValueError(f"{name} must be a probability in [0, 1], got {p}")
+        for name in ("pixel_noise", "flicker", "blobs_per_map", "blur_sigma", "arrow_spacing_m"):
+            if getattr(self, name) < 0.0:
+                raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
+        if self.seams_per_km < 0.0:
+            raise ValueError(f"seams_per_km must be >= 0, got {self.seams_per_km}")
+        if self.noise_cell_px < 1:
+            raise ValueError(f"noise_cell_px must be >= 1, got {self.noise_cell_px}")
+
+    @property
+    def roadworks(self) -> bool:
+        return self.ghost_offset_m != 0.0
+
+
+# ---------------------------------------------------------------------- network responses
+def unfamiliar_response(base: ResponseModel | None = None) -> ResponseModel:
+    """The "unfamiliar road" degradation: lower peaks, wider ridges, a weaker far field.
+
+    The RONELDv2 paper's cross-dataset test (CULane-trained models on TuSimple, its Fig. of
+    probability maps) is where tracking helped most; these factors make the synthetic maps
+    similarly weak: peak 0.55, ridges twice as wide, response halved every ~25 m.
+    """
+    b = base or ResponseModel()
+    return ResponseModel(
+        peak=0.55 * b.peak,
+        sigma_px=2.0 * b.sigma_px,
+        far_fade_rows=4.0 * b.far_fade_rows,
+        far_decay_m=35.0,
+        gap_fill=0.85 * b.gap_fill,
+        box=b.box,
+    )
+
+
+def night_response(base: ResponseModel | None = None) -> ResponseModel:
+    """Night: low confidence (peak 0.45), ridges a little wider, little beyond the headlights."""
+    b = base or ResponseModel()
+    return ResponseModel(
+        peak=0.45 * b.peak,
+        sigma_px=1.3 * b.sigma_px,
+        far_fade_rows=3.0 * b.far_fade_rows,
+        far_decay_m=45.0,
+        gap_fill=0.8 * b.gap_fill,
+        box=b.box,
+    )
+
+
+# ---------------------------------------------------------------------- road-fixed objects
+def hash_uniform(seed: int, stream: int, index: NDArray[np.int64] | int) -> FloatArray:
+    """Uniform numbers in [0, 1) that depend only on (seed, stream, index) (splitmix64)."""
+    idx = np.asarray(index, dtype=np.int64).astype(np.uint64)
+    with np.errstate(over="ignore"):
+        z = (
+            idx * np.uint64(0x9E3779B97F4A7C15)
+            + np.uint64(seed & 0xFFFFFFFF) * np.uint64(0xBF58476D1CE4E5B9)
+            + np.uint64(stream & 0xFFFFFFFF) * np.uint64(0x94D049BB133111EB)
+        )
+        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        z = z ^ (z >> np.uint64(31))
+    return (z >> np.uint64(11)).astype(np.float64) / float(1 << 53)
+
+
+def false_lines(
+    road: Road, knobs: Nuisances, seed: int, s_from: float, s_to: float
+) -> list[FalseLine]:
+    """Arrows, tar seams and road-works ghost lines on the stretch ``s_from .. s_to`` (m)."""
+    out: list[FalseLine] = []
+    if knobs.arrow_spacing_m > 0.0:
+        first = int(np.floor(s_from / knobs.arrow_spacing_m))
+        last = int(np.ceil(s_to / knobs.arrow_spacing_m))
+        style = MarkingStyle(MarkingKind.SOLID, width=ARROW_WIDTH_M)
+        for n in range(first, last + 1):
+            u = hash_uniform(seed, _SALT_ARROW, np.array([2 * n, 2 * n + 1]))
+            lane = int(u[0] * road.n_lanes)
+            s0 = n * knobs.arrow_spacing_m
+            lo, hi = knobs.arrow_gain
+            mk = Marking(road.lane_centre(lane), style, s_start=s0, s_end=s0 + ARROW_LENGTH_M)
+            out.append(FalseLine(mk, float(lo + (hi - lo) * u[1])))
+    if knobs.seams_per_km > 0.0:
+        n_seams = int(np.ceil((s_to - s_from) * knobs.seams_per_km / 1000.0))
+        half_road = road.n_lanes * road.lane_width / 2.0
+        style = MarkingStyle(MarkingKind.SOLID, width=0.10)
+        for n in range(n_seams):
+            u = hash_uniform(seed, _SALT_SEAM, np.arange(4 * n, 4 * n + 4))
+            s0 = s_from + u[0] * (s_to - s_from)
+            d0 = (2.0 * u[1] - 1.0) * half_road
+            slope = (2.0 * u[2] - 1.0) * SEAM_MAX_SLOPE
+            lo, hi = knobs.seam_gain
+            mk = Marking(d0, style, s_start=s0, s_end=s0 + SEAM_LENGTH_M, slope=slope)
+            out.append(FalseLine(mk, float(lo + (hi - lo) * u[3])))
+    if knobs.roadworks:
+        style = MarkingStyle(MarkingKind.SOLID)
+        for d in road.marking_offsets():
+            mk = Marking(float(d - knobs.ghost_offset_m), style, s_start=s_from, s_end=s_to)
+            out.append(FalseLine(mk, knobs.ghost_gain))
+    return out
+
+
+def roadworks_road(road: Road) -> Road:
+    """The same road with every marking painted THICK_MARKING_M wide (road-works paint)."""
+    styles = tuple(
+        MarkingStyle(st.kind, THICK_MARKING_M, st.dash_length, st.gap_length, st.phase)
+        for st in road.styles
+    )
+    return Road(road.segments, road.n_lanes, road.lane_width, styles)
+
+
+def false_line_map(road: Road, state: VehicleState, lane: int, line: FalseLine) -> int | None:
+    """Map (0..3) that a false line falls into, seen from ``lane``; None if outside all four.
+
+    Between the ego lane's markings it goes to ego-left when it is left of the vehicle centre and
+    to ego-right otherwise; outside, to the map of the nearest road marking.
+    """
+    s_ref = max(state.s, line.marking.s_start)
+    d = float(line.marking.lateral(s_ref))
+    offsets = road.marking_offsets()
+    left, right = offsets[lane], offsets[lane + 1]
+    if right <= d <= left:
+        return 1 if d > state.d else 2
+    j = int(np.argmin(np.abs(offsets - d)))
+    k = j - lane + 1
+    return k if 0 <= k <= 3 else None
+
+
+# ---------------------------------------------------------------------- per-frame effects
+def frame_rng(seed: int, frame: int) -> np.random.Generator:
+    """The random stream of one frame."""
+    return np.random.default_rng((seed & 0xFFFFFFFF, frame, _SALT_FRAME))
+
+
+def ridge_gain(
+    knobs: Nuisances,
+    rows: MarkingRows,
+    style: MarkingStyle,
+    marking_id: int,
+    seed: int,
+    rng: np.random.Generator,
+) -> FloatArray:
+    """Per-row gain of one real marking's ridge: flicker, worn paint, a per-frame dropout."""
+    gain = np.ones(rows.rows.shape)
+    if rows.empty:
+        return gain
+    if knobs.flicker > 0.0:
+        gain *= max(0.0, 1.0 + knobs.flicker * float(rng.standard_normal()))
+    if knobs.worn_prob > 0.0:
+        if style.kind is MarkingKind.DASHED:
+            index = style.dash_index(rows.s)
+        else:
+            index = np.floor(rows.s / WORN_STRETCH_M).astype(np.int64)
+        u = hash_uniform(seed, _SALT_WORN + marking_id, index)
+        gain = np.where(u < knobs.worn_prob, knobs.miss_gain * gain, gain)
+    if knobs.dropout_prob > 0.0 and rng.random() < knobs.dropout_prob:
+        lo, hi = knobs.dropout_length_m
+        length = lo + (hi - lo) * rng.random()
+        start = float(rows.distance.min()) + rng.random() * 40.0
+        hit = (rows.distance >= start) & (rows.distance <= start + length)
+        gain = np.where(hit, knobs.miss_gain * gain, gain)
+    return gain
+
+
+def spurious_blobs(
+    knobs: Nuisances,
+    rng: np.random.Generator,
+    width: int,
+    first_row: float,
+    height: int,
+    sigma_px: float,
+) -> list[Blob]:
+    """Random compact activations below ``first_row`` (the horizon or the crop row)."""
+    blobs: list[Blob] = []
+    if knobs.blobs_per_map <= 0.0:
+        return blobs
+    counts = rng.poisson(knobs.blobs_per_map, size=4)
+    lo, hi = knobs.blob_gain
+    for k, n in enumerate(counts):
+        for _ in range(int(n)):
+            x = rng.uniform(0.0, width - 1.0)
+            y = rng.uniform(first_row, height - 1.0)
+            sx = sigma_px * rng.uniform(1.0, 3.0)
+            sy = sigma_px * rng.uniform(1.0, 4.0)
+            blobs.append(Blob(k, x, y, sx, sy, float(rng.uniform(lo, hi))))
+    return blobs
+
+
+def noise_field(
+    knobs: Nuisances, rng: np.random.Generator, shape: tuple[int, int, int], first_row: int = 0
+) -> NDArray[np.float32] | None:
+    """Additive noise for the network region (K, rows, W), or None when the knob is off.
+
+    Rows above ``first_row`` (relative to the region; the sky) stay free of noise: networks do
+    not fire there (the sample's maps are zero down to the horizon, docs/SYNTH.md).
+    """
+    if knobs.pixel_noise <= 0.0:
+        return None
+    k, rows, width = shape
+    c = knobs.noise_cell_px
+    small = rng.standard_normal((k, -(-rows // c), -(-width // c)), dtype=np.float32)
+    small *= np.float32(knobs.pixel_noise)
+    if c == 1:
+        out = small
+    else:
+        out = np.empty(shape, np.float32)
+        for i in range(k):
+            up = cv2.resize(
+                small[i], (small.shape[2] * c, small.shape[1] * c), interpolation=cv2.INTER_NEAREST
+            )
+            out[i] = up[:rows, :width]
+    out[:, : max(first_row, 0)] = 0.0
+    return out
+
+
+def occluder_box(
+    occ: Occluder,
+    t: float,
+    road: Road,
+    state: VehicleState,
+    lane0: int,
+    camera: CameraModel,
+) -> tuple[Box, FloatArray] | None:
+    """The occluder's rear face as a map-space box (``camera`` at map resolution) and its four
+    corners in that image; None when it is not in front of the camera."""
+    gap, lat = occ.position(t)
+    s_rear = state.s + gap
+    d_c = road.lane_centre(lane0) + lat
+    half = occ.width / 2.0
+    xs, ys = road.point(np.array([s_rear, s_rear]), np.array([d_c + half, d_c - half]))
+    vx, vy = world_to_vehicle(state, xs, ys)
+    u0, v0, _ = camera.vehicle_to_image(vx, vy, np.zeros(2))
+    u1, v1, _ = camera.vehicle_to_image(vx, vy, np.full(2, occ.height))
+    us = np.concatenate([u0, u1])
+    vs = np.concatenate([v0, v1])
+    if not np.all(np.isfinite(us)):
+        return None
+    box = Box(float(us.min()), float(vs.min()), float(us.max()), float(vs.max()), keep=0.0)
+    return box, np.column_stack([us, vs])

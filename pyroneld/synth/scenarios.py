@@ -1,0 +1,496 @@
+"""The named scenarios: each a function of the seed, deterministic for a given seed.
+
+``scenario_names()`` lists them, ``make_scenario(name, seed)`` builds one. The parametric
+builders (:func:`drift`, :func:`curve_drift`, :func:`lane_change`) are public too, for tests that
+need other rates, speeds or radii. All drives use the CULane-like default camera, 976 x 351 maps,
+a three-lane road with 3.6 m lanes (the vehicle in the middle lane unless said otherwise) and
+20 frames/s. The seed moves the dash phase and the weaving phase and drives every nuisance.
+
+- ``lane_keeping``: 30 s at 100 km/h, gentle weaving (0.2 m, 9 s and 0.05 m, 3.7 s).
+- ``drift_{left,right}_{0.1,0.3,0.5,0.8}mps_{72,100}kmh``: from the lane centre, out over the
+  line at the given rate of departure until the tyre is 0.4 m past it, then back to the centre.
+- ``curve_r600_drift_{left,right}``, ``curve_r1200_drift_{left,right}``: the same at 0.5 m/s and
+  100 km/h in a left-hand curve of 600 m and a right-hand curve of 1200 m radius.
+- ``lane_change_left``, ``lane_change_right``: a lane change with the turn signal on.
+- ``below_speed_gate``: 50 km/h, a drift out left and one out right at 0.5 m/s.
+- ``night``: low confidence, noise and flicker; weaving and a 0.4 m/s drift out left.
+- ``roadworks``: thick markings, old markings 0.9 m to the right, tar seams; weaving.
+- ``occlusion``: a vehicle ahead weaving across the lane, hiding parts of the markings.
+- ``noisy``: per-cell noise, blur, worn dashes, dropouts, spurious blobs, arrows and seams.
+- ``unfamiliar_road``: the degraded network response (lower peaks, wider ridges, weak far
+  field) with its nuisances; weaving and a 0.3 m/s drift out right.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import replace
+from functools import partial
+
+import numpy as np
+
+from pyroneld.synth.camera import CameraModel
+from pyroneld.synth.nuisances import (
+    Nuisances,
+    Occluder,
+    night_response,
+    roadworks_road,
+    unfamiliar_response,
+)
+from pyroneld.synth.render import MapRenderer, ResponseModel
+from pyroneld.synth.road import DASHED, SOLID, MarkingStyle, Road, curve, straight
+from pyroneld.synth.scenario import DEFAULT_FPS, Scenario
+from pyroneld.synth.simulator import Simulator
+from pyroneld.synth.vehicle import (
+    LateralProfile,
+    SignalInterval,
+    Trajectory,
+    TurnSignal,
+    VehicleParams,
+    VelocityStep,
+    Weave,
+)
+
+KMH = 1.0 / 3.6  # m/s per km/h
+# Issue 4: departures at 0.1-0.8 m/s at 72 and 100 km/h; the LDW speed gate test at 50 km/h.
+DRIFT_RATES_MPS = (0.1, 0.3, 0.5, 0.8)
+DRIFT_SPEEDS_KMH = (72.0, 100.0)
+CURVE_RADII_M = (600.0, 1200.0)
+CURVE_DRIFT_RATE_MPS = 0.5
+HIGHWAY_SPEED_KMH = 100.0
+BELOW_GATE_SPEED_KMH = 50.0
+# Lead-in of steady driving before the first manoeuvre, so that a tracker has locked on (s).
+LEAD_IN_S = 3.0
+# Cosine ramp of the lateral velocity at the start and end of a drift (s).
+DRIFT_RAMP_S = 1.0
+# How far past the line a drift goes before the driver steers back (m beyond DLC = 0): beyond
+# ISO 17361's latest warning line (0.3 m outside the lane boundary for passenger cars).
+DRIFT_OVERSHOOT_M = 0.4
+# Pause at the farthest point of a drift before coming back (s), and quiet time at the end.
+DRIFT_PAUSE_S = 1.0
+TAIL_S = 3.0
+# A lane change: 3.6 m sideways with a 1.5 s ramp up, a 0.9 m/s hold and a 1.5 s ramp down;
+# the indicator goes on 2 s before and off 1 s after.
+LANE_CHANGE_SPEED_MPS = 0.9
+LANE_CHANGE_RAMP_S = 1.5
+SIGNAL_LEAD_S = 2.0
+SIGNAL_TRAIL_S = 1.0
+LANE_CHANGE_AFTER_S = 7.0
+ROAD_LENGTH_M = 6000.0
+
+
+# ---------------------------------------------------------------------- building blocks
+def _road(seed: int, n_lanes: int = 3, segments: tuple = (), styles: tuple = ()) -> Road:
+    rng = np.random.default_rng((seed & 0xFFFFFFFF, 0xD45))
+    phase = float(rng.uniform(0.0, DASHED.period))
+    inner = MarkingStyle(DASHED.kind, DASHED.width, DASHED.dash_length, DASHED.gap_length, phase)
+    st = styles or (SOLID, *([inner] * (n_lanes - 1)), SOLID)
+    return Road(segments or straight(ROAD_LENGTH_M), n_lanes=n_lanes, styles=st)
+
+
+def _weave_phase(seed: int) -> float:
+    rng = np.random.default_rng((seed & 0xFFFFFFFF, 0x3EA))
+    return float(rng.uniform(0.0, 2.0 * np.pi))
+
+
+def _gentle_weave(seed: int) -> tuple[Weave, ...]:
+    phase = _weave_phase(seed)
+    return (Weave(0.2, 9.0, phase), Weave(0.05, 3.7, 2.0 * phase))
+
+
+def _excursion(road: Road, params: VehicleParams, lane: int) -> float:
+    """Lateral distance from the lane centre to DRIFT_OVERSHOOT_M past the line (m)."""
+    left, right = road.styles[lane], road.styles[lane + 1]
+    inner = road.lane_width - 0.5 * (left.width + right.width)
+    return (inner - params.track_width) / 2.0 + DRIFT_OVERSHOOT_M
+
+
+def _drift_steps(t0: float, side: str, rate: float, distance: float) -> tuple[VelocityStep, ...]:
+    """Out from rest at ``t0`` at ``rate`` for ``distance`` m, pause, and back at the same rate."""
+    sign = 1.0 if side == "left" else -1.0
+    v = sign * rate
+    t_out = distance / rate  # each ramp covers rate * ramp / 2, so out-and-stop takes d / rate
+    t1 = t0 + t_out
+    t2 = t1 + DRIFT_RAMP_S + DRIFT_PAUSE_S
+    t3 = t2 + t_out
+    return (
+        VelocityStep(t0, DRIFT_RAMP_S, v),
+        VelocityStep(t1, DRIFT_RAMP_S, -v),
+        VelocityStep(t2, DRIFT_RAMP_S, -v),
+        VelocityStep(t3, DRIFT_RAMP_S, v),
+    )
+
+
+def _drift_end(steps: tuple[VelocityStep, ...]) -> float:
+    return steps[-1].t_start + steps[-1].duration
+
+
+def _scenario(
+    name: str,
+    description: str,
+    seed: int,
+    road: Road,
+    profile: LateralProfile,
+    speed_kmh: float,
+    duration: float,
+    *,
+    s0: float = 0.0,
+    signals: tuple[SignalInterval, ...] = (),
+    nuisances: Nuisances | None = None,
+    response: ResponseModel | None = None,
+    night: bool = False,
+    tags: frozenset[str] = frozenset(),
+    camera: CameraModel | None = None,
+) -> Scenario:
+    traj = Trajectory(road, profile, speed_kmh * KMH, s0=s0, signals=signals)
+    renderer = MapRenderer(camera or CameraModel.culane(), response=response or ResponseModel())
+    sim = Simulator(
+        trajectory=traj,
+        renderer=renderer,
+        nuisances=nuisances or Nuisances(),
+        seed=seed,
+        night=night,
+        duration=duration,
+    )
+    return Scenario(
+        name=name,
+        description=description,
+        simulator=sim,
+        duration=duration,
+        fps=DEFAULT_FPS,
+        seed=seed,
+        tags=tags,
+    )
+
+
+# ---------------------------------------------------------------------- parametric builders
+def drift(side: str, rate: float, speed_kmh: float, seed: int = 0) -> Scenario:
+    """Drift out of the middle lane of a straight road at ``rate`` m/s and back."""
+    _check_side(side)
+    if not rate > 0.0:
+        raise ValueError(f"drift rate must be positive, got {rate} m/s")
+    road = _road(seed)
+    params = VehicleParams()
+    lane = 1
+    steps = _drift_steps(LEAD_IN_S, side, rate, _excursion(road, params, lane))
+    profile = LateralProfile(road.lane_centre(lane), steps=steps)
+    name = f"drift_{side}_{rate:g}mps_{speed_kmh:g}kmh"
+    return _scenario(
+        name,
+        f"straight road, {speed_kmh:g} km/h, drift out {side} at {rate:g} m/s and back",
+        seed,
+        road,
+        profile,
+        speed_kmh,
+        _drift_end(steps) + TAIL_S,
+        tags=frozenset({"clean", "departure"}),
+    )
+
+
+def curve_drift(
+    radius: float,
+    side: str,
+    *,
+    turn: str = "left",
+    rate: float = CURVE_DRIFT_RATE_MPS,
+    speed_kmh: float = HIGHWAY_SPEED_KMH,
+    seed: int = 0,
+) -> Scenario:
+    """Drift out ``side`` at ``rate`` m/s in a ``turn``-hand curve of ``radius`` m.
+
+    The vehicle starts on the entry spiral and is on the arc from 2 s on; the drift starts at
+    LEAD_IN_S + 1 s.
+    """
+    _check_side(side)
+    lead_in, transition = 100.0, 100.0
+    road = _road(
+        seed, segments=curve(radius, turn=turn, lead_in=lead_in, transition=transition, arc=4000.0)
+    )
+    params = VehicleParams()
+    lane = 1
+    speed = speed_kmh * KMH
+    s0 = lead_in + transition - 2.0 * speed
+    steps = _drift_steps(LEAD_IN_S + 1.0, side, rate, _excursion(road, params, lane))
+    profile = LateralProfile(road.lane_centre(lane), steps=steps)
+    return _scenario(
+        f"curve_r{radius:g}_drift_{side}",
+        f"{turn}-hand curve of {radius:g} m radius, {speed_kmh:g} km/h, "
+        f"drift out {side} at {rate:g} m/s",
+        seed,
+        road,
+        profile,
+        speed_kmh,
+        _drift_end(steps) + TAIL_S,
+        s0=s0,
+        tags=frozenset({"clean", "departure", "curve"}),
+    )
+
+
+def lane_change(side: str, seed: int = 0, speed_kmh: float = HIGHWAY_SPEED_KMH) -> Scenario:
+    """Change from the middle lane to the ``side`` lane with the turn signal on."""
+    _check_side(side)
+    road = _road(seed)
+    lane = 1
+    sign = 1.0 if side == "left" else -1.0
+    t0 = LEAD_IN_S + 2.0 + SIGNAL_LEAD_S
+    hold = road.lane_width / LANE_CHANGE_SPEED_MPS - LANE_CHANGE_RAMP_S
+    t1 = t0 + LANE_CHANGE_RAMP_S + hold
+    steps = (
+        VelocityStep(t0, LANE_CHANGE_RAMP_S, sign * LANE_CHANGE_SPEED_MPS),
+        VelocityStep(t1, LANE_CHANGE_RAMP_S, -sign * LANE_CHANGE_SPEED_MPS),
+    )
+    t_end = t1 + LANE_CHANGE_RAMP_S
+    signal = SignalInterval(
+        TurnSignal.LEFT if side == "left" else TurnSignal.RIGHT,
+        t0 - SIGNAL_LEAD_S,
+        t_end + SIGNAL_TRAIL_S,
+    )
+    profile = LateralProfile(road.lane_centre(lane), steps=steps)
+    return _scenario(
+        f"lane_change_{side}",
+        f"straight road, {speed_kmh:g} km/h, lane change to the {side} with the turn signal on",
+        seed,
+        road,
+        profile,
+        speed_kmh,
+        t_end + LANE_CHANGE_AFTER_S,
+        signals=(signal,),
+        tags=frozenset({"clean", "lane_change"}),
+    )
+
+
+# ---------------------------------------------------------------------- named scenarios
+def lane_keeping(seed: int = 0) -> Scenario:
+    road = _road(seed)
+    profile = LateralProfile(road.lane_centre(1), weaves=_gentle_weave(seed))
+    return _scenario(
+        "lane_keeping",
+        "straight road, 100 km/h, lane keeping with gentle weaving",
+        seed,
+        road,
+        profile,
+        HIGHWAY_SPEED_KMH,
+        30.0,
+        tags=frozenset({"clean", "no_departure"}),
+    )
+
+
+def below_speed_gate(seed: int = 0) -> Scenario:
+    road = _road(seed)
+    params = VehicleParams()
+    dist = _excursion(road, params, 1)
+    left = _drift_steps(LEAD_IN_S, "left", 0.5, dist)
+    right = _drift_steps(_drift_end(left) + 2.0, "right", 0.5, dist)
+    profile = LateralProfile(road.lane_centre(1), steps=left + right)
+    return _scenario(
+        "below_speed_gate",
+        "straight road, 50 km/h (below the LDW speed gate), drifts out left and right at 0.5 m/s",
+        seed,
+        road,
+        profile,
+        BELOW_GATE_SPEED_KMH,
+        _drift_end(right) + TAIL_S,
+        tags=frozenset({"clean", "departure", "below_gate"}),
+    )
+
+
+def night(seed: int = 0) -> Scenario:
+    road = _road(seed)
+    params = VehicleParams()
+    steps = _drift_steps(10.0, "left", 0.4, _excursion(road, params, 1))
+    profile = LateralProfile(road.lane_centre(1), weaves=_gentle_weave(seed), steps=steps)
+    knobs = Nuisances(
+        pixel_noise=0.04,
+        noise_cell_px=4,
+        flicker=0.2,
+        worn_prob=0.1,
+        dropout_prob=0.15,
+        blobs_per_map=0.5,
+        blob_gain=(0.2, 0.5),
+    )
+    return _scenario(
+        "night",
+        "night, 100 km/h: low confidence, noise and flicker; weaving and a drift out left "
+        "at 0.4 m/s",
+        seed,
+        road,
+        profile,
+        HIGHWAY_SPEED_KMH,
+        _drift_end(steps) + TAIL_S + 5.0,
+        nuisances=knobs,
+        response=night_response(),
+        night=True,
+        tags=frozenset({"noisy", "departure"}),
+    )
+
+
+def roadworks(seed: int = 0) -> Scenario:
+    road = roadworks_road(_road(seed))
+    profile = LateralProfile(road.lane_centre(1), weaves=_gentle_weave(seed))
+    knobs = Nuisances(ghost_offset_m=0.9, ghost_gain=0.55, seams_per_km=6.0, worn_prob=0.1)
+    return _scenario(
+        "roadworks",
+        "road works, 80 km/h: thick markings, old markings 0.9 m to the right, tar seams",
+        seed,
+        road,
+        profile,
+        80.0,
+        25.0,
+        nuisances=knobs,
+        tags=frozenset({"noisy", "no_departure"}),
+    )
+
+
+def occlusion(seed: int = 0) -> Scenario:
+    road = _road(seed)
+    profile = LateralProfile(road.lane_centre(1), weaves=_gentle_weave(seed))
+    # One car ahead in the lane, weaving across it, and one in the lane to the right.
+    ahead = Occluder()
+    beside = Occluder(gap=7.0, gap_amplitude=3.0, lateral=-3.6, lateral_amplitude=0.8, period=7.0)
+    knobs = Nuisances(occluders=(ahead, beside))
+    return _scenario(
+        "occlusion",
+        "100 km/h behind a vehicle that weaves across the lane and beside one in the next lane, "
+        "both hiding parts of the markings",
+        seed,
+        road,
+        profile,
+        HIGHWAY_SPEED_KMH,
+        25.0,
+        nuisances=knobs,
+        tags=frozenset({"noisy", "no_departure"}),
+    )
+
+
+def noisy(seed: int = 0) -> Scenario:
+    road = _road(seed)
+    profile = LateralProfile(road.lane_centre(1), weaves=_gentle_weave(seed))
+    knobs = Nuisances(
+        pixel_noise=0.05,
+        noise_cell_px=2,
+        blur_sigma=1.5,
+        flicker=0.1,
+        worn_prob=0.2,
+        dropout_prob=0.2,
+        blobs_per_map=1.0,
+        arrow_spacing_m=60.0,
+        seams_per_km=4.0,
+    )
+    return _scenario(
+        "noisy",
+        "100 km/h lane keeping with every generic nuisance: noise, blur, worn dashes, dropouts, "
+        "blobs, arrows, tar seams",
+        seed,
+        road,
+        profile,
+        HIGHWAY_SPEED_KMH,
+        25.0,
+        nuisances=knobs,
+        tags=frozenset({"noisy", "no_departure"}),
+    )
+
+
+def unfamiliar_road(seed: int = 0) -> Scenario:
+    road = _road(seed)
+    params = VehicleParams()
+    steps = _drift_steps(10.0, "right", 0.3, _excursion(road, params, 1))
+    profile = LateralProfile(road.lane_centre(1), weaves=_gentle_weave(seed), steps=steps)
+    knobs = Nuisances(
+        pixel_noise=0.03,
+        noise_cell_px=4,
+        flicker=0.15,
+        worn_prob=0.15,
+        dropout_prob=0.1,
+        blobs_per_map=1.5,
+        blob_gain=(0.2, 0.5),
+    )
+    return _scenario(
+        "unfamiliar_road",
+        "the degraded network of an unfamiliar road (lower peaks, wider ridges, weak far field); "
+        "weaving and a drift out right at 0.3 m/s",
+        seed,
+        road,
+        profile,
+        HIGHWAY_SPEED_KMH,
+        _drift_end(steps) + TAIL_S + 5.0,
+        nuisances=knobs,
+        response=unfamiliar_response(),
+        tags=frozenset({"degraded", "departure"}),
+    )
+
+
+def _check_side(side: str) -> None:
+    if side not in ("left", "right"):
+        raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+
+
+def _registry() -> dict[str, Callable[[int], Scenario]]:
+    reg: dict[str, Callable[[int], Scenario]] = {"lane_keeping": lane_keeping}
+    for side in ("left", "right"):
+        for speed in DRIFT_SPEEDS_KMH:
+            for rate in DRIFT_RATES_MPS:
+                name = f"drift_{side}_{rate:g}mps_{speed:g}kmh"
+                reg[name] = partial(_drift_named, side, rate, speed)
+    for radius, turn in zip(CURVE_RADII_M, ("left", "right"), strict=True):
+        for side in ("left", "right"):
+            reg[f"curve_r{radius:g}_drift_{side}"] = partial(_curve_named, radius, side, turn)
+    reg["lane_change_left"] = partial(_lane_change_named, "left")
+    reg["lane_change_right"] = partial(_lane_change_named, "right")
+    reg["below_speed_gate"] = below_speed_gate
+    reg["night"] = night
+    reg["roadworks"] = roadworks
+    reg["occlusion"] = occlusion
+    reg["noisy"] = noisy
+    reg["unfamiliar_road"] = unfamiliar_road
+    return reg
+
+
+def _drift_named(side: str, rate: float, speed: float, seed: int = 0) -> Scenario:
+    return drift(side, rate, speed, seed=seed)
+
+
+def _curve_named(radius: float, side: str, turn: str, seed: int = 0) -> Scenario:
+    return curve_drift(radius, side, turn=turn, seed=seed)
+
+
+def _lane_change_named(side: str, seed: int = 0) -> Scenario:
+    return lane_change(side, seed=seed)
+
+
+SCENARIOS: dict[str, Callable[[int], Scenario]] = _registry()
+
+
+def scenario_names(tag: str | None = None) -> list[str]:
+    """Names of the named scenarios (with ``tag`` among their tags, if given)."""
+    if tag is None:
+        return list(SCENARIOS)
+    return [n for n in SCENARIOS if tag in make_scenario(n).tags]
+
+
+def make_scenario(name: str, seed: int = 0) -> Scenario:
+    """Build the named scenario for ``seed``."""
+    try:
+        factory = SCENARIOS[name]
+    except KeyError:
+        raise ValueError(
+            f"unknown scenario {name!r}; known scenarios: {', '.join(SCENARIOS)}"
+        ) from None
+    return factory(seed)
+
+
+def with_response(scenario: Scenario, response: ResponseModel) -> Scenario:
+    """The same drive seen by another network response (e.g. ``unfamiliar_response()``)."""
+    sim = scenario.simulator
+    renderer = MapRenderer(
+        sim.renderer.camera, sim.renderer.map_size, response, sim.renderer.crop_rows
+    )
+    new_sim = replace(sim, renderer=renderer)
+    return Scenario(
+        name=scenario.name,
+        description=scenario.description,
+        simulator=new_sim,
+        duration=scenario.duration,
+        fps=scenario.fps,
+        seed=scenario.seed,
+        tags=scenario.tags,
+    )

@@ -1,0 +1,283 @@
+"""Per-frame geometry: where each road marking appears in the image, row by row.
+
+For one vehicle state, every marking is sampled on the road ahead, moved into the vehicle frame,
+projected with the camera model and resampled at whole image rows. The renderer draws the
+network's response from these rows; the ground truth takes its lane polylines (camera pixels)
+from the same projection.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pyroneld.synth.camera import CameraModel
+from pyroneld.synth.road import Marking, MarkingStyle, Road
+from pyroneld.synth.vehicle import VehicleState
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+# Distances ahead of the vehicle at which markings are sampled (m): dense near the camera, where
+# one metre spans many image rows, sparse far away. Between samples the image polyline is
+# linear; on a 600 m radius that is off the true curve by under 0.01 px at every distance.
+NEAR_STEP_M = 0.25
+NEAR_LIMIT_M = 10.0
+MID_STEP_M = 1.0
+MID_LIMIT_M = 60.0
+FAR_STEP_M = 4.0
+START_AHEAD_M = 0.5
+# Farthest road distance drawn in the maps (m). In the CULane sample the network's ridges reach
+# the vanishing point (docs/SYNTH.md); 300 m is within 1.2 rows of the horizon at map scale.
+DEFAULT_MAX_DISTANCE_M = 300.0
+# CULane annotations stop short of the horizon: in the sample the ground-truth lines end a median
+# of 18 camera rows below the vanishing point (docs/SYNTH.md).
+GT_TOP_MARGIN_ROWS = 18.0
+# CULane ground truth holds one point every 10 camera rows, from the bottom edge (row = height).
+GT_ROW_STEP = 10.0
+
+
+@dataclass(frozen=True)
+class MarkingRows:
+    """One marking resampled at whole rows of an image.
+
+    ``rows``: row indices (top to bottom); ``x``: column of the marking centre; ``paint``:
+    horizontal width of the paint (px); ``slope``: dx/dy of the centre line (px per row);
+    ``s``: road arc length of the marking point (m); ``distance``: distance ahead of the
+    vehicle (m). All arrays have the length of ``rows``.
+    """
+
+    rows: IntArray
+    x: FloatArray
+    paint: FloatArray
+    slope: FloatArray
+    s: FloatArray
+    distance: FloatArray
+
+    @property
+    def empty(self) -> bool:
+        return self.rows.size == 0
+
+
+@dataclass(frozen=True)
+class ProjectedMarking:
+    """A marking sampled ahead of the vehicle and projected into camera pixels."""
+
+    marking: Marking
+    u: FloatArray  # camera column of the centre line
+    v: FloatArray  # camera row of the centre line
+    u_left: FloatArray  # camera column of the left paint edge
+    v_left: FloatArray
+    u_right: FloatArray
+    v_right: FloatArray
+    s: FloatArray  # arc length of the samples (m)
+    forward: FloatArray  # distance ahead of the vehicle reference point (m)
+
+    @property
+    def style(self) -> MarkingStyle:
+        return self.marking.style
+
+    def rows(self, scale_x: float, scale_y: float, first_row: int, height: int) -> MarkingRows:
+        """Resample at whole rows of an image scaled by (scale_x, scale_y) from the camera's.
+
+        Only rows ``first_row .. height - 1`` that the marking's visible part covers are kept.
+        """
+        run = _visible_run(self.v)
+        if run.stop - run.start < 2:
+            return _no_rows()
+        # Samples run near to far (rows decreasing); np.interp needs increasing rows.
+        v = self.v[run][::-1] * scale_y
+        u = self.u[run][::-1] * scale_x
+        s = self.s[run][::-1]
+        fwd = self.forward[run][::-1]
+        lo = max(int(np.ceil(v[0])), first_row)
+        hi = min(int(np.floor(v[-1])), height - 1)
+        if hi < lo:
+            return _no_rows()
+        rows = np.arange(lo, hi + 1, dtype=np.int64)
+        rf = rows.astype(np.float64)
+        x = np.interp(rf, v, u)
+        xl = _edge(self.u_left, self.v_left, run, rf, scale_x, scale_y)
+        xr = _edge(self.u_right, self.v_right, run, rf, scale_x, scale_y)
+        paint = np.abs(xr - xl)
+        slope = np.gradient(x) if x.size > 1 else np.zeros_like(x)
+        return MarkingRows(
+            rows=rows,
+            x=x,
+            paint=paint,
+            slope=slope,
+            s=np.interp(rf, v, s),
+            distance=np.interp(rf, v, fwd),
+        )
+
+    def polyline(
+        self, max_forward: float, row_step: float = GT_ROW_STEP, bottom: float | None = None
+    ) -> FloatArray:
+        """Camera-pixel points (x, y) of the centre line every ``row_step`` rows, from ``bottom``
+        upwards, for the part at most ``max_forward`` m ahead; shape (N, 2)."""
+        run = _visible_run(self.v)
+        v = self.v[run]
+        u = self.u[run]
+        near = self.forward[run] <= max_forward
+        v, u = v[near][::-1], u[near][::-1]
+        if v.size < 2:
+            return np.zeros((0, 2))
+        start = v[-1] if bottom is None else min(bottom, v[-1])
+        ys = np.arange(start, v[0], -row_step)
+        if ys.size == 0:
+            return np.zeros((0, 2))
+        xs = np.interp(ys, v, u)
+        return np.column_stack([xs, ys])
+
+
+def sample_distances(max_distance: float) -> FloatArray:
+    """Distances ahead (m) at which markings are sampled."""
+    near = np.arange(START_AHEAD_M, NEAR_LIMIT_M, NEAR_STEP_M)
+    mid = np.arange(NEAR_LIMIT_M, MID_LIMIT_M, MID_STEP_M)
+    far = np.arange(MID_LIMIT_M, max_distance + FAR_STEP_M, FAR_STEP_M)
+    return np.concatenate([near, mid, far])
+
+
+def world_to_vehicle(
+    state: VehicleState, x: FloatArray, y: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """World points (m) in the vehicle frame of ``state`` (x forward, y left)."""
+    dx = x - state.x
+    dy = y - state.y
+    c, s = np.cos(state.yaw), np.sin(state.yaw)
+    return dx * c + dy * s, -dx * s + dy * c
+
+
+def project_markings(
+    road: Road,
+    state: VehicleState,
+    camera: CameraModel,
+    markings: Sequence[Marking],
+    max_distance: float = DEFAULT_MAX_DISTANCE_M,
+) -> list[ProjectedMarking]:
+    """Sample and project ``markings`` (road markings or false lines) for one vehicle state.
+
+    Markings without an ``s`` limit share one sampling of the road; limited ones (false lines,
+    road-works paint) are sampled over their own extent.
+    """
+    ahead = sample_distances(max_distance)
+    s_grid = state.s + ahead
+    cx, cy, heading = road.pose(s_grid)
+    sin_h, cos_h = np.sin(heading), np.cos(heading)
+    out: list[ProjectedMarking | None] = [None] * len(markings)
+    # Markings over the whole grid: one vectorised projection of (markings, 3 lines, samples).
+    full = [
+        i for i, mk in enumerate(markings) if not (np.isfinite(mk.s_start) or np.isfinite(mk.s_end))
+    ]
+    if full:
+        d = np.stack([_three_lines(markings[i], s_grid) for i in full])
+        u, v, fwd = _project(state, camera, cx, cy, sin_h, cos_h, d)
+        for n, i in enumerate(full):
+            out[i] = _projected(markings[i], u[n], v[n], fwd[n], s_grid)
+    for i, mk in enumerate(markings):
+        if out[i] is not None:
+            continue
+        sel = (s_grid >= mk.s_start) & (s_grid <= mk.s_end)
+        if np.count_nonzero(sel) < 2:
+            continue
+        s = s_grid[sel]
+        d = _three_lines(mk, s)[None]
+        u, v, fwd = _project(state, camera, cx[sel], cy[sel], sin_h[sel], cos_h[sel], d)
+        out[i] = _projected(mk, u[0], v[0], fwd[0], s)
+    return [pm for pm in out if pm is not None]
+
+
+def _three_lines(mk: Marking, s: FloatArray) -> FloatArray:
+    """Lateral offsets of the centre line and the left and right paint edges, shape (3, N)."""
+    d = mk.lateral(s)
+    half = 0.5 * mk.style.width
+    return np.stack([d, d + half, d - half])
+
+
+def _project(
+    state: VehicleState,
+    camera: CameraModel,
+    cx: FloatArray,
+    cy: FloatArray,
+    sin_h: FloatArray,
+    cos_h: FloatArray,
+    d: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    wx, wy = world_to_vehicle(state, cx - d * sin_h, cy + d * cos_h)
+    u, v = camera.ground_to_image(wx, wy)
+    return u, v, wx
+
+
+def _projected(
+    mk: Marking, u: FloatArray, v: FloatArray, fwd: FloatArray, s: FloatArray
+) -> ProjectedMarking:
+    return ProjectedMarking(
+        marking=mk,
+        u=u[0],
+        v=v[0],
+        u_left=u[1],
+        v_left=v[1],
+        u_right=u[2],
+        v_right=v[2],
+        s=s,
+        forward=fwd[0],
+    )
+
+
+def map_markings(road: Road, lane: int) -> tuple[int | None, int | None, int | None, int | None]:
+    """Road-marking index shown by each of the K = 4 maps for a vehicle in ``lane``.
+
+    Maps are far-left, ego-left, ego-right, far-right relative to the current lane (spec
+    section 1): the ego lane's markings are ``lane`` and ``lane + 1``; None where the road has
+    no such marking.
+    """
+    out: list[int | None] = []
+    for j in (lane - 1, lane, lane + 1, lane + 2):
+        out.append(j if 0 <= j < road.n_markings else None)
+    return out[0], out[1], out[2], out[3]
+
+
+def _visible_run(v: FloatArray) -> slice:
+    """The first run of samples (near to far) that are visible and climb the image.
+
+    On the roads this package builds a marking never turns back towards the camera within the
+    drawn range; the cut only guards against degenerate geometry.
+    """
+    finite = np.isfinite(v)
+    if not np.any(finite):
+        return slice(0, 0)
+    first = int(np.argmax(finite))
+    tail = v[first:]
+    bad = ~np.isfinite(tail[1:]) | (np.diff(tail) >= 0.0)
+    stop = int(np.argmax(bad)) + 1 if np.any(bad) else tail.size
+    return slice(first, first + stop)
+
+
+def _edge(
+    u: FloatArray, v: FloatArray, run: slice, rows: FloatArray, scale_x: float, scale_y: float
+) -> FloatArray:
+    vv = v[run][::-1] * scale_y
+    uu = u[run][::-1] * scale_x
+    ok = np.isfinite(vv)
+    if np.count_nonzero(ok) < 2:
+        return np.full(rows.shape, np.nan)
+    vv, uu = vv[ok], uu[ok]
+    if np.any(np.diff(vv) <= 0.0):
+        order = np.argsort(vv, kind="stable")
+        vv, uu = vv[order], uu[order]
+    return np.interp(rows, vv, uu)
+
+
+def _no_rows() -> MarkingRows:
+    empty_f = np.zeros(0)
+    return MarkingRows(
+        rows=np.zeros(0, dtype=np.int64),
+        x=empty_f,
+        paint=empty_f,
+        slope=empty_f,
+        s=empty_f,
+        distance=empty_f,
+    )
