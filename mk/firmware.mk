@@ -165,3 +165,16 @@ fuzz: build/fuzz/fuzz_roneld
 	$< -max_total_time=$(FUZZ_SECONDS) -max_len=$(FUZZ_MAX_LEN) -timeout=10 -rss_limit_mb=2048 \
 	  -artifact_prefix=build/fuzz/artifacts/ -print_final_stats=1 build/fuzz/corpus fuzz/corpus \
 	  || { echo "fuzz: FAILED: crash input in build/fuzz/artifacts/; copy it to fuzz/regressions/"; exit 1; }
+
+# ---------------------------------------------------------------- static analysis
+CPPCHECK_FLAGS := --addon=misra --std=c99 --enable=warning,style,performance,portability \
+  --error-exitcode=1 --inline-suppr --quiet --platform=arm32-wchar_t4 -URONELD_USER_CONFIG_FILE \
+  --suppressions-list=tools/embedded/cppcheck-suppressions.txt
+
+static-analysis:
+	@command -v cppcheck >/dev/null || { echo "static-analysis: cppcheck not found (Debian: cppcheck)"; exit 1; }
+	@command -v clang-tidy >/dev/null || { echo "static-analysis: clang-tidy not found (Debian: clang-tidy)"; exit 1; }
+	cppcheck $(CPPCHECK_FLAGS) $(LIB_CPPFLAGS) -Ilibroneld/src $(LIB_SRCS)
+	clang-tidy --config-file=tools/embedded/clang-tidy.yaml --quiet $(LIB_SRCS) -- -std=c99 $(LIB_CPPFLAGS) 2>&1 \
+	  | grep -v -E '^[0-9]+ warnings? generated\.$$'; test $${PIPESTATUS[0]} -eq 0
+	@echo "static-analysis: cppcheck (MISRA C:2012 addon) and clang-tidy clean on $(words $(LIB_SRCS)) files"
