@@ -689,9 +689,10 @@ def lane_build(maps, uint32_t map, float threshold_raw, config, str layout="chw"
     cdef roneld_config_t c
     _config_from(config, &c)
     cdef roneld_lane_t l
+    cdef roneld_work_t work
     cdef roneld_status_t st
     with nogil:
-        st = roneld_lane_build(&mp.m, map, threshold_raw, &c, &l)
+        st = roneld_lane_build(&mp.m, map, threshold_raw, &c, &work, &l)
     _check(st, f"map {map}, threshold {threshold_raw}")
     return _lane_from(&l) if l.present else None
 
@@ -769,6 +770,7 @@ def _null_pointer_statuses():
     cdef roneld_maps_t m
     cdef roneld_result_t r
     cdef roneld_lane_t l
+    cdef roneld_work_t work
     cdef float f = 0
     cdef size_t n = 0
     cdef uint32_t u = 0
@@ -795,5 +797,6 @@ def _null_pointer_statuses():
         "roneld_r2_f32": roneld_r2_f32(NULL, NULL, 1, &f),
         "roneld_weight_next_f32": roneld_weight_next_f32(NULL, RONELD_WEIGHT_NEW, 0, 0, &f),
         "roneld_extract_points": roneld_extract_points(&m, 0, 1, NULL, 0, &u),
-        "roneld_lane_build": roneld_lane_build(&m, 0, 1, &c, NULL),
+        "roneld_lane_build(lane)": roneld_lane_build(&m, 0, 1, &c, &work, NULL),
+        "roneld_lane_build(work)": roneld_lane_build(&m, 0, 1, &c, NULL, &l),
     }

@@ -118,6 +118,9 @@ cdef extern from "roneld.h" nogil:
         uint8_t n_tracked
         uint8_t n_points[RONELD_MAX_MAPS]
 
+    ctypedef struct roneld_work_t:
+        float x[RONELD_MAX_POINTS]
+
     ctypedef struct roneld_tracker_t:
         roneld_config_t cfg
         uint32_t frame
@@ -151,7 +154,7 @@ cdef extern from "roneld_stages.h" nogil:
                                        roneld_point_t *point)
     roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map,
                                       float threshold_raw, const roneld_config_t *cfg,
-                                      roneld_lane_t *lane)
+                                      roneld_work_t *work, roneld_lane_t *lane)
     float roneld_lane_distance_f32(float a1, float b1, float a2, float b2, float height)
 
     ctypedef enum roneld_weight_event_t:

@@ -47,7 +47,8 @@ roneld_status_t roneld_threshold(const roneld_maps_t *maps, float *threshold, fl
  * pixels, confidence normalised, sigma 0) top to bottom into `points`.
  * Returns RONELD_OK, an error of roneld_maps_check(), RONELD_ERR_MAP_COUNT
  * (map >= K), RONELD_ERR_ARG (threshold not finite or <= 0) or
- * RONELD_ERR_BUFFER (more points than capacity; `count` = points found so far).
+ * RONELD_ERR_BUFFER (more points than capacity; the first `capacity` points are
+ * written and `count` = capacity).
  */
 roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
                                       roneld_point_t *points, uint32_t capacity, uint32_t *count);
@@ -91,6 +92,7 @@ roneld_status_t roneld_point_sigma(const roneld_maps_t *maps, uint32_t map, floa
 /*
  * 2.2-2.5: build the lane of map `map` at `threshold_raw`: extract points,
  * discard short lanes, curve test, outlier removal, fits, point variance.
+ * `work` is the caller's scratch (kept off the stack for small targets).
  * `lane` receives points, line, curve flag, sigma, confidence and
  * lane->weight = the frame weight w_f = psi c N (2.7); extent = own points.
  * lane->present is 0 when the map yields no lane (too few points).
@@ -98,7 +100,8 @@ roneld_status_t roneld_point_sigma(const roneld_maps_t *maps, uint32_t map, floa
  * roneld_config_check().
  */
 roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
-                                  const roneld_config_t *cfg, roneld_lane_t *lane);
+                                  const roneld_config_t *cfg, roneld_work_t *work,
+                                  roneld_lane_t *lane);
 
 /*
  * 2.6: RMS horizontal distance between lines x = a1*y + b1 and x = a2*y + b2

@@ -53,40 +53,55 @@ static void extract_window(uint32_t x, uint32_t width, uint32_t *left, uint32_t 
     *right = h < width ? h : width;
 }
 
-uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
-                             roneld_work_t *work)
+/* The scan of spec 2.2. Writes the first `cap` points through the strided
+ * pointers x/y/c (stride in floats) and returns how many points the map has. */
+static uint32_t extract_scan(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                             float *x_out, float *y_out, float *c_out, size_t stride, uint32_t cap)
 {
-    uint32_t stride = maps->height / RONELD_STRIDE_DIVISOR;
-    stride = stride < 1U ? 1U : stride;
+    uint32_t block = maps->height / RONELD_STRIDE_DIVISOR;
+    block = block < 1U ? 1U : block;
     uint32_t left = 0U;
     uint32_t right = maps->width;
     uint32_t n = 0U;
     uint32_t row = 0U;
-    while (row < maps->height && n < RONELD_MAX_POINTS) {
+    while (row < maps->height) {
         if (!extract_row_has(maps, map, row, left, right, threshold_raw)) {
             row += 1U;
             continue;
         }
-        uint32_t end = row + stride < maps->height ? row + stride : maps->height;
+        uint32_t end = row + block < maps->height ? row + block : maps->height;
         uint32_t x;
         uint32_t y;
         float v;
         extract_block_max(maps, map, row, end, left, right, &x, &y, &v);
-        work->x[n] = (float)x;
-        work->y[n] = (float)y;
-        work->c[n] = roneld_map_value(maps, map, y, x);
-        work->s[n] = 0.0f;
+        if (n < cap) {
+            x_out[(size_t)n * stride] = (float)x;
+            y_out[(size_t)n * stride] = (float)y;
+            c_out[(size_t)n * stride] = roneld_map_value(maps, map, y, x);
+        }
         ++n;
         extract_window(x, maps->width, &left, &right);
-        row += stride + 1U; /* the row after the block is skipped (RONELD's behaviour) */
+        row += block + 1U; /* the row after the block is skipped (RONELD's behaviour) */
     }
-    /* a block of `stride` rows plus one skipped row per point: at most 20 points */
-    RONELD_ASSERT(row >= maps->height);
     return n;
 }
 
-roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
-                                      roneld_point_t *points, uint32_t capacity, uint32_t *count)
+uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                             roneld_work_t *work)
+{
+    uint32_t n = extract_scan(maps, map, threshold_raw, work->x, work->y, work->c, 1U,
+                              RONELD_MAX_POINTS);
+    /* a block of H/20 rows plus one skipped row per point: at most 20 points */
+    RONELD_ASSERT(n <= RONELD_MAX_POINTS);
+    for (uint32_t i = 0U; i < n; ++i) {
+        work->s[i] = 0.0f;
+    }
+    return n;
+}
+
+roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map,
+                                      float threshold_raw, roneld_point_t *points,
+                                      uint32_t capacity, uint32_t *count)
 {
     roneld_status_t st = roneld_maps_check(maps);
     if (st != RONELD_OK) {
@@ -101,13 +116,11 @@ roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map, f
     if (!(threshold_raw > 0.0f) || !(threshold_raw <= FLT_MAX)) {
         return RONELD_ERR_ARG;
     }
-    roneld_work_t work;
-    uint32_t n = roneld_extract_work(maps, map, threshold_raw, &work);
+    const size_t stride = sizeof(roneld_point_t) / sizeof(float);
+    uint32_t n = extract_scan(maps, map, threshold_raw, &points[0].x, &points[0].y,
+                              &points[0].confidence, stride, capacity);
     uint32_t m = n < capacity ? n : capacity;
     for (uint32_t i = 0U; i < m; ++i) {
-        points[i].x = work.x[i];
-        points[i].y = work.y[i];
-        points[i].confidence = work.c[i];
         points[i].sigma = 0.0f;
     }
     *count = m;

@@ -60,20 +60,10 @@ static uint32_t lane_drop_outliers(roneld_work_t *w, uint32_t n, float a, float 
     return n;
 }
 
-/* Unit normal of point i: of the line for straight lanes, of the local
- * direction p[i+1] - p[i-1] (one-sided at the ends) for curves. Oriented
- * with a positive x component. */
-static void lane_normal(const float *x, const float *y, uint32_t n, uint32_t i, uint8_t curve,
-                        float a, float *nx, float *ny)
+/* Unit normal of the direction (dx, dy), oriented with a positive x
+ * component; (1, 0) for a zero direction. */
+static void lane_normal(float dx, float dy, float *nx, float *ny)
 {
-    float dx = a;
-    float dy = 1.0f;
-    if (curve && n >= 2U) {
-        uint32_t lo = i > 0U ? i - 1U : 0U;
-        uint32_t hi = i + 1U < n ? i + 1U : n - 1U;
-        dx = x[hi] - x[lo];
-        dy = y[hi] - y[lo];
-    }
     float len = sqrtf(dx * dx + dy * dy);
     if (!(len > 0.0f)) {
         dx = 0.0f;
@@ -117,22 +107,31 @@ static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_
                           roneld_work_t *w, uint32_t n, uint8_t curve, float *a, float *b,
                           float *sigma)
 {
-    float nxs[RONELD_MAX_POINTS];
-    float nys[RONELD_MAX_POINTS];
     float limit = cfg->search_limit_ratio * (float)maps->width;
     uint8_t move = cfg->use_variance;
     uint8_t subpixel = (uint8_t)(cfg->use_variance && cfg->use_subpixel);
-    /* all normals from the points as they were before any of them moved */
+    float nx;
+    float ny;
+    lane_normal(*a, 1.0f, &nx, &ny); /* straight lanes: the line's normal */
+    /* curves: the normal of p[i+1] - p[i-1] from the points as extracted, before
+     * any of them moved; (px, py) keeps point i-1's original position */
+    float px = w->x[0];
+    float py = w->y[0];
     for (uint32_t i = 0U; i < n; ++i) {
-        lane_normal(w->x, w->y, n, i, curve, *a, &nxs[i], &nys[i]);
-    }
-    for (uint32_t i = 0U; i < n; ++i) {
+        if (curve) {
+            uint32_t hi = i + 1U < n ? i + 1U : i;
+            float lo_x = i > 0U ? px : w->x[i];
+            float lo_y = i > 0U ? py : w->y[i];
+            lane_normal(w->x[hi] - lo_x, w->y[hi] - lo_y, &nx, &ny);
+        }
+        px = w->x[i];
+        py = w->y[i];
         roneld_point_t p;
         p.x = w->x[i];
         p.y = w->y[i];
         p.confidence = w->c[i];
         p.sigma = 0.0f;
-        roneld_point_sigma_work(maps, map, nxs[i], nys[i], limit, move, subpixel, &p);
+        roneld_point_sigma_work(maps, map, nx, ny, limit, move, subpixel, &p);
         w->x[i] = p.x;
         w->y[i] = p.y;
         w->c[i] = p.confidence;
@@ -190,7 +189,8 @@ uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, float t
 }
 
 roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
-                                  const roneld_config_t *cfg, roneld_lane_t *lane)
+                                  const roneld_config_t *cfg, roneld_work_t *work,
+                                  roneld_lane_t *lane)
 {
     roneld_status_t st = roneld_maps_check(maps);
     if (st != RONELD_OK) {
@@ -200,7 +200,7 @@ roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float
     if (st != RONELD_OK) {
         return st;
     }
-    if (lane == NULL) {
+    if (lane == NULL || work == NULL) {
         return RONELD_ERR_NULL;
     }
     if (map >= maps->count) {
@@ -209,9 +209,8 @@ roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float
     if (!(threshold_raw > 0.0f) || !(threshold_raw <= FLT_MAX)) {
         return RONELD_ERR_ARG;
     }
-    roneld_work_t work;
     roneld_lane_info_t info;
-    uint32_t n = roneld_lane_build_work(maps, map, threshold_raw, cfg, &work, &info);
+    uint32_t n = roneld_lane_build_work(maps, map, threshold_raw, cfg, work, &info);
     /* zero every byte, padding included, so results compare bytewise */
     unsigned char *raw = (unsigned char *)lane;
     for (size_t i = 0U; i < sizeof(*lane); ++i) {
@@ -230,13 +229,13 @@ roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float
         lane->map_index = (uint8_t)map;
         lane->n_points = (uint8_t)n;
         for (uint32_t i = 0U; i < n; ++i) {
-            lane->points[i].x = work.x[i];
-            lane->points[i].y = work.y[i];
-            lane->points[i].confidence = work.c[i];
-            lane->points[i].sigma = work.s[i];
+            lane->points[i].x = work->x[i];
+            lane->points[i].y = work->y[i];
+            lane->points[i].confidence = work->c[i];
+            lane->points[i].sigma = work->s[i];
         }
-        lane->top_y = work.y[0];
-        lane->bottom_y = work.y[n - 1U];
+        lane->top_y = work->y[0];
+        lane->bottom_y = work->y[n - 1U];
     }
     return RONELD_OK;
 }

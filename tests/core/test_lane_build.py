@@ -188,3 +188,12 @@ def test_v2_lane_fit_uses_sigma_weights(maps_of, ridge) -> None:
     err_v2 = abs(lane_v2.x_at(150.0) - 150.0)
     err_conf = abs(lane_conf.x_at(150.0) - 150.0)
     assert err_v2 < err_conf
+
+
+def test_hesse_to_line_is_accurate_over_the_lane_angle_range() -> None:
+    # libroneld's own sin/cos (no libm argument reduction): compare with numpy
+    for theta in np.linspace(-1.5, 1.5, 301):
+        a, b = stages.hesse_to_line(100.0, float(theta))
+        t32 = float(np.float32(theta))
+        assert a == pytest.approx(-math.tan(t32), rel=2e-6, abs=1e-6)
+        assert b == pytest.approx(100.0 / math.cos(t32), rel=2e-6)
