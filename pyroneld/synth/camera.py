@@ -20,7 +20,7 @@ camera pixels maps to map pixels by the same plain scaling the evaluation uses (
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -246,7 +246,4 @@ def _rotation(pitch: float, yaw: float) -> FloatArray:
 
 
 def _replace_size(cam: CameraModel, width: int, height: int) -> CameraModel:
-    params = cam.to_dict()
-    params["width"] = int(width)
-    params["height"] = int(height)
-    return CameraModel(**params)
+    return replace(cam, width=int(width), height=int(height))

@@ -45,10 +45,11 @@ def format_lane(points: NDArray[np.float64], width: int) -> str:
     return " ".join(f"{round(float(x), 3)!r} {round(float(y), 3)!r}" for x, y in points[inside])
 
 
-def exist_flags(maps: NDArray[np.uint8]) -> list[int]:
-    """Existence flag per map: 1 when its peak reaches EXIST_MIN_PEAK."""
-    peaks = maps.reshape(maps.shape[0], -1).max(axis=1)
-    return [int(p >= EXIST_MIN_PEAK * 255.0) for p in peaks]
+def exist_flags(maps: NDArray[np.generic]) -> list[int]:
+    """Existence flag per map (uint8 or float maps): 1 when its peak reaches EXIST_MIN_PEAK."""
+    full_scale = 255.0 if maps.dtype == np.uint8 else 1.0
+    peaks = maps.reshape(maps.shape[0], -1).max(axis=1).astype(np.float64)
+    return [int(p >= EXIST_MIN_PEAK * full_scale) for p in peaks]
 
 
 def write_culane_clip(

@@ -33,8 +33,9 @@ N_MAPS = 4
 # CULane networks are fed camera rows 240..589 (the top 240 rows are cut; the sample's maps are
 # zero in map rows 0..142 = 240 * 351 / 590, and 351 - 143 = 208 rows is ENet-SAD's output).
 CULANE_CROP_ROWS = 240.0
-# Measured on the sample (docs/SYNTH.md): ridge peaks 245-249 of 255 in the mid field.
-DEFAULT_PEAK = 246.0 / 255.0
+# Measured on the sample (docs/SYNTH.md): the ego maps peak at a median of 248 of 255; 250
+# before the mean filter's rounding of the ridge's top gives that median.
+DEFAULT_PEAK = 250.0 / 255.0
 # Gaussian blur of the network across a ridge, before the mean filter (px at 976 px map width);
 # fitted to the sample's ridge widths: full width at half maximum 11.5 px normal to the ridge
 # near the horizon and 13.5 px near the bottom, where the paint itself is ~10 px wide.
@@ -42,9 +43,10 @@ DEFAULT_SIGMA_PX = 4.0
 REFERENCE_MAP_WIDTH = 976.0
 # The ENet-SAD test script smooths each map with a 9 x 9 mean filter with zero padding.
 DEFAULT_BOX = 9
-# The response fades over the last rows before the horizon: in the sample the peak drops from
-# 246 to 228 nine rows below the vanishing point and to ~100 at two rows (docs/SYNTH.md).
-DEFAULT_FAR_FADE_ROWS = 3.0
+# The response fades over the last rows before the horizon: in the sample the peak is 230 nine
+# rows below the vanishing point and the ridge (at a third of its peak) ends 0.7 rows above it;
+# 2.5 rows reproduces both (231 and 0.4 rows, docs/SYNTH.md).
+DEFAULT_FAR_FADE_ROWS = 2.5
 # CULane-trained networks draw dashed lines as continuous ridges (the labels join the dashes);
 # along the sample's dashed ego-right line the peak varies by under 2 %, so gaps get 98 %.
 DEFAULT_GAP_FILL = 0.98
@@ -281,21 +283,24 @@ class MapRenderer:
         var_box = (resp.box**2 - 1) / 12.0
         amp *= np.sqrt(1.0 + var_box / var_n)
         sig_h = np.sqrt(var_h)
+        rows, x = mr.rows, mr.x
+        if rows[0] > self.crop_row:
+            rows, x, amp, sig_h = _end_cap(rows, x, amp, sig_h, mr.slope[0], sigma_n)
         half = int(min(np.ceil(PROFILE_EXTENT_SIGMA * float(sig_h.max())), MAX_HALF_WINDOW))
-        centre = np.rint(mr.x)
+        centre = np.rint(x)
         keep = (
             (amp > 0.0)
             & (centre - half <= self.width - 1)
             & (centre + half >= 0)
-            & (mr.rows >= self.crop_row)
+            & (rows >= self.crop_row)
         )
         if not np.any(keep):
             return
-        r = mr.rows[keep] - self.crop_row
+        r = rows[keep] - self.crop_row
         c0 = centre[keep].astype(np.int64)
         # Distance of every window column from the marking centre, in standard deviations.
         offs = np.arange(-half, half + 1, dtype=np.float32)
-        z = ((c0 - mr.x[keep]).astype(np.float32)[:, None] + offs) * (1.0 / sig_h[keep]).astype(
+        z = ((c0 - x[keep]).astype(np.float32)[:, None] + offs) * (1.0 / sig_h[keep]).astype(
             np.float32
         )[:, None]
         q = z * z
@@ -345,3 +350,32 @@ class MapRenderer:
         y1 = min(int(np.ceil(box.y1)) - self.crop_row, self.net_rows)
         if x1 > x0 and y1 > y0:
             view[:, y0:y1, x0:x1] *= np.float32(box.keep)
+
+
+def _end_cap(
+    rows: NDArray[np.int64],
+    x: FloatArray,
+    amp: FloatArray,
+    sig_h: FloatArray,
+    slope: float,
+    sigma_n: float,
+) -> tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]:
+    """Continue a ridge past its far end the way a network's blur rounds it off.
+
+    The network blurs along a line as well as across it, so its response runs on past the last
+    painted row and fades as a Gaussian of the same sigma, measured along the line.
+    """
+    step = float(np.sqrt(1.0 + slope * slope))  # px along the line per row
+    n = int(np.ceil(PROFILE_EXTENT_SIGMA * sigma_n / step))
+    if n < 1:
+        return rows, x, amp, sig_h
+    k = np.arange(n, 0, -1, dtype=np.float64)
+    fade = np.exp(-0.5 * (k * step / sigma_n) ** 2)
+    cap_rows = rows[0] - k.astype(np.int64)
+    cap_x = x[0] - slope * k
+    return (
+        np.concatenate([cap_rows, rows]),
+        np.concatenate([cap_x, x]),
+        np.concatenate([amp[0] * fade, amp]),
+        np.concatenate([np.full(n, sig_h[0]), sig_h]),
+    )

@@ -8,8 +8,9 @@ lane-departure warning can be checked against them.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -37,7 +38,7 @@ class LineCrossing:
     last time the rate of departure on that side was <= 0 before the crossing); ``t_cross``: time
     of the crossing (s); ``rate``: rate of departure at the crossing (m/s); ``speed``: vehicle
     speed (m/s); ``turn_signal``: the indicator at the crossing; ``curvature``: road curvature
-    at the vehicle (1/m).
+    at the vehicle (1/m); ``frame``: the first frame whose ground truth has DLC <= 0.
     """
 
     side: str
@@ -47,15 +48,12 @@ class LineCrossing:
     speed: float
     turn_signal: TurnSignal
     curvature: float
+    frame: int
 
     @property
     def intentional(self) -> bool:
         """True when the turn signal showed this side at the crossing (a lane change)."""
         return self.turn_signal.value == self.side
-
-    def frame(self, fps: float) -> int:
-        """Index of the first frame at or after the crossing."""
-        return int(np.ceil(self.t_cross * fps - 1e-9))
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -67,24 +65,28 @@ class LineCrossing:
             "turn_signal": self.turn_signal.value,
             "curvature": self.curvature,
             "intentional": self.intentional,
+            "frame": self.frame,
         }
 
 
 @dataclass(frozen=True)
 class LaneChange:
     """The vehicle centre crosses a marking at ``t`` (s), from lane ``from_lane`` to ``to_lane``
-    (0 = leftmost); from this moment the maps show the new lane's markings as ego lanes."""
+    (0 = leftmost); from this moment the maps show the new lane's markings as ego lanes.
+    ``frame`` is the first frame in the new lane."""
 
     t: float
     from_lane: int
     to_lane: int
-
-    def frame(self, fps: float) -> int:
-        """Index of the first frame in the new lane."""
-        return int(np.ceil(self.t * fps - 1e-9))
+    frame: int
 
     def to_dict(self) -> dict[str, Any]:
-        return {"t": self.t, "from_lane": self.from_lane, "to_lane": self.to_lane}
+        return {
+            "t": self.t,
+            "from_lane": self.from_lane,
+            "to_lane": self.to_lane,
+            "frame": self.frame,
+        }
 
 
 @dataclass
@@ -219,7 +221,8 @@ def _find_events(
             j = a.lane_index if left else a.lane_index + 1
             d_mark = float(road.marking_offsets()[j])
             tc = brentq(_centre_gap, t0, t1, args=(traj, d_mark), xtol=EVENT_TIME_TOL_S)
-            changes.append(LaneChange(float(tc), a.lane_index, b.lane_index))
+            first = _first_frame(float(tc), fps, partial(_in_lane, traj=traj, lane=b.lane_index))
+            changes.append(LaneChange(float(tc), a.lane_index, b.lane_index, first))
             continue
         for side in ("left", "right"):
             before = a.dlc_left if side == "left" else a.dlc_right
@@ -238,9 +241,26 @@ def _find_events(
                         speed=st.speed,
                         turn_signal=st.turn_signal,
                         curvature=st.curvature,
+                        frame=_first_frame(float(tc), fps, partial(_past, dlc, side, lane)),
                     )
                 )
     return tuple(crossings), tuple(changes)
+
+
+def _first_frame(t_event: float, fps: float, reached: Callable[[float], bool]) -> int:
+    """First frame index at or after ``t_event`` whose time satisfies ``reached``."""
+    i = max(int(np.floor(t_event * fps)), 0)
+    while not reached(i / fps):
+        i += 1
+    return i
+
+
+def _in_lane(t: float, traj: Trajectory, lane: int) -> bool:
+    return traj.road.lane_of(traj.profile.offset(t)) == lane
+
+
+def _past(dlc: Callable[[float, str, int], float], side: str, lane: int, t: float) -> bool:
+    return dlc(t, side, lane) <= 0.0
 
 
 def _centre_gap(t: float, traj: Trajectory, d_mark: float) -> float:

@@ -8,7 +8,8 @@ a three-lane road with 3.6 m lanes (the vehicle in the middle lane unless said o
 
 - ``lane_keeping``: 30 s at 100 km/h, gentle weaving (0.2 m, 9 s and 0.05 m, 3.7 s).
 - ``drift_{left,right}_{0.1,0.3,0.5,0.8}mps_{72,100}kmh``: from the lane centre, out over the
-  line at the given rate of departure until the tyre is 0.4 m past it, then back to the centre.
+  line at the given steady rate of departure until the tyre is 0.4 m past it, then a stop
+  (which goes rate * 0.5 s further) and back to the centre.
 - ``curve_r600_drift_{left,right}``, ``curve_r1200_drift_{left,right}``: the same at 0.5 m/s and
   100 km/h in a left-hand curve of 600 m and a right-hand curve of 1200 m radius.
 - ``lane_change_left``, ``lane_change_right``: a lane change with the turn signal on.
@@ -106,10 +107,15 @@ def _excursion(road: Road, params: VehicleParams, lane: int) -> float:
 
 
 def _drift_steps(t0: float, side: str, rate: float, distance: float) -> tuple[VelocityStep, ...]:
-    """Out from rest at ``t0`` at ``rate`` for ``distance`` m, pause, and back at the same rate."""
+    """Out from rest at ``t0`` at ``rate``, steady until ``distance`` m from the start, then
+    stop, pause and come back at the same rate.
+
+    Each cosine ramp covers ``rate * ramp / 2``; the ramp down starts once ``distance`` is
+    covered, so the rate is steady through any crossing before that point.
+    """
     sign = 1.0 if side == "left" else -1.0
     v = sign * rate
-    t_out = distance / rate  # each ramp covers rate * ramp / 2, so out-and-stop takes d / rate
+    t_out = distance / rate + DRIFT_RAMP_S / 2.0
     t1 = t0 + t_out
     t2 = t1 + DRIFT_RAMP_S + DRIFT_PAUSE_S
     t3 = t2 + t_out

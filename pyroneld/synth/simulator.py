@@ -202,11 +202,11 @@ class Simulator:
                 by_marking = {id(p.marking): p for p in proj}
                 for fl in active:
                     p = by_marking.get(id(fl.marking))
-                    k = false_line_map(self.road, state, lane, fl)
-                    if p is None or k is None:
+                    target = false_line_map(self.road, state, lane, fl)
+                    if p is None or target is None:
                         continue
                     rows = p.rows(sx, sy, rend.crop_row, rend.height)
-                    ridges.append(Ridge(k, rows, gain=fl.gain))
+                    ridges.append(Ridge(target, rows, gain=fl.gain))
         boxes = []
         for occ in knobs.occluders:
             hit = occluder_box(occ, t, self.road, state, self._lane0, rend.map_camera)
