@@ -49,10 +49,10 @@ typedef struct golden_probe_s {
 
 extern const uint32_t golden_count, golden_height, golden_width, golden_frames;
 extern const uint32_t golden_run_count, golden_probe_count;
-extern const uint8_t golden_maps[];           /* golden_frames x count x height x width, CHW */
-extern const golden_run_t golden_runs[];      /* golden_run_count */
-extern const golden_frame_t golden_expect[];  /* golden_run_count x golden_frames */
-extern const golden_probe_t golden_probes[];  /* golden_probe_count */
-extern float golden_scratch[];                /* count x height x width, for F32 / HWC runs */
+extern const uint8_t golden_maps[];          /* golden_frames x count x height x width, CHW */
+extern const golden_run_t golden_runs[];     /* golden_run_count */
+extern const golden_frame_t golden_expect[]; /* golden_run_count x golden_frames */
+extern const golden_probe_t golden_probes[]; /* golden_probe_count */
+extern float golden_scratch[];               /* count x height x width, for F32 / HWC runs */
 
 #endif /* FIRMWARE_GOLDEN_H */

@@ -5,10 +5,10 @@
  */
 #include "semihost.h"
 
-#define SH_SYS_WRITE0 0x04U        /* semihosting v2.0, 5.2.20 */
-#define SH_SYS_EXIT_EXTENDED 0x20U /* semihosting v2.0, 5.2.6 */
+#define SH_SYS_WRITE0           0x04U    /* semihosting v2.0, 5.2.20 */
+#define SH_SYS_EXIT_EXTENDED    0x20U    /* semihosting v2.0, 5.2.6 */
 #define SH_ADP_STOPPED_APP_EXIT 0x20026U /* reason code "application exit" */
-#define SH_DIGITS 12U              /* room for a 32-bit decimal with sign and NUL */
+#define SH_DIGITS               12U      /* room for a 32-bit decimal with sign and NUL */
 
 static uint32_t sh_call(uint32_t op, const void *arg)
 {

@@ -15,13 +15,13 @@
 
 #include "semihost.h"
 
-#define FW_CPACR 0xE000ED88U /* Coprocessor Access Control Register (B3.2.20) */
-#define FW_CFSR 0xE000ED28U  /* Configurable Fault Status Register (B3.2.15) */
-#define FW_HFSR 0xE000ED2CU  /* HardFault Status Register (B3.2.16) */
-#define FW_MMFAR 0xE000ED34U /* MemManage Fault Address Register (B3.2.17) */
-#define FW_BFAR 0xE000ED38U  /* BusFault Address Register (B3.2.18) */
-#define FW_FAULT_EXIT 99     /* exit status of a fault */
-#define FW_VECTORS 16U       /* the ARMv7-M system exceptions (B1.5.2); no IRQs used */
+#define FW_CPACR      0xE000ED88U /* Coprocessor Access Control Register (B3.2.20) */
+#define FW_CFSR       0xE000ED28U /* Configurable Fault Status Register (B3.2.15) */
+#define FW_HFSR       0xE000ED2CU /* HardFault Status Register (B3.2.16) */
+#define FW_MMFAR      0xE000ED34U /* MemManage Fault Address Register (B3.2.17) */
+#define FW_BFAR       0xE000ED38U /* BusFault Address Register (B3.2.18) */
+#define FW_FAULT_EXIT 99          /* exit status of a fault */
+#define FW_VECTORS    16U         /* the ARMv7-M system exceptions (B1.5.2); no IRQs used */
 
 /* Symbols of firmware/mps2.ld. */
 extern uint32_t __data_load__[], __data_start__[], __data_end__[];
@@ -35,12 +35,8 @@ void fw_fault(void);
 /* newlib's libc references these when linked with -nostartfiles. */
 void _init(void) __attribute__((weak));
 void _fini(void) __attribute__((weak));
-void _init(void)
-{
-}
-void _fini(void)
-{
-}
+void _init(void) {}
+void _fini(void) {}
 
 /* CPACR bits 20-23: full access to CP10 and CP11 (the FPU), then barriers. */
 void fw_reset(void)

@@ -21,10 +21,10 @@
 #include "semihost.h"
 #include "stack_meter.h"
 
-#define GOLDEN_TOL_PX 0.01f    /* px: 1/3 of the cache's 1/32 px point quantisation */
-#define GOLDEN_TOL_UNIT 1.0e-4f /* rad, px/row and [0, 1] confidences */
-#define GOLDEN_TOL_REL 1.0e-4f  /* relative, for weights */
-#define TEST_MAX_REPORTS 20U    /* mismatch lines printed before going quiet */
+#define GOLDEN_TOL_PX    0.01f   /* px: 1/3 of the cache's 1/32 px point quantisation */
+#define GOLDEN_TOL_UNIT  1.0e-4f /* rad, px/row and [0, 1] confidences */
+#define GOLDEN_TOL_REL   1.0e-4f /* relative, for weights */
+#define TEST_MAX_REPORTS 20U     /* mismatch lines printed before going quiet */
 
 static roneld_tracker_t test_tracker;
 static roneld_result_t test_result;

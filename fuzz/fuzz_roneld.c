@@ -26,20 +26,20 @@
 #include "roneld.h"
 #include "roneld_stages.h"
 
-#define FUZZ_HEADER 16U
-#define FUZZ_SMALL_H 48U    /* usual heights 1..48: fast, still >= 20 rows for the stride */
-#define FUZZ_SMALL_W 96U    /* usual widths 1..96 */
+#define FUZZ_HEADER     16U
+#define FUZZ_SMALL_H    48U /* usual heights 1..48: fast, still >= 20 rows for the stride */
+#define FUZZ_SMALL_W    96U /* usual widths 1..96 */
 #define FUZZ_MAX_FRAMES 4U
-#define FUZZ_MAX_PAD 3U     /* extra elements per row / map in padded layouts */
-#define FUZZ_HALF_PI 1.57079637f
-#define FUZZ_ANGLE_TOL 1e-5f
+#define FUZZ_MAX_PAD    3U /* extra elements per row / map in padded layouts */
+#define FUZZ_HALF_PI    1.57079637f
+#define FUZZ_ANGLE_TOL  1e-5f
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-#define FUZZ_CHECK(cond)                                                                          \
+#define FUZZ_CHECK(cond)                                                                           \
     do {                                                                                           \
         if (!(cond)) {                                                                             \
-            fprintf(stderr, "fuzz_roneld: check failed at line %d: %s\n", __LINE__, #cond);     \
+            fprintf(stderr, "fuzz_roneld: check failed at line %d: %s\n", __LINE__, #cond);        \
             abort();                                                                               \
         }                                                                                          \
     } while (0)
@@ -79,8 +79,8 @@ static void fuzz_geometry(const uint8_t *h, uint32_t *k, uint32_t *height, uint3
     }
     switch (h[4] >> 6) {
     case 3U:
-        *width = (*height > FUZZ_SMALL_H) ? (1U + ww % FUZZ_SMALL_W)
-                                          : (RONELD_MAX_WIDTH + (ww & 1U));
+        *width =
+            (*height > FUZZ_SMALL_H) ? (1U + ww % FUZZ_SMALL_W) : (RONELD_MAX_WIDTH + (ww & 1U));
         break;
     case 2U:
         *width = 0U;
@@ -208,12 +208,13 @@ static void fuzz_check_lane(const roneld_lane_t *l, uint32_t k, uint32_t height,
     FUZZ_CHECK(l->map_index < k);
     FUZZ_CHECK(!tracked || l->track_id >= 1U);
     FUZZ_CHECK(l->is_curve <= 1U && l->drawn_as_curve <= 1U && l->seen <= 1U);
-    const float f[] = {l->r, l->theta, l->a, l->b, l->top_y, l->bottom_y, l->sigma, l->confidence,
-                       l->weight};
+    const float f[] = {l->r,        l->theta, l->a,          l->b,     l->top_y,
+                       l->bottom_y, l->sigma, l->confidence, l->weight};
     for (size_t i = 0U; i < sizeof(f) / sizeof(f[0]); i++) {
         FUZZ_CHECK(fuzz_finite(f[i]));
     }
-    FUZZ_CHECK(l->theta > -FUZZ_HALF_PI - FUZZ_ANGLE_TOL && l->theta <= FUZZ_HALF_PI + FUZZ_ANGLE_TOL);
+    FUZZ_CHECK(l->theta > -FUZZ_HALF_PI - FUZZ_ANGLE_TOL &&
+               l->theta <= FUZZ_HALF_PI + FUZZ_ANGLE_TOL);
     FUZZ_CHECK(l->confidence >= 0.0f && l->confidence <= 1.0f);
     FUZZ_CHECK(l->weight >= 0.0f && l->sigma >= 0.0f);
     FUZZ_CHECK(l->top_y <= l->bottom_y);
@@ -336,7 +337,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         st = roneld_extract_points(&maps, 0U, thr_raw, pts, (uint32_t)(h[8] % 4U), &n);
         FUZZ_CHECK(st == RONELD_OK || st == RONELD_ERR_BUFFER);
         roneld_lane_t lane;
-        FUZZ_CHECK(roneld_lane_build(&maps, k - 1U, thr_raw, &cfg, &lane) == RONELD_OK);
+        roneld_work_t work;
+        FUZZ_CHECK(roneld_lane_build(&maps, k - 1U, thr_raw, &cfg, &work, &lane) == RONELD_OK);
         fuzz_check_lane(&lane, k, height, step, 0);
     }
     free(buf);

@@ -28,7 +28,7 @@ FW_BOARD_cortex-m7 := mps2-an500
 FW_OPT := -Os -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su
 FW_LDFLAGS := -T firmware/mps2.ld -nostartfiles -nostdlib -Wl,--gc-sections
 FW_LDLIBS := -lm -lc -lgcc
-FW_INC := $(LIB_CPPFLAGS) -Ifirmware -Ibuild/golden
+FW_INC := $(LIB_CPPFLAGS) -Ifirmware -Itools/embedded -Ibuild/golden
 FW_HARNESS := firmware/startup.c firmware/semihost.c
 FW_TEST_SRCS := $(FW_HARNESS) firmware/stack_meter.c firmware/golden_run.c firmware/test_main.c
 FW_HARNESS_HDRS := $(wildcard firmware/*.h)
@@ -85,6 +85,10 @@ build/$(1)/footprint.txt: build/$(1)/libroneld.a build/$(1)/link_probe.elf \
 	  --max-stack $$(FW_BUDGET_STACK) --out $$@.tmp
 	@mv $$@.tmp $$@
 
+build/$(1)/cost.elf: build/$(1)/harness/cost_main.o build/$(1)/harness/synth_maps.o \
+		build/$(1)/harness/startup.o build/$(1)/harness/semihost.o build/$(1)/libroneld.a firmware/mps2.ld
+	$$(ARM_CC) $$(FW_CPU_$(1)) $$(FW_LDFLAGS) $$(filter %.o %.a,$$^) $$(FW_LDLIBS) -o $$@
+
 build/$(1)/test.elf: $$(patsubst firmware/%.c,build/$(1)/harness/%.o,$$(FW_TEST_SRCS)) \
 		build/$(1)/harness/golden_data.o build/$(1)/libroneld.a firmware/mps2.ld
 	$$(ARM_CC) $$(FW_CPU_$(1)) $$(FW_LDFLAGS) -Wl,-Map=$$@.map $$(filter %.o %.a,$$^) $$(FW_LDLIBS) -o $$@
@@ -120,11 +124,18 @@ ifeq ($(FW_HAVE_ARM)$(FW_HAVE_QEMU),yesyes)
 	    </dev/null 2>&1 | sed "s/^/  [$$a] /"; \
 	  rc=$${PIPESTATUS[0]}; \
 	  if [ $$rc -ne 0 ]; then echo "test-m7: FAILED on $$a (exit status $$rc)"; exit 1; fi; \
-	done; echo "test-m7: 2 passed, 0 failed"
+	done; echo "test-m7: PASS on cortex-m7 (mps2-an500) and cortex-m4f (mps2-an386)"
 else
 	@echo "test-m7: SKIPPED: needs $(ARM_CC) and $(QEMU_ARM)" \
 	  "(Debian: gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)"
 endif
+
+# Instructions per frame on the Cortex-M7 image: QEMU's -icount shift=0 runs one
+# instruction per virtual ns (docs/EMBEDDED.md, "Per-frame cost on a Cortex-M7").
+m7-cost: fw-require-arm build/cortex-m7/cost.elf
+	@command -v $(QEMU_ARM) >/dev/null || { echo "m7-cost: $(QEMU_ARM) not found"; exit 1; }
+	timeout 600 $(QEMU_ARM) -M $(FW_BOARD_cortex-m7) $(QEMU_ARGS) -icount shift=0 \
+	  -kernel build/cortex-m7/cost.elf </dev/null
 
 # ---------------------------------------------------------------- worst-case cost (host, callgrind)
 WC_PY := $(if $(wildcard $(VPY)),$(VPY),$(PYTHON))

@@ -10,23 +10,23 @@
 #include <stddef.h>
 #include <string.h>
 
-#define SYNTH_HORIZON 0.40f        /* vanishing row, share of H from the top */
-#define SYNTH_LANE_TOP 0.45f       /* lanes end here, share of H from the top */
-#define SYNTH_WEAVE_PX 0.04f       /* lateral weave amplitude, share of W */
-#define SYNTH_WEAVE_RATE 0.21f     /* weave phase per frame, rad */
-#define SYNTH_BEND 0.10f           /* road bend at the lane top, share of W */
-#define SYNTH_BEND_RATE 0.09f      /* bend phase per frame, rad */
-#define SYNTH_SIGMA_NEAR 0.006f    /* ridge sigma at the bottom row, share of W */
-#define SYNTH_SIGMA_FAR 0.0015f    /* ridge sigma at the lane top, share of W */
-#define SYNTH_PEAK 230.0f          /* ridge peak value of the ego lanes */
-#define SYNTH_NOISE_MAX 24U        /* background noise values are 0..23 */
-#define SYNTH_NOISE_SHARE 16U      /* one background pixel in 16 is noisy */
-#define SYNTH_DROPOUT_PERIOD 5U    /* the last map is blank every 5th frame */
-#define SYNTH_SALT_SHARE 10U       /* salt-and-pepper: 10 % of the pixels */
-#define SYNTH_SHORT_LANE 0.30f     /* scattered lanes: length, share of H */
-#define SYNTH_RAMP_SIGMA 0.04f     /* ramp: ridge sigma, share of W */
-#define SYNTH_RAMP_FLOOR 0.6f      /* ramp: brightness at the bottom row, share of the top's */
-#define SYNTH_U8_MAX 255U
+#define SYNTH_HORIZON           0.40f   /* vanishing row, share of H from the top */
+#define SYNTH_LANE_TOP          0.45f   /* lanes end here, share of H from the top */
+#define SYNTH_WEAVE_PX          0.04f   /* lateral weave amplitude, share of W */
+#define SYNTH_WEAVE_RATE        0.21f   /* weave phase per frame, rad */
+#define SYNTH_BEND              0.10f   /* road bend at the lane top, share of W */
+#define SYNTH_BEND_RATE         0.09f   /* bend phase per frame, rad */
+#define SYNTH_SIGMA_NEAR        0.006f  /* ridge sigma at the bottom row, share of W */
+#define SYNTH_SIGMA_FAR         0.0015f /* ridge sigma at the lane top, share of W */
+#define SYNTH_PEAK              230.0f  /* ridge peak value of the ego lanes */
+#define SYNTH_NOISE_MAX         24U     /* background noise values are 0..23 */
+#define SYNTH_NOISE_SHARE       16U     /* one background pixel in 16 is noisy */
+#define SYNTH_DROPOUT_PERIOD    5U      /* the last map is blank every 5th frame */
+#define SYNTH_SALT_SHARE        10U     /* salt-and-pepper: 10 % of the pixels */
+#define SYNTH_SHORT_LANE        0.30f   /* scattered lanes: length, share of H */
+#define SYNTH_RAMP_SIGMA        0.04f   /* ramp: ridge sigma, share of W */
+#define SYNTH_RAMP_FLOOR        0.6f    /* ramp: brightness at the bottom row, share of the top's */
+#define SYNTH_U8_MAX            255U
 #define SYNTH_THRESHOLD_DIVISOR 3U /* docs/ALGORITHM.md 2.1: T = max / 3 */
 
 static const char *const synth_names[SYNTH_KIND_COUNT] = {
@@ -85,7 +85,8 @@ static void synth_ridge(uint8_t *map, uint32_t height, uint32_t width, float x_b
         row_span = 1.0f;
     }
     for (uint32_t row = 0U; row < height; row++) {
-        float t = ((float)(height - 1U) - (float)row) / row_span; /* 0 at the bottom, 1 at the top */
+        float t =
+            ((float)(height - 1U) - (float)row) / row_span; /* 0 at the bottom, 1 at the top */
         if ((t < 0.0f) || (t > 1.0f)) {
             continue;
         }

@@ -23,8 +23,8 @@
 
 #define WC_ARGS 8
 
-static int wc_next(FILE *raw, uint8_t *maps, size_t len, synth_kind_t kind, uint32_t k,
-                   uint32_t h, uint32_t w, uint32_t frame, uint32_t seed)
+static int wc_next(FILE *raw, uint8_t *maps, size_t len, synth_kind_t kind, uint32_t k, uint32_t h,
+                   uint32_t w, uint32_t frame, uint32_t seed)
 {
     if (raw != NULL) {
         if (fread(maps, 1U, len, raw) != len) {
