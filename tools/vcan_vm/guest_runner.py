@@ -36,12 +36,13 @@ CANDUMP_RCVBUF_BYTES = 8 * 1024 * 1024
 CAN_MODULES = ("can", "can_raw", "can_dev", "vcan")
 
 
-def say(message: str) -> None:
-    print(f"vcan-vm runner: {message}", flush=True)
-
-
 def uptime_s() -> float:
     return float(Path("/proc/uptime").read_text().split()[0])
+
+
+def say(message: str) -> None:
+    """A progress line on the console, stamped with the guest's uptime like the kernel's."""
+    print(f"[{uptime_s():8.2f}] vcan-vm runner: {message}", flush=True)
 
 
 def loaded_modules(names: tuple[str, ...] = CAN_MODULES) -> list[str]:

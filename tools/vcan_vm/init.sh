@@ -1,12 +1,12 @@
 #!/bin/busybox sh
 # /init of the vcan VM's initramfs (tools/vcan_vm/initramfs.py packs it with a static busybox
-# and the virtio + 9p modules listed in /modules.order).
+# and the virtio, 9p and overlay modules listed in /modules.order).
 #
 # It loads those modules, mounts the host's root read-only over virtio-9p (tag hostroot) as
 # /newroot, mounts the writable results share (tag results) at the same path the results folder
-# has on the host, gives the guest fresh proc/sys/dev and tmpfs /tmp and /run, then runs the
-# guest runner chrooted into the host root, and powers off whatever happened. It stays PID 1, so
-# the power-off cannot be skipped. The job comes from the kernel command line, which hands
+# has on the host, gives the guest fresh proc/sys/dev, a writable /tmp and a tmpfs /run, then
+# runs the guest runner chrooted into the host root, and powers off whatever happened. It stays
+# PID 1, so the power-off cannot be skipped. The job comes from the kernel command line, which hands
 # unknown key=value parameters to /init as environment variables:
 #   vcanvm_results  absolute path of the results folder (host and guest alike)
 #   vcanvm_python   the Python interpreter that runs the guest runner
@@ -17,7 +17,7 @@ $bb mount -t devtmpfs dev /dev
 exec </dev/console >/dev/console 2>&1
 $bb mount -t proc proc /proc
 
-say() { echo "vcan-vm init: $*"; }
+say() { echo "[$($bb cut -d' ' -f1 /proc/uptime)] vcan-vm init: $*"; }
 fail() { say "FAILED: $*"; $bb poweroff -f; }
 
 [ -n "$vcanvm_results" ] && [ -n "$vcanvm_python" ] && [ -n "$vcanvm_runner" ] \
@@ -38,18 +38,22 @@ $bb mount -t devtmpfs dev $n/dev || fail "mount devtmpfs"
 $bb mkdir -p $n/dev/pts $n/dev/shm
 $bb mount -t devpts devpts $n/dev/pts
 $bb mount -t tmpfs shm $n/dev/shm
-$bb mount -t tmpfs tmp $n/tmp || fail "mount tmpfs on /tmp"
+# /tmp: the host's /tmp, read-only, under a tmpfs overlay: writable, and a repository, venv or
+# results folder that lives in the host's /tmp stays visible.
+$bb mkdir -p /overlay && $bb mount -t tmpfs overlay /overlay && $bb mkdir /overlay/up /overlay/work
+$bb mount -t overlay -o lowerdir=$n/tmp,upperdir=/overlay/up,workdir=/overlay/work tmp $n/tmp \
+    || fail "mount the /tmp overlay"
 [ -d $n/run ] && $bb mount -t tmpfs run $n/run
-# The results folder lies outside /tmp and /run (run_vm checks), so it exists in the 9p root.
+# The results folder exists on the host, so in the 9p root too (run_vm refuses /run, /proc, ...).
 # cache=none: every write reaches the host at once, so a crash loses nothing written so far.
 $bb mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000,cache=none results \
     "$n$vcanvm_results" || fail "mount the results share at $vcanvm_results"
 
-say "root mounted, uptime $($bb cut -d' ' -f1 /proc/uptime) s; running the guest runner"
+say "root mounted; running the guest runner"
 $bb chroot $n /usr/bin/env -i PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
     HOME=/tmp TMPDIR=/tmp PYTHONDONTWRITEBYTECODE=1 LANG=C.UTF-8 \
     "$vcanvm_python" "$vcanvm_runner" "$vcanvm_job"
-say "guest runner exited with status $?, uptime $($bb cut -d' ' -f1 /proc/uptime) s"
+say "guest runner exited with status $?"
 $bb sync
 $bb umount "$n$vcanvm_results"
 $bb poweroff -f

@@ -18,8 +18,9 @@ from pathlib import Path
 from vcan_vm.kernel import Kernel, find_tool, module_load_order
 
 #: Modules /init loads, in this order after dependency expansion: the virtio PCI transport,
-#: the 9p transport over virtio, and the 9p file system (issue 6, "Facts established").
-BOOT_MODULES = ["virtio_pci", "9pnet_virtio", "9p"]
+#: the 9p transport over virtio, and the 9p file system (issue 6, "Facts established"); and
+#: overlayfs, for a writable /tmp over the host's read-only one.
+BOOT_MODULES = ["virtio_pci", "9pnet_virtio", "9p", "overlay"]
 
 #: Where busybox-static installs its binary on Debian (the first that is static wins).
 BUSYBOX_CANDIDATES = [Path("/bin/busybox"), Path("/usr/bin/busybox")]
@@ -109,4 +110,7 @@ def build_initramfs(kernel: Kernel, cache_dir: Path) -> Path:
         if proc.returncode != 0:
             raise InitramfsError(f"cpio failed: {proc.stderr.decode(errors='replace').strip()}")
         partial.replace(out)
+    for stale in cache_dir.glob(f"initramfs-{kernel.release}-*.cpio"):
+        if stale != out:
+            stale.unlink()  # built from an older init.sh or module set
     return out

@@ -188,6 +188,7 @@ def prepare_kernel(cache_dir: Path, metapackage: str = DEFAULT_KERNEL_METAPACKAG
         bzimage = root / "boot" / f"vmlinuz-{release}"
         vmlinux.write_bytes(extract_vmlinux(bzimage.read_bytes()))
         (root / _STAMP).write_text(f"{package} {version} {release}\n")
+        deb.unlink()  # unpacked and stamped: the 70 MB archive is not needed again
     release = _unpacked_release(root)
     return Kernel(
         root=root,

@@ -33,7 +33,8 @@ CAN_MODULES = ["can", "can-raw", "vcan"]
 #: the boot itself took about 2 s here, so this covers a machine many times slower.
 BOOT_MARGIN_S = 60.0
 #: Host folders the guest mounts anew (init.sh), so a results folder there would be hidden.
-_GUEST_MOUNTS = [Path(p) for p in ("/tmp", "/run", "/proc", "/sys", "/dev")]
+#: (/tmp is not one: the guest overlays the host's /tmp, which stays visible.)
+_GUEST_MOUNTS = [Path(p) for p in ("/run", "/proc", "/sys", "/dev")]
 #: Lines of the console log quoted in an error message.
 CONSOLE_TAIL_LINES = 25
 #: Host programs the VM needs (packages: README.md).
