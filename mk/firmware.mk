@@ -172,7 +172,8 @@ fuzz-regress: build/fuzz/replay
 
 fuzz: build/fuzz/fuzz_roneld
 	@mkdir -p build/fuzz/corpus build/fuzz/artifacts
-	$< $(FUZZ_INPUTS) 2>&1 | tail -1
+	$< $(FUZZ_INPUTS) 2>&1 | tail -3; test $${PIPESTATUS[0]} -eq 0 \
+	  || { echo "fuzz: FAILED: a regression or seed input fails (see above)"; exit 1; }
 	$< -max_total_time=$(FUZZ_SECONDS) -max_len=$(FUZZ_MAX_LEN) -timeout=10 -rss_limit_mb=2048 \
 	  -artifact_prefix=build/fuzz/artifacts/ -print_final_stats=1 build/fuzz/corpus fuzz/corpus \
 	  || { echo "fuzz: FAILED: crash input in build/fuzz/artifacts/; copy it to fuzz/regressions/"; exit 1; }
