@@ -7,6 +7,7 @@ must accept an exact copy and reject a lost, reordered, altered or extra frame.
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 from pathlib import Path
 
 import can
@@ -68,15 +69,14 @@ def test_exact_copy_passes_and_validator_sees_every_frame(tmp_path: Path) -> Non
     ids=["first-lost", "tail-lost", "reordered", "extra"],
 )
 def test_damaged_capture_is_rejected_with_the_difference(
-    tmp_path: Path, damage: object, message: str
+    damage: Callable[[list[can.Message]], list[can.Message]], message: str
 ) -> None:
     frames = sender_frames()
-    assert callable(damage)
     with pytest.raises(CaptureMismatch, match=message):
         compare(frames, damage(frames), "candump")
 
 
-def test_altered_payload_is_rejected(tmp_path: Path) -> None:
+def test_altered_payload_is_rejected() -> None:
     frames = sender_frames()
     bad = list(frames)
     bad[5] = can.Message(arbitration_id=frames[5].arbitration_id, data=b"\x00\x00\x00\x00\x00")
@@ -92,7 +92,7 @@ def test_missing_capture_file_is_named(tmp_path: Path) -> None:
 
 def test_sender_and_receiver_agree_over_the_virtual_bus(tmp_path: Path) -> None:
     channel = f"vcan-vm-test-{id(tmp_path)}"
-    stop = can_receiver._Stop()
+    stop = can_receiver.StopFlag()
     received: list[int] = []
     with (
         can.Bus(interface="virtual", channel=channel) as rx_bus,

@@ -28,14 +28,16 @@ SO_RCVBUFFORCE = 33
 RECV_POLL_S = 0.2
 
 
-class _Stop:
+class StopFlag:
+    """Set by SIGTERM or SIGINT (it is the signal handler): finish after draining the socket."""
+
     requested = False
 
     def __call__(self, signum: int, frame: FrameType | None) -> None:
         self.requested = True
 
 
-def receive(bus: can.BusABC, log_path: str, stop: _Stop) -> int:
+def receive(bus: can.BusABC, log_path: str, stop: StopFlag) -> int:
     """Log frames until stop is requested, then drain what is queued; return frames logged."""
     count = 0
     writer = can.CanutilsLogWriter(log_path)  # what can.Logger picks for .log, typed as such
@@ -70,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--channel", default="vcan0", help="python-can channel")
     parser.add_argument("--log", required=True, help="output file (.log: candump -L format)")
     args = parser.parse_args(argv)
-    stop = _Stop()
+    stop = StopFlag()
     signal.signal(signal.SIGTERM, stop)
     signal.signal(signal.SIGINT, stop)
     # fd=True: also receive CAN FD frames, so the receiver sees whatever the command sends.
