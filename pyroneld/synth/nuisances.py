@@ -19,7 +19,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 from numpy.typing import NDArray
 
@@ -331,30 +330,20 @@ def spurious_blobs(
 
 
 def noise_field(
-    knobs: Nuisances, rng: np.random.Generator, shape: tuple[int, int, int], first_row: int = 0
+    knobs: Nuisances, rng: np.random.Generator, width: int, rows: int
 ) -> NDArray[np.float32] | None:
-    """Additive noise for the network region (K, rows, W), or None when the knob is off.
+    """Additive noise for ``rows`` x ``width`` px of each of the four maps, as a grid of one
+    value per ``noise_cell_px`` cell (the renderer stretches it), or None when the knob is off.
 
-    Rows above ``first_row`` (relative to the region; the sky) stay free of noise: networks do
-    not fire there (the sample's maps are zero down to the horizon, docs/SYNTH.md).
+    The renderer adds it below the horizon only: networks do not fire in the sky (the sample's
+    maps are zero down to the horizon, docs/SYNTH.md).
     """
-    if knobs.pixel_noise <= 0.0:
+    if knobs.pixel_noise <= 0.0 or rows <= 0:
         return None
-    k, rows, width = shape
     c = knobs.noise_cell_px
-    small = rng.standard_normal((k, -(-rows // c), -(-width // c)), dtype=np.float32)
-    small *= np.float32(knobs.pixel_noise)
-    if c == 1:
-        out = small
-    else:
-        out = np.empty(shape, np.float32)
-        for i in range(k):
-            up = cv2.resize(
-                small[i], (small.shape[2] * c, small.shape[1] * c), interpolation=cv2.INTER_NEAREST
-            )
-            out[i] = up[:rows, :width]
-    out[:, : max(first_row, 0)] = 0.0
-    return out
+    grid = rng.standard_normal((4, -(-rows // c), -(-width // c)), dtype=np.float32)
+    grid *= np.float32(knobs.pixel_noise)
+    return grid
 
 
 def occluder_box(

@@ -133,12 +133,14 @@ class Box:
 @dataclass(frozen=True)
 class MapEffects:
     """Whole-map effects of one frame: occluding boxes, false blobs, a Gaussian blur (px, 0 =
-    off) and additive noise (an array of the network region's shape, or None)."""
+    off) and additive noise: a (K, rows, cols) grid stretched (nearest neighbour) over the
+    network region below row ``noise_first_row`` (map row), or None."""
 
     boxes: tuple[Box, ...] = ()
     blobs: tuple[Blob, ...] = ()
     blur_sigma: float = 0.0
     noise: NDArray[np.float32] | None = None
+    noise_first_row: int = 0
 
 
 @dataclass
@@ -248,9 +250,7 @@ class MapRenderer:
             else:
                 net[k] = src
         if effects.noise is not None:
-            if effects.noise.shape != net.shape:
-                raise ValueError(f"noise must have shape {net.shape}, got {effects.noise.shape}")
-            net += effects.noise
+            self._add_noise(net, effects.noise, effects.noise_first_row)
         np.clip(net, 0.0, 1.0, out=net)
         out = np.zeros((N_MAPS, self.height, self.width), dt)
         if dt == np.dtype(np.uint8):
@@ -321,6 +321,19 @@ class MapRenderer:
             self._fresh[ridge.map_index] = False
         else:
             pv[flat] = np.maximum(pv[flat], vals)
+
+    def _add_noise(
+        self, net: NDArray[np.float32], grid: NDArray[np.float32], first_row: int
+    ) -> None:
+        if grid.ndim != 3 or grid.shape[0] != N_MAPS:
+            raise ValueError(f"noise grid must have shape ({N_MAPS}, rows, cols), got {grid.shape}")
+        top = min(max(first_row - self.crop_row, 0), self.net_rows)
+        rows = self.net_rows - top
+        if rows == 0:
+            return
+        for k in range(N_MAPS):
+            up = cv2.resize(grid[k], (self.width, rows), interpolation=cv2.INTER_NEAREST)
+            net[k, top:] += up
 
     def _draw_blob(self, blob: Blob) -> None:
         if not 0 <= blob.map_index < N_MAPS:

@@ -67,6 +67,11 @@ DRIFT_RAMP_S = 1.0
 # How far past the line a drift goes before the driver steers back (m beyond DLC = 0): beyond
 # ISO 17361's latest warning line (0.3 m outside the lane boundary for passenger cars).
 DRIFT_OVERSHOOT_M = 0.4
+# With weaving on top (night, unfamiliar road) the weave is halved and a drift goes 0.3 m past
+# the line: more than the weave can take back (so the line is always crossed) and, with the
+# stop and the weave, not enough to take the vehicle centre out of its lane.
+WEAVING_DRIFT_OVERSHOOT_M = 0.3
+WEAVE_WITH_DRIFT_SCALE = 0.5
 # Pause at the farthest point of a drift before coming back (s), and quiet time at the end.
 DRIFT_PAUSE_S = 1.0
 TAIL_S = 3.0
@@ -94,16 +99,18 @@ def _weave_phase(seed: int) -> float:
     return float(rng.uniform(0.0, 2.0 * np.pi))
 
 
-def _gentle_weave(seed: int) -> tuple[Weave, ...]:
+def _gentle_weave(seed: int, scale: float = 1.0) -> tuple[Weave, ...]:
     phase = _weave_phase(seed)
-    return (Weave(0.2, 9.0, phase), Weave(0.05, 3.7, 2.0 * phase))
+    return (Weave(0.2 * scale, 9.0, phase), Weave(0.05 * scale, 3.7, 2.0 * phase))
 
 
-def _excursion(road: Road, params: VehicleParams, lane: int) -> float:
-    """Lateral distance from the lane centre to DRIFT_OVERSHOOT_M past the line (m)."""
+def _excursion(
+    road: Road, params: VehicleParams, lane: int, overshoot: float = DRIFT_OVERSHOOT_M
+) -> float:
+    """Lateral distance from the lane centre to ``overshoot`` m past the line (m)."""
     left, right = road.styles[lane], road.styles[lane + 1]
     inner = road.lane_width - 0.5 * (left.width + right.width)
-    return (inner - params.track_width) / 2.0 + DRIFT_OVERSHOOT_M
+    return (inner - params.track_width) / 2.0 + overshoot
 
 
 def _drift_steps(t0: float, side: str, rate: float, distance: float) -> tuple[VelocityStep, ...]:
@@ -303,8 +310,9 @@ def below_speed_gate(seed: int = 0) -> Scenario:
 def night(seed: int = 0) -> Scenario:
     road = _road(seed)
     params = VehicleParams()
-    steps = _drift_steps(10.0, "left", 0.4, _excursion(road, params, 1))
-    profile = LateralProfile(road.lane_centre(1), weaves=_gentle_weave(seed), steps=steps)
+    steps = _drift_steps(10.0, "left", 0.4, _excursion(road, params, 1, WEAVING_DRIFT_OVERSHOOT_M))
+    weave = _gentle_weave(seed, WEAVE_WITH_DRIFT_SCALE)
+    profile = LateralProfile(road.lane_centre(1), weaves=weave, steps=steps)
     knobs = Nuisances(
         pixel_noise=0.04,
         noise_cell_px=4,
@@ -399,7 +407,7 @@ def noisy(seed: int = 0) -> Scenario:
 def unfamiliar_road(seed: int = 0) -> Scenario:
     road = _road(seed)
     params = VehicleParams()
-    steps = _drift_steps(10.0, "right", 0.3, _excursion(road, params, 1))
+    steps = _drift_steps(10.0, "right", 0.3, _excursion(road, params, 1, WEAVING_DRIFT_OVERSHOOT_M))
     profile = LateralProfile(road.lane_centre(1), weaves=_gentle_weave(seed), steps=steps)
     knobs = Nuisances(
         pixel_noise=0.03,

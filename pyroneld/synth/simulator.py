@@ -215,10 +215,14 @@ class Simulator:
         horizon = rend.map_camera.horizon_row()
         first_row = max(horizon, float(rend.crop_row))
         blobs = spurious_blobs(knobs, rng, rend.width, first_row, rend.height, rend.sigma_px)
-        sky_rows = int(np.floor(horizon)) - SKY_MARGIN_ROWS - rend.crop_row
-        noise = noise_field(knobs, rng, (4, rend.net_rows, rend.width), sky_rows)
+        noise_row = max(int(np.floor(horizon)) - SKY_MARGIN_ROWS, rend.crop_row)
+        noise = noise_field(knobs, rng, rend.width, rend.height - noise_row)
         effects = MapEffects(
-            boxes=tuple(boxes), blobs=tuple(blobs), blur_sigma=knobs.blur_sigma, noise=noise
+            boxes=tuple(boxes),
+            blobs=tuple(blobs),
+            blur_sigma=knobs.blur_sigma,
+            noise=noise,
+            noise_first_row=noise_row,
         )
         return rend.render(ridges, effects, dtype)
 

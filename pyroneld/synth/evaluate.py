@@ -1,0 +1,153 @@
+"""Trackers and the raw-network baseline on the synthetic scenarios: accuracy and lane changes.
+
+For every frame of a scenario the maps go to a RONELDv2 tracker, a RONELD tracker and the
+networks' own post-processing (``pyroneld.baseline``, the "original" of the papers); their ego
+lanes are scored against the frame's ground-truth ego lanes with the papers' metric
+(``pyroneld.metrics``, spec section 4). After a lane change, the number of frames until a
+tracker's ego-left and ego-right lanes are the new lane's markings is counted.
+
+``python -m pyroneld.synth.evaluate [--seeds N] [NAME ...]`` prints the tables that
+docs/EVALUATION.md ("Synthetic scenarios") quotes.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pyroneld import Tracker
+from pyroneld.baseline import original_ego_lanes
+from pyroneld.culane import ImageSize
+from pyroneld.metrics import REPORT_THRESHOLDS, LaneMetric, iou_matrix, truth_to_map
+from pyroneld.synth.culane_writer import exist_flags
+from pyroneld.synth.scenario import Scenario
+from pyroneld.synth.scenarios import make_scenario
+
+PRESETS = ("roneldv2", "roneld")
+METHODS = (*PRESETS, "original")
+# Scenarios on which the trackers should beat the raw output (issue 4: "the noisy and
+# degraded scenarios").
+HARD_SCENARIOS = ("noisy", "night", "roadworks", "occlusion", "unfamiliar_road")
+LANE_CHANGE_SCENARIOS = ("lane_change_left", "lane_change_right")
+# A tracker has adopted the new ego lanes when its ego-left lane overlaps the new ego-left
+# truth and its ego-right lane the new ego-right truth, each with IoU above the loosest
+# reported threshold (spec section 4: 0.3), for ADOPT_HOLD_FRAMES frames in a row.
+ADOPT_IOU = min(REPORT_THRESHOLDS)
+ADOPT_HOLD_FRAMES = 5
+
+
+@dataclass
+class ScenarioResult:
+    """Per-method metrics of one scenario run; ``side_iou[method]``: (frames, 2) IoU of the
+    ego-left and ego-right predictions with the truth of the same side."""
+
+    name: str
+    seed: int
+    metrics: dict[str, LaneMetric] = field(default_factory=dict)
+    side_iou: dict[str, NDArray[np.float64]] = field(default_factory=dict)
+    lane_change_frame: int | None = None
+
+    def accuracy(self, method: str, threshold: float) -> float:
+        return self.metrics[method].accuracy(threshold)
+
+    def adoption_frames(self, method: str) -> int | None:
+        """Frames from the lane change until ``method`` holds the new ego lanes (None: never,
+        or no lane change)."""
+        if self.lane_change_frame is None:
+            return None
+        ok = np.all(self.side_iou[method] > ADOPT_IOU, axis=1)
+        f0 = self.lane_change_frame
+        for f in range(f0, ok.size - ADOPT_HOLD_FRAMES + 1):
+            if np.all(ok[f : f + ADOPT_HOLD_FRAMES]):
+                return f - f0
+        return None
+
+
+def _side_iou(
+    truth: tuple[NDArray[np.float64], NDArray[np.float64]],
+    pred: tuple[NDArray[np.float64] | None, NDArray[np.float64] | None],
+    camera: ImageSize,
+    size: ImageSize,
+) -> tuple[float, float]:
+    out = []
+    for t, p in zip(truth, pred, strict=True):
+        if p is None or len(t) < 2:
+            out.append(0.0)
+            continue
+        tm = truth_to_map([t], camera_size=camera, map_size=size)
+        out.append(float(iou_matrix(tm, [p], size)[0, 0]))
+    return out[0], out[1]
+
+
+def run(scenario: Scenario, methods: Sequence[str] = METHODS) -> ScenarioResult:
+    """Feed every frame of ``scenario`` to each method and score it."""
+    unknown = sorted(set(methods) - set(METHODS))
+    if unknown:
+        raise ValueError(f"unknown methods {unknown}; known: {list(METHODS)}")
+    camera = ImageSize(scenario.camera.width, scenario.camera.height)
+    size = ImageSize(*scenario.map_size)
+    trackers = {m: Tracker(preset=m) for m in methods if m in PRESETS}
+    res = ScenarioResult(scenario.name, scenario.seed)
+    res.metrics = {m: LaneMetric() for m in methods}
+    sides: dict[str, list[tuple[float, float]]] = {m: [] for m in methods}
+    if scenario.lane_changes:
+        res.lane_change_frame = scenario.lane_changes[0].frame
+    for fr in scenario.frames():
+        truth = fr.truth.ego_lanes
+        truth_list = [t for t in truth if len(t) >= 2]
+        for m in methods:
+            if m in trackers:
+                out = trackers[m].update(fr.maps)
+                left = None if out.left is None else np.asarray(out.left.polyline(), np.float64)
+                right = None if out.right is None else np.asarray(out.right.polyline(), np.float64)
+            else:
+                flags = [bool(f) for f in exist_flags(fr.maps)]
+                left, right = original_ego_lanes(fr.maps, flags, camera)
+            pred = [p for p in (left, right) if p is not None]
+            res.metrics[m].add_frame(truth_list, pred, camera_size=camera, map_size=size)
+            sides[m].append(_side_iou(truth, (left, right), camera, size))
+    res.side_iou = {m: np.array(v, dtype=np.float64).reshape(-1, 2) for m, v in sides.items()}
+    return res
+
+
+def evaluate(names: Sequence[str], seeds: Sequence[int]) -> list[ScenarioResult]:
+    """Run every named scenario for every seed."""
+    return [run(make_scenario(n, seed=s)) for n in names for s in seeds]
+
+
+def pooled(results: Sequence[ScenarioResult], name: str, method: str) -> LaneMetric:
+    """One metric over all seeds of scenario ``name``."""
+    return LaneMetric.merged(r.metrics[method] for r in results if r.name == name)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("names", nargs="*", help="scenarios (default: the hard ones and lane changes)")
+    ap.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per scenario")
+    args = ap.parse_args(argv)
+    names = args.names or [*HARD_SCENARIOS, "lane_keeping", *LANE_CHANGE_SCENARIOS]
+    seeds = list(range(args.seeds))
+    results = evaluate(names, seeds)
+    head = " ".join(f"{m}@{t:g}".rjust(14) for m in METHODS for t in REPORT_THRESHOLDS)
+    print(f"{'scenario':20s} {head}")
+    for n in names:
+        cells = []
+        for m in METHODS:
+            met = pooled(results, n, m)
+            cells += [f"{met.accuracy(t):14.3f}" for t in REPORT_THRESHOLDS]
+        print(f"{n:20s} {' '.join(cells)}")
+    changes = [r for r in results if r.lane_change_frame is not None]
+    if changes:
+        print("\nframes to adopt the new ego lanes after a lane change (per seed)")
+        for r in changes:
+            cells = " ".join(f"{m}={r.adoption_frames(m)}" for m in METHODS)
+            print(f"  {r.name} seed {r.seed}: {cells}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
