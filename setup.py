@@ -5,6 +5,7 @@ library's own C99 flags (setuptools build_clib) and linked into the Cython
 extension, so the Python package runs exactly the code the firmware runs.
 """
 
+import platform
 from pathlib import Path
 
 from Cython.Build import cythonize
@@ -16,16 +17,25 @@ INCLUDE = ["libroneld/include"]
 
 # -O3 lets the compiler vectorise the map scans; -std=c99 as on the firmware.
 LIB_CFLAGS = ["-std=c99", "-O3", "-fno-math-errno"]
+# On x86-64 the scanning kernels also get an AVX2 version, chosen at load time
+# (libroneld/src/roneld_internal.h, RONELD_KERNEL): the wheel still runs anywhere.
+LIB_MACROS = [("RONELD_X86_DISPATCH", "1")] if platform.machine() in ("x86_64", "AMD64") else []
 
 extension = Extension(
     "pyroneld._core",
-    sources=["pyroneld/_core.pyx"],
-    include_dirs=INCLUDE,
-    extra_compile_args=["-O2"],
+    sources=["pyroneld/_core.pyx", "pyroneld/_floor.c"],
+    include_dirs=INCLUDE + ["pyroneld"],
+    extra_compile_args=["-O3"],
 )
 
 setup(
-    libraries=[("roneld", {"sources": LIB_SOURCES, "include_dirs": INCLUDE, "cflags": LIB_CFLAGS})],
+    libraries=[
+        (
+            "roneld",
+            {"sources": LIB_SOURCES, "include_dirs": INCLUDE, "cflags": LIB_CFLAGS,
+             "macros": LIB_MACROS},
+        )
+    ],
     ext_modules=cythonize(
         [extension],
         language_level=3,

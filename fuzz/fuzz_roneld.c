@@ -11,7 +11,7 @@
  * sees any read outside it.
  *
  * Oracles (each violation aborts, which libFuzzer reports as a crash):
- *   - on an error, the tracker and the result are unchanged (roneld.h);
+ *   - on an error, the tracker state and the result are unchanged (roneld.h);
  *   - on success, every reported number is finite and in its documented range;
  *   - roneld_tracker_track() and roneld_lane_polyline() succeed on what
  *     roneld_process() reported, within RONELD_POLYLINE_MAX(), and fail with
@@ -309,8 +309,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         memcpy(&res_copy, &res, sizeof(res));
         st = roneld_process(&tracker, &maps, &res);
         if (st != RONELD_OK) {
-            /* roneld.h: on an error the tracker state and `result` are unchanged */
-            FUZZ_CHECK(memcmp(&tracker_copy, &tracker, sizeof(tracker)) == 0);
+            /* roneld.h: on an error the tracker state (every field before the
+             * per-frame scratch, which starts at `dets`) and `result` are unchanged */
+            FUZZ_CHECK(memcmp(&tracker_copy, &tracker, offsetof(roneld_tracker_t, dets)) == 0);
             FUZZ_CHECK(memcmp(&res_copy, &res, sizeof(res)) == 0);
             FUZZ_CHECK(st < 0 && st >= RONELD_ERR_ARG);
             FUZZ_CHECK(roneld_status_str(st) != NULL);

@@ -8,6 +8,7 @@
 
 from libc.stdint cimport uint8_t, uint32_t
 from libc.string cimport memset
+from posix.time cimport clock_gettime, timespec, CLOCK_MONOTONIC
 
 from pyroneld._roneld cimport *
 
@@ -720,43 +721,66 @@ def merge_zeta(float frame_weight, float sigma, float prev_weight, float prev_si
     return roneld_merge_zeta_f32(frame_weight, sigma, prev_weight, prev_sigma)
 
 
+cdef extern from "_floor.h" nogil:
+    float pyroneld_floor_pass(const roneld_maps_t *maps)
+
+
 def stream_max(maps, str layout="chw"):
     """One streaming pass over every map element (the benchmark floor): the maximum."""
     cdef _Maps mp = _make_maps(maps, layout)
     cdef float out
     with nogil:
-        out = _stream_max(&mp.m)
+        out = pyroneld_floor_pass(&mp.m)
     return out
 
 
-cdef float _stream_max(const roneld_maps_t *m) noexcept nogil:
-    cdef const uint8_t *b8
-    cdef const float *bf
-    cdef uint8_t best8 = 0
-    cdef float bestf = 0
-    cdef size_t k, r, c, off
-    if m.dtype == RONELD_DTYPE_U8:
-        b8 = <const uint8_t *>m.data
-        for k in range(m.count):
-            for r in range(m.height):
-                off = k * m.map_stride + r * m.row_stride
-                if m.col_stride == 1:
-                    for c in range(m.width):
-                        if b8[off + c] > best8:
-                            best8 = b8[off + c]
-                else:
-                    for c in range(m.width):
-                        if b8[off + c * m.col_stride] > best8:
-                            best8 = b8[off + c * m.col_stride]
-        return best8
-    bf = <const float *>m.data
-    for k in range(m.count):
-        for r in range(m.height):
-            off = k * m.map_stride + r * m.row_stride
-            for c in range(m.width):
-                if bf[off + c * m.col_stride] > bestf:
-                    bestf = bf[off + c * m.col_stride]
-    return bestf
+cdef inline double _now() noexcept nogil:
+    cdef timespec ts
+    clock_gettime(CLOCK_MONOTONIC, &ts)
+    return ts.tv_sec + 1e-9 * ts.tv_nsec
+
+
+def time_core(_TrackerCore tracker, maps, str layout="chw", int repeats=1):
+    """Benchmark helper: seconds per roneld_process call on `maps`, timed in C.
+
+    Calls the C core `repeats` times on the same frame (the tracker keeps
+    tracking it) and returns a float64 array of the wall time of each call,
+    without any Python in the timed region.
+    """
+    cdef _Maps mp = _make_maps(maps, layout)
+    cdef roneld_result_t res
+    cdef double[::1] out = np.empty(max(repeats, 0), dtype=np.float64)
+    cdef int i
+    cdef double t0
+    cdef roneld_status_t st = RONELD_OK
+    with nogil:
+        for i in range(repeats):
+            t0 = _now()
+            st = roneld_process(&tracker._t, &mp.m, &res)
+            out[i] = _now() - t0
+            if st != RONELD_OK:
+                break
+    _check(st, "time_core")
+    return np.asarray(out)
+
+
+def time_stream(maps, str layout="chw", int repeats=1):
+    """Benchmark helper: seconds per streaming pass (stream_max) over `maps`, timed in C.
+
+    One pass that reads every element once through the same strides: the
+    least any method that looks at every pixel can cost.
+    """
+    cdef _Maps mp = _make_maps(maps, layout)
+    cdef double[::1] out = np.empty(max(repeats, 0), dtype=np.float64)
+    cdef int i
+    cdef double t0
+    cdef volatile float sink = 0
+    with nogil:
+        for i in range(repeats):
+            t0 = _now()
+            sink = pyroneld_floor_pass(&mp.m)
+            out[i] = _now() - t0
+    return np.asarray(out)
 
 
 def _null_pointer_statuses():

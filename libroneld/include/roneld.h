@@ -24,8 +24,9 @@
  * Conventions: pixel coordinates with the origin at the centre of the top-left
  * map pixel, x to the right (columns), y downwards (rows). Confidences are
  * normalised to [0, 1] whatever the input type. Every function returns a
- * roneld_status_t; on an error nothing that the caller passed in (tracker,
- * output structs) has been changed.
+ * roneld_status_t; on an error nothing that the caller passed in has been
+ * changed: not the output structs, not the tracker's state (only its
+ * per-frame scratch, which holds nothing between frames).
  *
  * Thread-safety: no global mutable state. Distinct trackers may be used from
  * distinct threads; one tracker must not be used by two threads at once.
@@ -281,10 +282,13 @@ typedef struct roneld_tracker_s {
     uint8_t curve_hist[RONELD_CURVE_HISTORY];
     uint8_t reserved_[2];
     roneld_track_t tracks[RONELD_MAX_TRACKS]; /* the lane cache, oldest first */
-    roneld_track_t dets[RONELD_MAX_MAPS];     /* this frame's detections */
-    roneld_work_t work;                       /* scratch for one lane */
-    float det_dist[RONELD_MAX_MAPS];          /* distance to the matched slot, px */
-    int8_t det_match[RONELD_MAX_MAPS];        /* matched cache slot per detection, -1: new */
+    /* Per-frame scratch from here to the end (not state: nothing in it is read
+     * before it is written within a frame, and a rejected frame may leave it
+     * changed). Kept in the struct so the stack stays small. */
+    roneld_track_t dets[RONELD_MAX_MAPS]; /* this frame's detections */
+    roneld_work_t work;                   /* scratch for one lane */
+    float det_dist[RONELD_MAX_MAPS];      /* distance to the matched slot, px */
+    int8_t det_match[RONELD_MAX_MAPS];    /* matched cache slot per detection, -1: new */
     uint8_t rowmax[RONELD_MAX_MAPS][RONELD_ROWMAX_LEN]; /* per row-pair maxima (8-bit scale) */
 } roneld_tracker_t;
 
@@ -310,7 +314,7 @@ roneld_status_t roneld_reset(roneld_tracker_t *tracker);
  * Returns RONELD_OK, RONELD_ERR_NULL, RONELD_ERR_STATE, RONELD_ERR_MAP_COUNT,
  * RONELD_ERR_MAP_SIZE, RONELD_ERR_DTYPE, RONELD_ERR_STRIDE,
  * RONELD_ERR_MAP_VALUE or RONELD_ERR_GEOMETRY. On an error the tracker state
- * and `result` are unchanged.
+ * and `result` are unchanged (its per-frame scratch may not be).
  */
 roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *maps,
                                roneld_result_t *result);

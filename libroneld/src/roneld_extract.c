@@ -5,41 +5,134 @@
  * window is re-centred on it (+- W/4) and the scan resumes one row after the
  * block.
  */
+#include <string.h>
+
 #include "roneld_internal.h"
 
-/* 1 if row `r` of map `k` has a value >= thr in columns [left, right). */
-static int extract_row_has(const roneld_maps_t *maps, uint32_t k, uint32_t r, uint32_t left,
-                           uint32_t right, float thr)
+/* Sign bit of a float: cleared so that -0.0 compares as 0 in the bit patterns. */
+#define EXTRACT_ABS_MASK 0x7FFFFFFFUL
+
+/* Largest value of a contiguous 8-bit segment. */
+RONELD_KERNEL static uint8_t extract_max_u8(const uint8_t *p, uint32_t n)
 {
-    for (uint32_t c = left; c < right; ++c) {
-        if (roneld_map_raw(maps, k, r, c) >= thr) {
-            return 1;
-        }
+    uint8_t m = 0U;
+    for (uint32_t i = 0U; i < n; ++i) {
+        m = p[i] > m ? p[i] : m;
     }
-    return 0;
+    return m;
 }
 
-/* Highest pixel of rows [r0, r1) x columns [left, right); ties: first in
- * row-major order. */
-static void extract_block_max(const roneld_maps_t *maps, uint32_t k, uint32_t r0, uint32_t r1,
-                              uint32_t left, uint32_t right, uint32_t *bx, uint32_t *by, float *bv)
+/* Largest bit pattern of a contiguous segment of valid probabilities (>= 0):
+ * the order of non-negative floats' bits is their numeric order. */
+RONELD_KERNEL static uint32_t extract_max_f32(const float *p, uint32_t n)
 {
-    float best = -1.0f;
-    uint32_t x = left;
-    uint32_t y = r0;
-    for (uint32_t r = r0; r < r1; ++r) {
-        for (uint32_t c = left; c < right; ++c) {
-            float v = roneld_map_raw(maps, k, r, c);
-            if (v > best) {
-                best = v;
-                x = c;
-                y = r;
+    uint32_t m = 0U;
+    for (uint32_t i = 0U; i < n; ++i) {
+        uint32_t u;
+        (void)memcpy(&u, &p[i], sizeof(u));
+        u &= EXTRACT_ABS_MASK;
+        m = u > m ? u : m;
+    }
+    return m;
+}
+
+/* Largest value (maps' units) of row r, columns [left, right); -1 if empty. */
+static float extract_seg_max(const roneld_maps_t *maps, uint32_t k, uint32_t r, uint32_t left,
+                             uint32_t right)
+{
+    if (left >= right) {
+        return -1.0f;
+    }
+    size_t off = roneld_map_offset(maps, k, r, left);
+    uint32_t n = right - left;
+    size_t cs = maps->col_stride;
+    if (maps->dtype == RONELD_DTYPE_U8) {
+        const uint8_t *p = (const uint8_t *)maps->data + off;
+        if (cs == 1U) {
+            return (float)extract_max_u8(p, n);
+        }
+        uint8_t m = 0U;
+        for (uint32_t i = 0U; i < n; ++i) {
+            m = p[(size_t)i * cs] > m ? p[(size_t)i * cs] : m;
+        }
+        return (float)m;
+    }
+    const float *p = (const float *)maps->data + off;
+    if (cs == 1U) {
+        uint32_t bits = extract_max_f32(p, n);
+        float v;
+        (void)memcpy(&v, &bits, sizeof(v));
+        return v;
+    }
+    float m = 0.0f;
+    for (uint32_t i = 0U; i < n; ++i) {
+        m = p[(size_t)i * cs] > m ? p[(size_t)i * cs] : m;
+    }
+    return m;
+}
+
+/* First column of row r in [left, right) whose value (maps' units) is v. */
+static uint32_t extract_seg_find(const roneld_maps_t *maps, uint32_t k, uint32_t r, uint32_t left,
+                                 uint32_t right, float v)
+{
+    size_t off = roneld_map_offset(maps, k, r, left);
+    size_t cs = maps->col_stride;
+    if (maps->dtype == RONELD_DTYPE_U8) {
+        const uint8_t *p = (const uint8_t *)maps->data + off;
+        uint8_t target = (uint8_t)v;
+        if (cs == 1U) {
+            const void *hit = memchr(p, target, right - left);
+            return hit != NULL ? left + (uint32_t)((const uint8_t *)hit - p) : left;
+        }
+        for (uint32_t i = 0U; i < right - left; ++i) {
+            if (p[(size_t)i * cs] == target) {
+                return left + i;
             }
         }
+        return left;
     }
-    *bx = x;
+    const float *p = (const float *)maps->data + off;
+    for (uint32_t i = 0U; i < right - left; ++i) {
+        if (p[(size_t)i * cs] == v) {
+            return left + i;
+        }
+    }
+    return left;
+}
+
+/* 1 if the bound of row r's pair says no value there can exceed `best`
+ * (U8: bounds are exact maxima; F32: bounds are >= 255 x the maximum). */
+static int extract_bound_below(const roneld_maps_t *maps, const uint8_t *bounds, uint32_t r,
+                               float best)
+{
+    uint8_t bound = bounds[r / RONELD_ROWMAX_ROWS];
+    float b = (float)bound;
+    if (maps->dtype == RONELD_DTYPE_U8) {
+        return b <= best;
+    }
+    return b / RONELD_U8_MAX_F < best;
+}
+
+/* Highest pixel of rows [r0, r1) x columns [left, right) (ties: the first in
+ * row-major order). Rows whose bound cannot beat the best so far are not read. */
+static void extract_block_max(const roneld_maps_t *maps, uint32_t k, const uint8_t *bounds,
+                              uint32_t r0, uint32_t r1, uint32_t left, uint32_t right,
+                              float first_max, uint32_t *bx, uint32_t *by)
+{
+    float best = first_max; /* row r0 was read already by the row test */
+    uint32_t y = r0;
+    for (uint32_t r = r0 + 1U; r < r1; ++r) {
+        if (bounds != NULL && best >= 0.0f && extract_bound_below(maps, bounds, r, best)) {
+            continue;
+        }
+        float m = extract_seg_max(maps, k, r, left, right);
+        if (m > best) {
+            best = m;
+            y = r;
+        }
+    }
     *by = y;
-    *bv = best;
+    *bx = extract_seg_find(maps, k, y, left, right, best);
 }
 
 /* Window re-centred on column x: [max(0, trunc(x - W/4)), min(W, trunc(x + W/4))). */
@@ -55,25 +148,31 @@ static void extract_window(uint32_t x, uint32_t width, uint32_t *left, uint32_t 
 
 /* The scan of spec 2.2. Writes the first `cap` points through the strided
  * pointers x/y/c (stride in floats) and returns how many points the map has. */
-static uint32_t extract_scan(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+static uint32_t extract_scan(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,
                              float *x_out, float *y_out, float *c_out, size_t stride, uint32_t cap)
 {
     uint32_t block = maps->height / RONELD_STRIDE_DIVISOR;
     block = block < 1U ? 1U : block;
+    const uint8_t *bounds =
+        scan->rowmax != NULL ? scan->rowmax + (size_t)map * RONELD_ROWMAX_LEN : NULL;
     uint32_t left = 0U;
     uint32_t right = maps->width;
     uint32_t n = 0U;
     uint32_t row = 0U;
     while (row < maps->height) {
-        if (!extract_row_has(maps, map, row, left, right, threshold_raw)) {
+        if (bounds != NULL && bounds[row / RONELD_ROWMAX_ROWS] < scan->row_skip) {
+            row = (row / RONELD_ROWMAX_ROWS + 1U) * RONELD_ROWMAX_ROWS; /* the whole pair */
+            continue;
+        }
+        float first_max = extract_seg_max(maps, map, row, left, right);
+        if (!(first_max >= scan->threshold_raw)) {
             row += 1U;
             continue;
         }
         uint32_t end = row + block < maps->height ? row + block : maps->height;
         uint32_t x;
         uint32_t y;
-        float v;
-        extract_block_max(maps, map, row, end, left, right, &x, &y, &v);
+        extract_block_max(maps, map, bounds, row, end, left, right, first_max, &x, &y);
         if (n < cap) {
             x_out[(size_t)n * stride] = (float)x;
             y_out[(size_t)n * stride] = (float)y;
@@ -86,11 +185,10 @@ static uint32_t extract_scan(const roneld_maps_t *maps, uint32_t map, float thre
     return n;
 }
 
-uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,
                              roneld_work_t *work)
 {
-    uint32_t n = extract_scan(maps, map, threshold_raw, work->x, work->y, work->c, 1U,
-                              RONELD_MAX_POINTS);
+    uint32_t n = extract_scan(maps, map, scan, work->x, work->y, work->c, 1U, RONELD_MAX_POINTS);
     /* a block of H/20 rows plus one skipped row per point: at most 20 points */
     RONELD_ASSERT(n <= RONELD_MAX_POINTS);
     for (uint32_t i = 0U; i < n; ++i) {
@@ -99,9 +197,8 @@ uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, float thre
     return n;
 }
 
-roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map,
-                                      float threshold_raw, roneld_point_t *points,
-                                      uint32_t capacity, uint32_t *count)
+roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                                      roneld_point_t *points, uint32_t capacity, uint32_t *count)
 {
     roneld_status_t st = roneld_maps_check(maps);
     if (st != RONELD_OK) {
@@ -116,9 +213,14 @@ roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map,
     if (!(threshold_raw > 0.0f) || !(threshold_raw <= FLT_MAX)) {
         return RONELD_ERR_ARG;
     }
+    roneld_scan_t scan; /* no row bounds: every row is read */
+    scan.threshold_raw = threshold_raw;
+    scan.threshold = 0.0f;
+    scan.row_skip = 0U;
+    scan.rowmax = NULL;
     const size_t stride = sizeof(roneld_point_t) / sizeof(float);
-    uint32_t n = extract_scan(maps, map, threshold_raw, &points[0].x, &points[0].y,
-                              &points[0].confidence, stride, capacity);
+    uint32_t n = extract_scan(maps, map, &scan, &points[0].x, &points[0].y, &points[0].confidence,
+                              stride, capacity);
     uint32_t m = n < capacity ? n : capacity;
     for (uint32_t i = 0U; i < m; ++i) {
         points[i].sigma = 0.0f;

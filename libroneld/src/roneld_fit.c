@@ -115,17 +115,17 @@ void roneld_line_to_hesse_f32(float a, float b, float *r, float *theta)
  * frame alone would break the 1 KiB stack budget on Cortex-M, and because it
  * gives the same bits on every platform.
  */
-#define TRIG_MAX_ARG 1.0e5f
+#define TRIG_MAX_ARG     1.0e5f
 #define TRIG_TWO_OVER_PI 0.636619772367581343f
-#define TRIG_PIO2_1 1.5703125f                  /* pi/2 split into three parts */
-#define TRIG_PIO2_2 4.837512969970703125e-4f
-#define TRIG_PIO2_3 7.54978995489188216e-8f
-#define TRIG_S1 (-1.6666654611e-1f)            /* Cephes sinf coefficients */
-#define TRIG_S2 8.3321608736e-3f
-#define TRIG_S3 (-1.9515295891e-4f)
-#define TRIG_C1 4.166664568298827e-2f           /* Cephes cosf coefficients */
-#define TRIG_C2 (-1.388731625493765e-3f)
-#define TRIG_C3 2.443315711809948e-5f
+#define TRIG_PIO2_1      1.5703125f /* pi/2 split into three parts */
+#define TRIG_PIO2_2      4.837512969970703125e-4f
+#define TRIG_PIO2_3      7.54978995489188216e-8f
+#define TRIG_S1          (-1.6666654611e-1f) /* Cephes sinf coefficients */
+#define TRIG_S2          8.3321608736e-3f
+#define TRIG_S3          (-1.9515295891e-4f)
+#define TRIG_C1          4.166664568298827e-2f /* Cephes cosf coefficients */
+#define TRIG_C2          (-1.388731625493765e-3f)
+#define TRIG_C3          2.443315711809948e-5f
 
 static void fit_sincos(float x, float *s_out, float *c_out)
 {

@@ -21,6 +21,15 @@
 #define RONELD_ASSERT(cond) ((void)0)
 #endif
 
+/* Hot scanning kernels: on x86-64 host builds that define RONELD_X86_DISPATCH
+ * (pyroneld's setup.py does), GCC compiles them twice and picks the AVX2
+ * version at load time when the CPU has it; elsewhere plain C99. */
+#if defined(RONELD_X86_DISPATCH) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define RONELD_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define RONELD_KERNEL
+#endif
+
 /* "ROND": roneld_init() stamps it, every entry point checks it. */
 #define RONELD_MAGIC 0x524F4E44UL
 
@@ -104,9 +113,23 @@ float roneld_rms_f32(const float *v, uint32_t n);
  * of at most RONELD_MAX_POINTS values. */
 float roneld_median_f32(const float *v, uint32_t n);
 
+/* What the pass over all maps (spec 2.1) found, for the extraction. */
+typedef struct roneld_scan_s {
+    float threshold;       /* T normalised to [0, 1] */
+    float threshold_raw;   /* T in the maps' units */
+    uint8_t row_skip;      /* rows whose 8-bit bound is below this cannot reach T */
+    const uint8_t *rowmax; /* bounds per pair of rows, RONELD_ROWMAX_LEN per map, or NULL */
+} roneld_scan_t;
+
+/* Spec 2.1 over trusted maps: threshold, float check, and (when rowmax is
+ * not NULL) the 8-bit bound of every pair of rows of every map.
+ * Returns RONELD_OK or RONELD_ERR_MAP_VALUE. */
+roneld_status_t roneld_threshold_scan(const roneld_maps_t *maps, roneld_scan_t *scan,
+                                      uint8_t *rowmax);
+
 /* Points of one map into work->x/y/c (spec 2.2); returns their number
  * (<= RONELD_MAX_POINTS, the extraction's own bound). */
-uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,
                              roneld_work_t *work);
 
 /* What roneld_lane_build_work() found besides the points in `work`. */
@@ -122,7 +145,7 @@ typedef struct roneld_lane_info_s {
 
 /* Build the lane of one map (spec 2.2-2.5) into `work` and `info`; the
  * arguments are trusted (checked by the caller). Returns info->n. */
-uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,
                                 const roneld_config_t *cfg, roneld_work_t *work,
                                 roneld_lane_info_t *info);
 

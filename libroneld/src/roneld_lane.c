@@ -155,11 +155,11 @@ static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_
     (void)roneld_fit_line_f32(w->x, w->y, wt, n, a, b);
 }
 
-uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,
                                 const roneld_config_t *cfg, roneld_work_t *work,
                                 roneld_lane_info_t *info)
 {
-    uint32_t n = roneld_extract_work(maps, map, threshold_raw, work);
+    uint32_t n = roneld_extract_work(maps, map, scan, work);
     info->n_extracted = n;
     info->n = 0U;
     if (n <= RONELD_MIN_STRAIGHT) {
@@ -209,8 +209,13 @@ roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float
     if (!(threshold_raw > 0.0f) || !(threshold_raw <= FLT_MAX)) {
         return RONELD_ERR_ARG;
     }
+    roneld_scan_t scan; /* no row bounds: every row is read */
+    scan.threshold_raw = threshold_raw;
+    scan.threshold = 0.0f;
+    scan.row_skip = 0U;
+    scan.rowmax = NULL;
     roneld_lane_info_t info;
-    uint32_t n = roneld_lane_build_work(maps, map, threshold_raw, cfg, work, &info);
+    uint32_t n = roneld_lane_build_work(maps, map, &scan, cfg, work, &info);
     /* zero every byte, padding included, so results compare bytewise */
     unsigned char *raw = (unsigned char *)lane;
     for (size_t i = 0U; i < sizeof(*lane); ++i) {

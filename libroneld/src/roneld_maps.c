@@ -97,19 +97,45 @@ roneld_status_t roneld_maps_check(const roneld_maps_t *maps)
     return RONELD_OK;
 }
 
+/* v / 255 for every 8-bit value, computed by the division itself (so that the
+ * result is bit for bit numpy's float32(v) / 255) but without a division per
+ * sample: the variance walk samples four values per step. */
+#define MAPS_N(v)   ((float)(v) / 255.0f)
+#define MAPS_N4(v)  MAPS_N(v), MAPS_N((v) + 1), MAPS_N((v) + 2), MAPS_N((v) + 3)
+#define MAPS_N16(v) MAPS_N4(v), MAPS_N4((v) + 4), MAPS_N4((v) + 8), MAPS_N4((v) + 12)
+
 float roneld_map_bilinear(const roneld_maps_t *maps, uint32_t map, float x, float y)
 {
+    static const float u8_norm[256] = {
+        MAPS_N16(0),   MAPS_N16(16),  MAPS_N16(32),  MAPS_N16(48),  MAPS_N16(64),  MAPS_N16(80),
+        MAPS_N16(96),  MAPS_N16(112), MAPS_N16(128), MAPS_N16(144), MAPS_N16(160), MAPS_N16(176),
+        MAPS_N16(192), MAPS_N16(208), MAPS_N16(224), MAPS_N16(240),
+    };
     RONELD_ASSERT(roneld_map_inside(maps, x, y));
     uint32_t x0 = (uint32_t)x;
     uint32_t y0 = (uint32_t)y;
     float fx = x - (float)x0;
     float fy = y - (float)y0;
-    uint32_t x1 = x0 + 1U < maps->width ? x0 + 1U : x0;
-    uint32_t y1 = y0 + 1U < maps->height ? y0 + 1U : y0;
-    float v00 = roneld_map_value(maps, map, y0, x0);
-    float v01 = roneld_map_value(maps, map, y0, x1);
-    float v10 = roneld_map_value(maps, map, y1, x0);
-    float v11 = roneld_map_value(maps, map, y1, x1);
+    size_t off = roneld_map_offset(maps, map, y0, x0);
+    size_t dx = x0 + 1U < maps->width ? maps->col_stride : 0U;
+    size_t dy = y0 + 1U < maps->height ? maps->row_stride : 0U;
+    float v00;
+    float v01;
+    float v10;
+    float v11;
+    if (maps->dtype == RONELD_DTYPE_U8) {
+        const uint8_t *p = (const uint8_t *)maps->data + off;
+        v00 = u8_norm[p[0]];
+        v01 = u8_norm[p[dx]];
+        v10 = u8_norm[p[dy]];
+        v11 = u8_norm[p[dy + dx]];
+    } else {
+        const float *p = (const float *)maps->data + off;
+        v00 = p[0];
+        v01 = p[dx];
+        v10 = p[dy];
+        v11 = p[dy + dx];
+    }
     float top = v00 + (v01 - v00) * fx;
     float bot = v10 + (v11 - v10) * fx;
     return top + (bot - top) * fy;

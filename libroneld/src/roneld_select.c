@@ -65,5 +65,7 @@ void roneld_select_ego(roneld_tracker_t *t, float height, float width, int *left
         t->curve_mode = 1U;
     } else if (sum <= RONELD_CURVE_OFF_SUM) {
         t->curve_mode = 0U;
+    } else {
+        /* between the two sums the mode stays as it was (hysteresis) */
     }
 }

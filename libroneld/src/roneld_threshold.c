@@ -1,56 +1,88 @@
 /*
  * roneld_threshold.c - spec 2.1: the adaptive confidence threshold
- * T = max / 3 over all K maps, and the check of every float map value.
+ * T = max / 3 over all K maps, found in the one pass that reads every map
+ * element. The same pass checks every float value and records an upper
+ * bound of the maximum of every pair of rows (on the 8-bit scale), so that
+ * the point extraction (spec 2.2) can skip rows and blocks that cannot reach
+ * T or beat the best pixel so far without reading them again.
  */
+#include <string.h>
+
 #include "roneld_internal.h"
 
-/* Largest value of a U8 map set. */
-static uint32_t threshold_max_u8(const roneld_maps_t *maps)
+/* Bits of 1.0f: for non-negative floats, the order of the bit patterns as
+ * unsigned integers is the numeric order, and every NaN, infinity or negative
+ * value (sign bit set) has bits above this. */
+#define THRESHOLD_ONE_BITS 0x3F800000UL
+
+/* Largest element of a contiguous 8-bit row. */
+RONELD_KERNEL static uint8_t threshold_row_u8(const uint8_t *row, uint32_t width)
 {
-    const uint8_t *base = (const uint8_t *)maps->data;
-    uint32_t best = 0U;
-    for (uint32_t k = 0U; k < maps->count; ++k) {
-        for (uint32_t r = 0U; r < maps->height; ++r) {
-            const uint8_t *row = base + roneld_map_offset(maps, k, r, 0U);
-            uint8_t m = 0U;
-            if (maps->col_stride == 1U) {
-                for (uint32_t c = 0U; c < maps->width; ++c) {
-                    m = row[c] > m ? row[c] : m;
-                }
-            } else {
-                for (uint32_t c = 0U; c < maps->width; ++c) {
-                    uint8_t v = row[(size_t)c * maps->col_stride];
-                    m = v > m ? v : m;
-                }
-            }
-            best = m > best ? m : best;
-        }
+    uint8_t m = 0U;
+    for (uint32_t c = 0U; c < width; ++c) {
+        m = row[c] > m ? row[c] : m;
     }
-    return best;
+    return m;
 }
 
-/* Largest value of an F32 map set; 0 in *bad if any value is NaN, infinite
- * or outside [0, 1]. */
-static float threshold_max_f32(const roneld_maps_t *maps, int *bad)
+/* Largest bit pattern of a contiguous float row, read as unsigned integers. */
+RONELD_KERNEL static uint32_t threshold_row_f32(const float *row, uint32_t width)
 {
-    const float *base = (const float *)maps->data;
-    float best = 0.0f;
-    int ok = 1;
-    for (uint32_t k = 0U; k < maps->count; ++k) {
-        for (uint32_t r = 0U; r < maps->height; ++r) {
-            const float *row = base + roneld_map_offset(maps, k, r, 0U);
-            float m = 0.0f;
-            for (uint32_t c = 0U; c < maps->width; ++c) {
-                float v = row[(size_t)c * maps->col_stride];
-                /* the negated form is also true for NaN */
-                ok &= !(v < 0.0f) && !(v > 1.0f) && (v == v);
-                m = v > m ? v : m;
-            }
-            best = m > best ? m : best;
-        }
+    uint32_t m = 0U;
+    for (uint32_t c = 0U; c < width; ++c) {
+        uint32_t u;
+        (void)memcpy(&u, &row[c], sizeof(u));
+        m = u > m ? u : m;
     }
-    *bad = !ok;
-    return best;
+    return m;
+}
+
+/* Largest 8-bit element of a strided row. */
+static uint8_t threshold_row_u8_strided(const uint8_t *row, uint32_t width, size_t stride)
+{
+    uint8_t m = 0U;
+    for (uint32_t c = 0U; c < width; ++c) {
+        uint8_t v = row[(size_t)c * stride];
+        m = v > m ? v : m;
+    }
+    return m;
+}
+
+static uint32_t threshold_row_f32_strided(const float *row, uint32_t width, size_t stride)
+{
+    uint32_t m = 0U;
+    for (uint32_t c = 0U; c < width; ++c) {
+        uint32_t u;
+        (void)memcpy(&u, &row[(size_t)c * stride], sizeof(u));
+        m = u > m ? u : m;
+    }
+    return m;
+}
+
+/* Exact maximum of a float row with the value check, for the rare rows whose
+ * fast maximum is not a valid probability (-0.0 is valid and equals 0). */
+static float threshold_row_f32_checked(const float *row, uint32_t width, size_t stride, int *bad)
+{
+    float m = 0.0f;
+    for (uint32_t c = 0U; c < width; ++c) {
+        float v = row[(size_t)c * stride];
+        if (!(v >= 0.0f) || !(v <= 1.0f)) {
+            *bad = 1;
+        }
+        m = v > m ? v : m;
+    }
+    return m;
+}
+
+/* An 8-bit-scale upper bound of float value v in [0, 1]: >= 255 v. */
+static uint8_t threshold_bound_u8(float v)
+{
+    if (!(v > 0.0f)) {
+        return 0U;
+    }
+    float q = v * RONELD_U8_MAX_F;
+    uint32_t b = (uint32_t)q + 1U; /* floor + 1 covers the rounding of the product */
+    return b > RONELD_U8_MAX ? (uint8_t)RONELD_U8_MAX : (uint8_t)b;
 }
 
 /* T on the 8-bit scale: max(1, max / 3) with integer division (spec 2.1). */
@@ -58,6 +90,99 @@ static uint32_t threshold_u8_rule(uint32_t max_value)
 {
     uint32_t t = max_value / RONELD_THRESHOLD_DIVISOR;
     return t < 1U ? 1U : t;
+}
+
+/* Maximum of row `r` of map `k`, as an 8-bit bound; updates *max_u8 (U8)
+ * or *max_f (F32) and *bad. */
+static uint8_t threshold_row(const roneld_maps_t *maps, uint32_t k, uint32_t r, uint32_t *max_u8,
+                             float *max_f, int *bad)
+{
+    size_t off = roneld_map_offset(maps, k, r, 0U);
+    if (maps->dtype == RONELD_DTYPE_U8) {
+        const uint8_t *row = (const uint8_t *)maps->data + off;
+        uint8_t m = maps->col_stride == 1U
+                        ? threshold_row_u8(row, maps->width)
+                        : threshold_row_u8_strided(row, maps->width, maps->col_stride);
+        *max_u8 = m > *max_u8 ? m : *max_u8;
+        return m;
+    }
+    const float *row = (const float *)maps->data + off;
+    uint32_t bits = maps->col_stride == 1U
+                        ? threshold_row_f32(row, maps->width)
+                        : threshold_row_f32_strided(row, maps->width, maps->col_stride);
+    float m;
+    if (bits <= THRESHOLD_ONE_BITS) {
+        (void)memcpy(&m, &bits, sizeof(m));
+    } else {
+        m = threshold_row_f32_checked(row, maps->width, maps->col_stride, bad);
+    }
+    *max_f = m > *max_f ? m : *max_f;
+    return threshold_bound_u8(m);
+}
+
+/* Maximum of rows r and r + 1 (or r alone at the bottom) of map k, as an
+ * 8-bit bound. Contiguous rows of 8-bit maps (CHW tensors) are read as one
+ * segment in one vectorised pass. */
+static uint8_t threshold_pair(const roneld_maps_t *maps, uint32_t k, uint32_t r, uint32_t *max_u8,
+                              float *max_f, int *bad)
+{
+    int two = r + 1U < maps->height;
+    if (two && maps->dtype == RONELD_DTYPE_U8 && maps->col_stride == 1U &&
+        maps->row_stride == maps->width) {
+        const uint8_t *row = (const uint8_t *)maps->data + roneld_map_offset(maps, k, r, 0U);
+        uint8_t m = threshold_row_u8(row, 2U * maps->width);
+        *max_u8 = m > *max_u8 ? m : *max_u8;
+        return m;
+    }
+    uint8_t m = threshold_row(maps, k, r, max_u8, max_f, bad);
+    if (two) {
+        uint8_t m2 = threshold_row(maps, k, r + 1U, max_u8, max_f, bad);
+        m = m2 > m ? m2 : m;
+    }
+    return m;
+}
+
+roneld_status_t roneld_threshold_scan(const roneld_maps_t *maps, roneld_scan_t *scan,
+                                      uint8_t *rowmax)
+{
+    uint32_t max_u8 = 0U;
+    float max_f = 0.0f;
+    int bad = 0;
+    for (uint32_t k = 0U; k < maps->count; ++k) {
+        for (uint32_t r = 0U; r < maps->height; r += RONELD_ROWMAX_ROWS) {
+            uint8_t m = threshold_pair(maps, k, r, &max_u8, &max_f, &bad);
+            if (rowmax != NULL) {
+                rowmax[(size_t)k * RONELD_ROWMAX_LEN + r / RONELD_ROWMAX_ROWS] = m;
+            }
+        }
+    }
+    if (bad) {
+        return RONELD_ERR_MAP_VALUE;
+    }
+    uint32_t t;
+    if (maps->dtype == RONELD_DTYPE_U8) {
+        t = threshold_u8_rule(max_u8);
+        scan->threshold_raw = (float)t;
+        scan->threshold = (float)t / RONELD_U8_MAX_F;
+    } else {
+        /* Decision (docs/ALGORITHM.md): the 8-bit rule on the 255 scale, so an
+         * 8-bit map divided by 255 gets exactly the same threshold. */
+        t = threshold_u8_rule((uint32_t)(max_f * RONELD_U8_MAX_F + 0.5f));
+        scan->threshold_raw = (float)t / RONELD_U8_MAX_F;
+        scan->threshold = scan->threshold_raw;
+    }
+    /* rows whose 8-bit bound is below `row_skip` cannot hold a value >= T */
+    uint32_t b = 0U;
+    if (maps->dtype == RONELD_DTYPE_U8) {
+        b = t;
+    } else {
+        while (b < RONELD_U8_MAX && (float)b / RONELD_U8_MAX_F < scan->threshold_raw) {
+            ++b;
+        }
+    }
+    scan->row_skip = (uint8_t)b;
+    scan->rowmax = rowmax;
+    return RONELD_OK;
 }
 
 roneld_status_t roneld_threshold(const roneld_maps_t *maps, float *threshold, float *threshold_raw)
@@ -69,27 +194,14 @@ roneld_status_t roneld_threshold(const roneld_maps_t *maps, float *threshold, fl
     if (threshold == NULL) {
         return RONELD_ERR_NULL;
     }
-    float raw;
-    float norm;
-    if (maps->dtype == RONELD_DTYPE_U8) {
-        uint32_t t = threshold_u8_rule(threshold_max_u8(maps));
-        raw = (float)t;
-        norm = (float)t / RONELD_U8_MAX_F;
-    } else {
-        int bad = 0;
-        float m = threshold_max_f32(maps, &bad);
-        if (bad) {
-            return RONELD_ERR_MAP_VALUE;
-        }
-        /* Decision (docs/ALGORITHM.md): the 8-bit rule on the 255 scale, so an
-         * 8-bit map divided by 255 gets exactly the same threshold. */
-        uint32_t t = threshold_u8_rule((uint32_t)(m * RONELD_U8_MAX_F + 0.5f));
-        raw = (float)t / RONELD_U8_MAX_F;
-        norm = raw;
+    roneld_scan_t scan;
+    st = roneld_threshold_scan(maps, &scan, NULL);
+    if (st != RONELD_OK) {
+        return st;
     }
-    *threshold = norm;
+    *threshold = scan.threshold;
     if (threshold_raw != NULL) {
-        *threshold_raw = raw;
+        *threshold_raw = scan.threshold_raw;
     }
     return RONELD_OK;
 }

@@ -73,16 +73,20 @@ roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *m
     if (maps == NULL || result == NULL) {
         return RONELD_ERR_NULL;
     }
-    float threshold;
-    float threshold_raw;
-    /* 2.1, with every check of the maps (descriptor and values) */
-    st = roneld_threshold(maps, &threshold, &threshold_raw);
+    /* every check of the maps (descriptor, then values in the 2.1 pass) */
+    st = roneld_maps_check(maps);
     if (st != RONELD_OK) {
         return st;
     }
     if (tracker->width != 0U &&
         (maps->width != tracker->width || maps->height != tracker->height)) {
         return RONELD_ERR_GEOMETRY;
+    }
+    /* 2.1: the threshold and the row bounds (scratch: not tracker state) */
+    roneld_scan_t scan;
+    st = roneld_threshold_scan(maps, &scan, &tracker->rowmax[0][0]);
+    if (st != RONELD_OK) {
+        return st;
     }
     /* nothing can fail from here on */
     roneld_tracker_t *t = tracker;
@@ -92,11 +96,11 @@ roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *m
     float height = (float)maps->height;
     float width = (float)maps->width;
 
-    uint8_t n_points[RONELD_MAX_MAPS];
+    uint8_t n_points[RONELD_MAX_MAPS] = {0};
     t->n_dets = 0U;
     for (uint32_t k = 0U; k < maps->count; ++k) {
         roneld_lane_info_t info;
-        uint32_t n = roneld_lane_build_work(maps, k, threshold_raw, &t->cfg, &t->work, &info);
+        uint32_t n = roneld_lane_build_work(maps, k, &scan, &t->cfg, &t->work, &info);
         n_points[k] = (uint8_t)info.n_extracted;
         if (n > 0U) {
             roneld_track_store(&t->dets[t->n_dets], &t->work, &info, k);
@@ -111,7 +115,7 @@ roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *m
     roneld_output_lanes(t, height, left, right, result); /* 2.12 */
 
     result->frame = t->frame;
-    result->threshold = threshold;
+    result->threshold = scan.threshold;
     result->curve_mode = t->curve_mode;
     result->n_detected = t->n_dets;
     result->n_tracked = t->n_tracks;

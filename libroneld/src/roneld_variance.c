@@ -31,69 +31,53 @@ static int variance_sample(const variance_walk_t *w, int32_t s, float *v)
     return 1;
 }
 
-/* Hill-climb from offset *s0 (confidence *cd): a sample higher than c_d met
- * on either side before the crossing below exp(-1/2) c_d becomes the new
- * point; repeat. Moves stay within the limit of the original point. */
-static void variance_climb(const variance_walk_t *w, int32_t *s0, float *cd)
+/* One side of the walk (spec 2.5) from offset s0 with peak confidence cd.
+ * Returns 1 when, with `move` set, a sample higher than cd comes before the
+ * crossing below `level` within the limit of the original point: the point
+ * moves there (*s0, *cd updated) and the walk must start again. Otherwise
+ * returns 0 with *dist the distance at which the confidence falls to `level`,
+ * interpolated linearly between the bracketing samples, or the distance
+ * reached at the limit or the map edge; *near is the sample one step away
+ * (-1 when outside the map), for the sub-pixel peak. */
+static int variance_side(const variance_walk_t *w, int32_t side, int move, int32_t *s0, float *cd,
+                         float *dist, float *near)
 {
-    int32_t guard =
-        2 * w->limit + 1; /* each move strictly raises c_d; bound the loop all the same */
-    int moved = 1;
-    while (moved && guard-- > 0) {
-        moved = 0;
-        for (int32_t side = 1; side >= -1 && !moved; side -= 2) {
-            float level = RONELD_EXP_M_HALF_F * *cd;
-            for (int32_t t = 1; t <= w->limit; ++t) {
-                int32_t s = *s0 + side * t;
-                float v;
-                if (s > w->limit || s < -w->limit || !variance_sample(w, s, &v)) {
-                    break;
-                }
-                if (v > *cd) {
-                    *s0 = s;
-                    *cd = v;
-                    moved = 1;
-                    break;
-                }
-                if (v <= level) {
-                    break;
-                }
-            }
-        }
-    }
-}
-
-/* Distance from offset s0 along `side` at which the confidence falls to
- * `level`, interpolated linearly between the bracketing samples; the
- * distance reached when the limit or the map edge comes first. */
-static float variance_crossing(const variance_walk_t *w, int32_t s0, int32_t side, float cd,
-                               float level)
-{
-    float prev = cd;
+    float level = RONELD_EXP_M_HALF_F * *cd;
+    float prev = *cd;
+    *near = -1.0f;
     for (int32_t t = 1; t <= w->limit; ++t) {
+        int32_t s = *s0 + side * t;
         float v;
-        if (!variance_sample(w, s0 + side * t, &v)) {
-            return (float)(t - 1);
+        if (!variance_sample(w, s, &v)) {
+            *dist = (float)(t - 1);
+            return 0;
+        }
+        if (t == 1) {
+            *near = v;
+        }
+        if (move && v > *cd && s <= w->limit && s >= -w->limit) {
+            *s0 = s;
+            *cd = v;
+            return 1;
         }
         if (v <= level) {
             float drop = prev - v;
             float frac = drop > 0.0f ? (prev - level) / drop : 0.0f;
-            return (float)(t - 1) + frac;
+            *dist = (float)(t - 1) + frac;
+            return 0;
         }
         prev = v;
     }
-    return (float)w->limit;
+    *dist = (float)w->limit;
+    return 0;
 }
 
-/* Sub-pixel peak offset in (-0.5, 0.5) steps from the log-parabola through
- * the samples at s0 - 1, s0, s0 + 1; 0 when a sample is missing or 0, or the
- * parabola is not concave. */
-static float variance_subpixel(const variance_walk_t *w, int32_t s0, float cd)
+/* Sub-pixel peak offset in [-0.5, 0.5] steps from the log-parabola through
+ * the samples vm, cd, vp at s0 - 1, s0, s0 + 1; 0 when a sample is missing or
+ * 0, or the parabola is not concave. */
+static float variance_subpixel(float vm, float cd, float vp)
 {
-    float vm;
-    float vp;
-    if (!(cd > 0.0f) || !variance_sample(w, s0 - 1, &vm) || !variance_sample(w, s0 + 1, &vp) ||
-        !(vm > 0.0f) || !(vp > 0.0f)) {
+    if (!(cd > 0.0f) || !(vm > 0.0f) || !(vp > 0.0f)) {
         return 0.0f;
     }
     float lm = logf(vm);
@@ -104,12 +88,8 @@ static float variance_subpixel(const variance_walk_t *w, int32_t s0, float cd)
         return 0.0f;
     }
     float d = 0.5f * (lm - lp) / curv;
-    if (d > RONELD_SUBPIXEL_CLAMP_PX) {
-        d = RONELD_SUBPIXEL_CLAMP_PX;
-    } else if (d < -RONELD_SUBPIXEL_CLAMP_PX) {
-        d = -RONELD_SUBPIXEL_CLAMP_PX;
-    }
-    return d;
+    d = d > RONELD_SUBPIXEL_CLAMP_PX ? RONELD_SUBPIXEL_CLAMP_PX : d;
+    return d < -RONELD_SUBPIXEL_CLAMP_PX ? -RONELD_SUBPIXEL_CLAMP_PX : d;
 }
 
 roneld_status_t roneld_point_sigma(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
@@ -150,16 +130,24 @@ void roneld_point_sigma_work(const roneld_maps_t *maps, uint32_t map, float nx, 
 
     int32_t s0 = 0;
     float cd = roneld_map_bilinear(maps, map, point->x, point->y);
-    if (move) {
-        variance_climb(&w, &s0, &cd);
+    float d_plus = 0.0f;
+    float d_minus = 0.0f;
+    float v_plus = -1.0f;
+    float v_minus = -1.0f;
+    /* hill-climb: each move strictly raises cd, so 2L + 1 walks always suffice */
+    for (int32_t guard = 2 * w.limit + 2; guard > 0; --guard) {
+        if (variance_side(&w, 1, move, &s0, &cd, &d_plus, &v_plus)) {
+            continue;
+        }
+        if (variance_side(&w, -1, move, &s0, &cd, &d_minus, &v_minus)) {
+            continue;
+        }
+        break; /* both sides walked from the final peak without a move */
     }
-    float level = RONELD_EXP_M_HALF_F * cd;
-    float d_plus = variance_crossing(&w, s0, 1, cd, level);
-    float d_minus = variance_crossing(&w, s0, -1, cd, level);
     float offset = (float)s0;
     if (move && subpixel) {
         /* both distances shift by the same amount, so sigma is unchanged */
-        offset += variance_subpixel(&w, s0, cd);
+        offset += variance_subpixel(v_minus, cd, v_plus);
     }
     if (move) {
         point->x = w.x0 + offset * nx;

@@ -7,7 +7,7 @@ adversarial ones (synth_maps.h), for two map geometries. For every measured
 frame it splits the instruction count into three stages and checks each
 against its term of the bound stated in docs/EMBEDDED.md:
 
-    scan      (roneld_threshold + roneld_extract_work)  <= C_PIX * K*H*W
+    scan      (roneld_threshold_scan + roneld_extract_work)  <= C_PIX * K*H*W
     variance  (roneld_point_sigma_work)                 <= C_WALK * K*P*S(L)
     other     (the rest of roneld_process)              <= C_FIXED + C_TRACK * (K+T)*T
 
@@ -50,7 +50,7 @@ WARMUP = {"scattered": 40}  # frames before measuring: 40 fill the 32-lane cache
 DEFAULT_WARMUP = 3
 MEASURED = 4
 SAMPLE_FRAMES = 12
-SCAN_FUNCS = ("roneld_threshold", "roneld_extract_work")
+SCAN_FUNCS = ("roneld_threshold_scan", "roneld_extract_work")
 WALK_FUNCS = ("roneld_point_sigma_work",)
 ANNOTATE_RE = re.compile(r"^\s*([\d,]+)\s+\([\s\d.]+%\)\s+\S*:(\w+)(\s|$)")
 
