@@ -19,7 +19,7 @@ STRICT_CFLAGS := -std=c99 -Wall -Wextra -pedantic -Wconversion -Wdouble-promotio
 HOST_CFLAGS ?= -O2 -g
 LIB_CPPFLAGS := -Ilibroneld/include
 
-.PHONY: all lib lib-clang test demo clean venv check-heap sizeof format lint test-m7-if-available
+.PHONY: all lib lib-clang test demo clean venv check-heap sizeof format lint
 all: lib
 
 # ---------------------------------------------------------------- host library
@@ -70,20 +70,30 @@ venv: $(VPY)
 # clang is part of the promise (warning-free with gcc and clang); CI installs it.
 CLANG := $(shell command -v clang 2>/dev/null)
 
-test: lib check-heap sizeof venv
-ifdef CLANG
-	$(MAKE) --no-print-directory lib-clang
-else
-	@echo "test: clang not found, skipping the clang build (CI installs it)"
-endif
-	$(VENV)/bin/pytest
-	$(MAKE) --no-print-directory test-m7-if-available
+# In CI (CI=true) every check below is required; elsewhere a check whose tools
+# are missing is skipped with a message.
+define optional_step
+	@if $(2); then $(MAKE) --no-print-directory $(3); \
+	elif [ "$$CI" = true ]; then echo "$(1): required in CI but its tools are missing" >&2; exit 1; \
+	else echo "$(1): skipped (tools missing: $(4))"; fi
+endef
 
-# Issue 7's emulated Cortex-M run, when its tools are installed (mk/firmware.mk).
-test-m7-if-available:
-	@if command -v arm-none-eabi-gcc >/dev/null && command -v qemu-system-arm >/dev/null \
-	    && $(MAKE) -n test-m7 >/dev/null 2>&1; then $(MAKE) --no-print-directory test-m7; \
-	else echo "test-m7: skipped (needs arm-none-eabi-gcc, qemu-system-arm and mk/firmware.mk)"; fi
+HAVE_CLANG := command -v clang >/dev/null
+HAVE_ARM := command -v arm-none-eabi-gcc >/dev/null && command -v qemu-system-arm >/dev/null
+HAVE_ANALYZERS := command -v cppcheck >/dev/null && command -v clang-tidy >/dev/null
+HAVE_FUZZER := command -v clang >/dev/null && echo 'int LLVMFuzzerTestOneInput(const char*d,long n){return 0;}' \
+	| clang -x c -fsanitize=fuzzer -o /dev/null - >/dev/null 2>&1
+HAVE_VALGRIND := command -v valgrind >/dev/null
+
+# The README's test command: every test and every check of the project's promises.
+test: lib check-heap sizeof venv
+	$(call optional_step,clang build,$(HAVE_CLANG),lib-clang,clang)
+	$(VENV)/bin/pytest
+	$(call optional_step,test-m7,$(HAVE_ARM),test-m7,arm-none-eabi-gcc qemu-system-arm)
+	$(call optional_step,static-analysis,$(HAVE_ANALYZERS),static-analysis,cppcheck clang-tidy)
+	$(MAKE) --no-print-directory fuzz-regress
+	$(call optional_step,fuzz,$(HAVE_FUZZER),fuzz,clang with libFuzzer)
+	$(call optional_step,worst-case,$(HAVE_VALGRIND),worst-case,valgrind)
 
 format:
 	clang-format -i libroneld/include/*.h libroneld/src/*.c libroneld/src/*.h tools/*.c
