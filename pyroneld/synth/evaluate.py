@@ -38,6 +38,11 @@ LANE_CHANGE_SCENARIOS = ("lane_change_left", "lane_change_right")
 # reported threshold (spec section 4: 0.3), for ADOPT_HOLD_FRAMES frames in a row.
 ADOPT_IOU = min(REPORT_THRESHOLDS)
 ADOPT_HOLD_FRAMES = 5
+# The window around a lane change in which frames without both correct ego lanes are counted
+# (s before and after the first frame in the new lane): the crossed line passes under the
+# camera before the swap, and a tracker can lose it then.
+DISRUPTION_BEFORE_S = 1.0
+DISRUPTION_AFTER_S = 3.0
 
 
 @dataclass
@@ -47,6 +52,7 @@ class ScenarioResult:
 
     name: str
     seed: int
+    fps: float
     metrics: dict[str, LaneMetric] = field(default_factory=dict)
     side_iou: dict[str, NDArray[np.float64]] = field(default_factory=dict)
     lane_change_frame: int | None = None
@@ -65,6 +71,16 @@ class ScenarioResult:
             if np.all(ok[f : f + ADOPT_HOLD_FRAMES]):
                 return f - f0
         return None
+
+    def disruption_frames(self, method: str) -> int | None:
+        """Frames within DISRUPTION_BEFORE_S before to DISRUPTION_AFTER_S after the lane change
+        in which ``method``'s ego-left or ego-right lane misses the truth of its side."""
+        if self.lane_change_frame is None:
+            return None
+        ok = np.all(self.side_iou[method] > ADOPT_IOU, axis=1)
+        lo = max(self.lane_change_frame - round(DISRUPTION_BEFORE_S * self.fps), 0)
+        hi = min(self.lane_change_frame + round(DISRUPTION_AFTER_S * self.fps), ok.size)
+        return int(np.count_nonzero(~ok[lo:hi]))
 
 
 def _side_iou(
@@ -91,7 +107,7 @@ def run(scenario: Scenario, methods: Sequence[str] = METHODS) -> ScenarioResult:
     camera = ImageSize(scenario.camera.width, scenario.camera.height)
     size = ImageSize(*scenario.map_size)
     trackers = {m: Tracker(preset=m) for m in methods if m in PRESETS}
-    res = ScenarioResult(scenario.name, scenario.seed)
+    res = ScenarioResult(scenario.name, scenario.seed, scenario.fps)
     res.metrics = {m: LaneMetric() for m in methods}
     sides: dict[str, list[tuple[float, float]]] = {m: [] for m in methods}
     if scenario.lane_changes:
@@ -142,10 +158,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{n:20s} {' '.join(cells)}")
     changes = [r for r in results if r.lane_change_frame is not None]
     if changes:
-        print("\nframes to adopt the new ego lanes after a lane change (per seed)")
+        print(
+            "\nlane changes: frames from the swap until the new ego lanes are held, and frames "
+            f"within {DISRUPTION_BEFORE_S:g} s before / {DISRUPTION_AFTER_S:g} s after it "
+            "without both correct ego lanes"
+        )
         for r in changes:
-            cells = " ".join(f"{m}={r.adoption_frames(m)}" for m in METHODS)
-            print(f"  {r.name} seed {r.seed}: {cells}")
+            adopt = " ".join(f"{m}={r.adoption_frames(m)}" for m in METHODS)
+            miss = " ".join(f"{m}={r.disruption_frames(m)}" for m in METHODS)
+            print(f"  {r.name} seed {r.seed}: adopted after {adopt}; frames without both: {miss}")
     return 0
 
 

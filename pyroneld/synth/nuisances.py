@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pyroneld.synth.camera import CameraModel
-from pyroneld.synth.render import Blob, Box, ResponseModel
+from pyroneld.synth.render import PROFILE_EXTENT_SIGMA, Blob, Box, ResponseModel
 from pyroneld.synth.road import Marking, MarkingKind, MarkingStyle, Road
 from pyroneld.synth.scene import MarkingRows, world_to_vehicle
 from pyroneld.synth.vehicle import VehicleState
@@ -313,7 +313,7 @@ def spurious_blobs(
     height: int,
     sigma_px: float,
 ) -> list[Blob]:
-    """Random compact activations below ``first_row`` (the horizon or the crop row)."""
+    """Random compact activations wholly below ``first_row`` (the horizon or the crop row)."""
     blobs: list[Blob] = []
     if knobs.blobs_per_map <= 0.0:
         return blobs
@@ -322,9 +322,11 @@ def spurious_blobs(
     for k, n in enumerate(counts):
         for _ in range(int(n)):
             x = rng.uniform(0.0, width - 1.0)
-            y = rng.uniform(first_row, height - 1.0)
             sx = sigma_px * rng.uniform(1.0, 3.0)
             sy = sigma_px * rng.uniform(1.0, 4.0)
+            # Below the horizon by its whole extent: networks do not fire in the sky.
+            top = first_row + PROFILE_EXTENT_SIGMA * sy
+            y = rng.uniform(min(top, height - 1.0), height - 1.0)
             blobs.append(Blob(k, x, y, sx, sy, float(rng.uniform(lo, hi))))
     return blobs
 

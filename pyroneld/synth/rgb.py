@@ -74,11 +74,17 @@ class RgbRenderer:
         state: VehicleState,
         projected: Sequence[ProjectedMarking],
         occluders: Sequence[NDArray[np.float64]] = (),
+        faint: Sequence[tuple[ProjectedMarking, float]] = (),
     ) -> NDArray[np.uint8]:
         """The image (H, W, 3) uint8, BGR. ``occluders``: for each vehicle ahead, its four image
-        corners (u, v), bottom pair first, as returned by nuisances.occluder_box."""
+        corners (u, v), bottom pair first, as returned by nuisances.occluder_box; ``faint``:
+        false lines (old markings, arrows, seams) with their paint opacity (0..1)."""
         img = self._background.copy()
         paint = np.zeros(img.shape[:2], np.uint8)
+        for pm, opacity in faint:
+            level = int(round(255 * min(max(opacity, 0.0), 1.0)))
+            for poly in self._paint_polygons(road, state, pm):
+                cv2.fillPoly(paint, [poly], level, lineType=cv2.LINE_AA, shift=SUBPIXEL_BITS)
         for pm in projected:
             for poly in self._paint_polygons(road, state, pm):
                 cv2.fillPoly(paint, [poly], 255, lineType=cv2.LINE_AA, shift=SUBPIXEL_BITS)

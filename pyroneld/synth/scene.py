@@ -33,6 +33,9 @@ START_AHEAD_M = 0.5
 # Farthest road distance drawn in the maps (m). In the CULane sample the network's ridges reach
 # the vanishing point (docs/SYNTH.md); 300 m is within 1.2 rows of the horizon at map scale.
 DEFAULT_MAX_DISTANCE_M = 300.0
+# Steepest flatness drawn, as |dx/dy| (px per row; 8 = 7 degrees from horizontal). Lane lines
+# in the CULane sample stay below 3 px per row; lines two lanes away reach about 5.
+MAX_SLOPE_PX_PER_ROW = 8.0
 # CULane annotations stop short of the horizon: in the sample the ground-truth lines end a median
 # of 18 camera rows below the vanishing point (docs/SYNTH.md).
 GT_TOP_MARGIN_ROWS = 18.0
@@ -104,13 +107,17 @@ class ProjectedMarking:
         xr = _edge(self.u_right, self.v_right, run, rf, scale_x, scale_y)
         paint = np.abs(xr - xl)
         slope = np.gradient(x) if x.size > 1 else np.zeros_like(x)
+        # Drop the far part where the line lies flatter than MAX_SLOPE_PX_PER_ROW (e.g. a curve
+        # bending away near the horizon): one centre per row cannot draw it.
+        flat = np.nonzero(np.abs(slope) > MAX_SLOPE_PX_PER_ROW)[0]
+        keep = slice(int(flat[-1]) + 1 if flat.size else 0, None)
         return MarkingRows(
-            rows=rows,
-            x=x,
-            paint=paint,
-            slope=slope,
-            s=np.interp(rf, v, s),
-            distance=np.interp(rf, v, fwd),
+            rows=rows[keep],
+            x=x[keep],
+            paint=paint[keep],
+            slope=slope[keep],
+            s=np.interp(rf, v, s)[keep],
+            distance=np.interp(rf, v, fwd)[keep],
         )
 
     def polyline(

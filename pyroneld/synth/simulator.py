@@ -37,6 +37,8 @@ from pyroneld.synth.scene import (
 from pyroneld.synth.truth import FrameTruth, frame_truth
 from pyroneld.synth.vehicle import Trajectory, VehicleParams, VehicleState
 
+# Opacity of false lines (old markings, arrows, seams) in the RGB image.
+FALSE_LINE_OPACITY = 0.35
 # Noise starts this many rows above the horizon (the network's response blurs that far).
 SKY_MARGIN_ROWS = 2
 
@@ -190,23 +192,9 @@ class Simulator:
             rows = pm.rows(sx, sy, rend.crop_row, rend.height)
             gain = ridge_gain(knobs, rows, pm.style, j, self.seed, rng)
             ridges.append(Ridge(k, rows, gain=gain, style=pm.style))
-        if self._false:
-            active = [
-                fl
-                for fl in self._false
-                if fl.marking.s_end >= state.s and fl.marking.s_start <= state.s + self.max_distance
-            ]
-            if active:
-                markings = [fl.marking for fl in active]
-                proj = project_markings(self.road, state, self.camera, markings, self.max_distance)
-                by_marking = {id(p.marking): p for p in proj}
-                for fl in active:
-                    p = by_marking.get(id(fl.marking))
-                    target = false_line_map(self.road, state, lane, fl)
-                    if p is None or target is None:
-                        continue
-                    rows = p.rows(sx, sy, rend.crop_row, rend.height)
-                    ridges.append(Ridge(target, rows, gain=fl.gain))
+        for target, p, false_gain in self._false_projected(state, lane):
+            rows = p.rows(sx, sy, rend.crop_row, rend.height)
+            ridges.append(Ridge(target, rows, gain=false_gain))
         boxes = []
         for occ in knobs.occluders:
             hit = occluder_box(occ, t, self.road, state, self._lane0, rend.map_camera)
@@ -226,6 +214,28 @@ class Simulator:
         )
         return rend.render(ridges, effects, dtype)
 
+    def _false_projected(
+        self, state: VehicleState, lane: int
+    ) -> list[tuple[int, ProjectedMarking, float]]:
+        """False lines in view: (map they fall into, their projection, gain)."""
+        active = [
+            fl
+            for fl in self._false
+            if fl.marking.s_end >= state.s and fl.marking.s_start <= state.s + self.max_distance
+        ]
+        if not active:
+            return []
+        markings = [fl.marking for fl in active]
+        proj = project_markings(self.road, state, self.camera, markings, self.max_distance)
+        by_marking = {id(p.marking): p for p in proj}
+        out = []
+        for fl in active:
+            p = by_marking.get(id(fl.marking))
+            target = false_line_map(self.road, state, lane, fl)
+            if p is not None and target is not None:
+                out.append((target, p, fl.gain))
+        return out
+
     def _rgb_image(
         self, t: float, state: VehicleState, projected: list[ProjectedMarking]
     ) -> NDArray[np.uint8]:
@@ -236,4 +246,6 @@ class Simulator:
             hit = occluder_box(occ, t, self.road, state, self._lane0, self.camera)
             if hit is not None:
                 corners.append(hit[1])
-        return self._rgb.render(self.road, state, projected, occluders=corners)
+        lane = self.road.lane_of(state.d)
+        faint = [(p, FALSE_LINE_OPACITY) for _, p, _ in self._false_projected(state, lane)]
+        return self._rgb.render(self.road, state, projected, occluders=corners, faint=faint)
