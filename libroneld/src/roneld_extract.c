@@ -36,6 +36,36 @@ RONELD_KERNEL static uint32_t extract_max_f32(const float *p, uint32_t n)
     return m;
 }
 
+/* Elements of a contiguous float segment tested together by extract_find_f32. */
+#define EXTRACT_FIND_CHUNK 16U
+
+/* Index of the first element of a contiguous segment of valid probabilities
+ * whose bits (sign cleared) equal `bits`, or n. Chunks are tested with a
+ * vectorisable OR of comparisons before the element-by-element search. */
+RONELD_KERNEL static uint32_t extract_find_f32(const float *p, uint32_t n, uint32_t bits)
+{
+    uint32_t i = 0U;
+    for (; i + EXTRACT_FIND_CHUNK <= n; i += EXTRACT_FIND_CHUNK) {
+        uint32_t hit = 0U;
+        for (uint32_t j = 0U; j < EXTRACT_FIND_CHUNK; ++j) {
+            uint32_t u;
+            (void)memcpy(&u, &p[i + j], sizeof(u));
+            hit |= (uint32_t)((u & EXTRACT_ABS_MASK) == bits);
+        }
+        if (hit != 0U) {
+            break;
+        }
+    }
+    for (; i < n; ++i) {
+        uint32_t u;
+        (void)memcpy(&u, &p[i], sizeof(u));
+        if ((u & EXTRACT_ABS_MASK) == bits) {
+            return i;
+        }
+    }
+    return n;
+}
+
 /* Largest value (maps' units) of row r, columns [left, right); -1 if empty. */
 static float extract_seg_max(const roneld_maps_t *maps, uint32_t k, uint32_t r, uint32_t left,
                              uint32_t right)
@@ -92,6 +122,12 @@ static uint32_t extract_seg_find(const roneld_maps_t *maps, uint32_t k, uint32_t
         return left;
     }
     const float *p = (const float *)maps->data + off;
+    if (cs == 1U) {
+        uint32_t bits;
+        (void)memcpy(&bits, &v, sizeof(bits));
+        uint32_t i = extract_find_f32(p, right - left, bits & EXTRACT_ABS_MASK);
+        return i < right - left ? left + i : left;
+    }
     for (uint32_t i = 0U; i < right - left; ++i) {
         if (p[(size_t)i * cs] == v) {
             return left + i;

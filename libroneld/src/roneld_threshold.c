@@ -25,6 +25,24 @@ RONELD_KERNEL static uint8_t threshold_row_u8(const uint8_t *row, uint32_t width
     return m;
 }
 
+/* Maxima of `n` consecutive segments of `len` bytes (pairs of contiguous rows)
+ * into out[0..n-1]; returns the largest. One call per map. */
+RONELD_KERNEL static uint8_t threshold_segments_u8(const uint8_t *p, uint32_t n, uint32_t len,
+                                                   uint8_t *out)
+{
+    uint8_t best = 0U;
+    for (uint32_t j = 0U; j < n; ++j) {
+        const uint8_t *q = p + (size_t)j * len;
+        uint8_t m = 0U;
+        for (uint32_t c = 0U; c < len; ++c) {
+            m = q[c] > m ? q[c] : m;
+        }
+        out[j] = m;
+        best = m > best ? m : best;
+    }
+    return best;
+}
+
 /* Largest bit pattern of a contiguous float row, read as unsigned integers. */
 RONELD_KERNEL static uint32_t threshold_row_f32(const float *row, uint32_t width)
 {
@@ -127,12 +145,25 @@ static uint8_t threshold_pair(const roneld_maps_t *maps, uint32_t k, uint32_t r,
                               float *max_f, int *bad)
 {
     int two = r + 1U < maps->height;
-    if (two && maps->dtype == RONELD_DTYPE_U8 && maps->col_stride == 1U &&
-        maps->row_stride == maps->width) {
-        const uint8_t *row = (const uint8_t *)maps->data + roneld_map_offset(maps, k, r, 0U);
-        uint8_t m = threshold_row_u8(row, 2U * maps->width);
-        *max_u8 = m > *max_u8 ? m : *max_u8;
-        return m;
+    if (two && maps->col_stride == 1U && maps->row_stride == maps->width) {
+        /* two contiguous rows: one segment */
+        size_t off = roneld_map_offset(maps, k, r, 0U);
+        uint32_t len = 2U * maps->width;
+        if (maps->dtype == RONELD_DTYPE_U8) {
+            uint8_t m = threshold_row_u8((const uint8_t *)maps->data + off, len);
+            *max_u8 = m > *max_u8 ? m : *max_u8;
+            return m;
+        }
+        const float *row = (const float *)maps->data + off;
+        uint32_t bits = threshold_row_f32(row, len);
+        float m;
+        if (bits <= THRESHOLD_ONE_BITS) {
+            (void)memcpy(&m, &bits, sizeof(m));
+        } else {
+            m = threshold_row_f32_checked(row, len, 1U, bad);
+        }
+        *max_f = m > *max_f ? m : *max_f;
+        return threshold_bound_u8(m);
     }
     uint8_t m = threshold_row(maps, k, r, max_u8, max_f, bad);
     if (two) {
@@ -148,8 +179,25 @@ roneld_status_t roneld_threshold_scan(const roneld_maps_t *maps, roneld_scan_t *
     uint32_t max_u8 = 0U;
     float max_f = 0.0f;
     int bad = 0;
-    for (uint32_t k = 0U; k < maps->count; ++k) {
-        for (uint32_t r = 0U; r < maps->height; r += RONELD_ROWMAX_ROWS) {
+    /* maps in reverse order: the extraction then starts with the maps read
+     * last, which are still in cache */
+    int contiguous = maps->col_stride == 1U && maps->row_stride == maps->width && rowmax != NULL;
+    for (uint32_t kk = maps->count; kk > 0U; --kk) {
+        uint32_t k = kk - 1U;
+        uint32_t r0 = 0U;
+        uint8_t *out = rowmax != NULL ? rowmax + (size_t)k * RONELD_ROWMAX_LEN : NULL;
+        size_t off = roneld_map_offset(maps, k, 0U, 0U);
+        uint32_t pairs = maps->height / RONELD_ROWMAX_ROWS;
+        uint32_t len = RONELD_ROWMAX_ROWS * maps->width;
+        if (contiguous && maps->dtype == RONELD_DTYPE_U8) {
+            /* whole pairs of rows of a CHW map in one vectorised call */
+            uint8_t m = threshold_segments_u8((const uint8_t *)maps->data + off, pairs, len, out);
+            max_u8 = m > max_u8 ? m : max_u8;
+            r0 = pairs * RONELD_ROWMAX_ROWS;
+        } else {
+            /* float or strided maps: pair by pair below */
+        }
+        for (uint32_t r = r0; r < maps->height; r += RONELD_ROWMAX_ROWS) {
             uint8_t m = threshold_pair(maps, k, r, &max_u8, &max_f, &bad);
             if (rowmax != NULL) {
                 rowmax[(size_t)k * RONELD_ROWMAX_LEN + r / RONELD_ROWMAX_ROWS] = m;

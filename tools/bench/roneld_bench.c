@@ -34,8 +34,15 @@ static int bench_cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* The floor: one pass reading every element (same compiler and flags). */
-static uint8_t bench_stream_u8(const uint8_t *p, size_t n)
+/* The floor: one pass reading every element, compiled like the library's
+ * scanning kernels (same flags; AVX2 clone on x86-64 with RONELD_X86_DISPATCH). */
+#if defined(RONELD_X86_DISPATCH) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define BENCH_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define BENCH_KERNEL
+#endif
+
+BENCH_KERNEL static uint8_t bench_stream_u8(const uint8_t *p, size_t n)
 {
     uint8_t m = 0U;
     for (size_t i = 0U; i < n; ++i) {
@@ -44,13 +51,18 @@ static uint8_t bench_stream_u8(const uint8_t *p, size_t n)
     return m;
 }
 
-static float bench_stream_f32(const float *p, size_t n)
+/* Non-negative floats order like their bits: integer max instructions. */
+BENCH_KERNEL static float bench_stream_f32(const float *p, size_t n)
 {
-    float m = 0.0f;
+    uint32_t m = 0U;
     for (size_t i = 0U; i < n; ++i) {
-        m = p[i] > m ? p[i] : m;
+        uint32_t u;
+        memcpy(&u, &p[i], sizeof(u));
+        m = u > m ? u : m;
     }
-    return m;
+    float f;
+    memcpy(&f, &m, sizeof(f));
+    return f;
 }
 
 static roneld_tracker_t bench_tracker;
