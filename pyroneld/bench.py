@@ -1,0 +1,283 @@
+"""Per-frame timing of the tracker against the memory-bandwidth floor (``pyroneld bench``).
+
+For every frame of a clip, warm cache (each measurement repeated ``repeats`` times on the
+same frame, the per-frame figure is the median of the repeats), for uint8 maps and for
+float32 maps (``maps.astype(np.float32) / 255``):
+
+- **C core**: ``roneld_process`` alone, timed in C (:func:`pyroneld._core.time_core`);
+- **Python call**: ``Tracker.update`` timed with :func:`time.perf_counter`, and its excess
+  over the C core (what the wrapper adds);
+- **floor**: one streaming pass over the same maps, the least any method that looks at
+  every pixel can cost, measured two ways: a C pass compiled like the core
+  (:func:`pyroneld._core.time_stream`) and numpy's ``maps.max()``; the faster is "the floor";
+- **PNG decoding**: :func:`pyroneld.culane.load_maps` (the same for both inputs).
+
+The report gives the median and 95th percentile over frames of the per-frame figures and
+the ratio of each median to the floor's median. Timing lives here, never in the tests.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+from tqdm import tqdm
+
+from pyroneld import _core, culane
+from pyroneld.tracker import Tracker
+from pyroneld.tracking import ClipReader
+
+__all__ = [
+    "DEFAULT_DECODE_REPEATS",
+    "DEFAULT_REPEATS",
+    "DTYPES",
+    "BenchResult",
+    "Stat",
+    "format_bench",
+    "run_bench",
+    "write_bench_json",
+]
+
+#: Repeats per frame and measurement (the median of these is the frame's warm-cache figure).
+DEFAULT_REPEATS = 20
+#: Repeats of PNG decoding per frame (milliseconds each, so fewer are enough).
+DEFAULT_DECODE_REPEATS = 3
+#: The inputs timed: 8-bit maps as read from the PNGs, and float32 probabilities in [0, 1].
+DTYPES = ("uint8", "float32")
+#: Full scale of 8-bit maps, to make float32 probabilities of them.
+_UINT8_FULL_SCALE = 255.0
+#: The percentile reported next to the median.
+TAIL_PERCENTILE = 95.0
+_US = 1e6
+
+CORE = "C core (roneld_process)"
+PYTHON = "Python call (Tracker.update)"
+OVERHEAD = "Python call - C core"
+STREAM = "floor: C streaming pass"
+NUMPY = "floor: numpy maps.max()"
+DECODE = "PNG decoding (load_maps)"
+
+
+@dataclass(frozen=True)
+class Stat:
+    """Median and tail over frames of per-frame figures, in microseconds."""
+
+    median_us: float
+    p95_us: float
+
+    @classmethod
+    def of(cls, seconds: npt.ArrayLike) -> Stat:
+        """From per-frame figures in seconds."""
+        values = np.asarray(seconds, dtype=np.float64) * _US
+        return cls(float(np.median(values)), float(np.percentile(values, TAIL_PERCENTILE)))
+
+
+@dataclass
+class BenchResult:
+    """What ``pyroneld bench`` measured.
+
+    Attributes
+    ----------
+    clip : pathlib.Path
+        The clip timed.
+    frames : int
+        Frames timed.
+    maps_shape : tuple of int
+        (K, H, W) of the maps.
+    repeats, decode_repeats : int
+        Repeats per frame.
+    preset : str
+        The tracker preset.
+    stats : dict
+        dtype name (or ``"png"``) -> measure name -> :class:`Stat`.
+    floor : dict
+        dtype name -> the measure taken as the floor (the faster streaming pass).
+    issues : list of str
+        Frames skipped for a bad file.
+    """
+
+    clip: Path
+    frames: int
+    maps_shape: tuple[int, ...]
+    repeats: int
+    decode_repeats: int
+    preset: str
+    stats: dict[str, dict[str, Stat]] = field(default_factory=dict)
+    floor: dict[str, str] = field(default_factory=dict)
+    issues: list[str] = field(default_factory=list)
+
+    def floor_us(self, dtype: str) -> float:
+        """The floor's median for an input type."""
+        return self.stats[dtype][self.floor[dtype]].median_us
+
+    def ratio(self, dtype: str, measure: str) -> float:
+        """A measure's median over the floor's median."""
+        return self.stats[dtype][measure].median_us / self.floor_us(dtype)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-friendly form (microseconds)."""
+        return {
+            "clip": str(self.clip),
+            "frames": self.frames,
+            "maps_shape": list(self.maps_shape),
+            "repeats": self.repeats,
+            "decode_repeats": self.decode_repeats,
+            "preset": self.preset,
+            "machine": {"processor": platform.processor(), "cpus": os.cpu_count()},
+            "stats": {
+                dtype: {name: vars(stat) for name, stat in measures.items()}
+                for dtype, measures in self.stats.items()
+            },
+            "floor": self.floor,
+            "core_to_floor": {dtype: self.ratio(dtype, CORE) for dtype in self.floor},
+            "issues": self.issues,
+        }
+
+
+def _median_seconds(fn: Callable[[], object], repeats: int) -> float:
+    """Median wall time of ``fn()`` over ``repeats`` calls, by :func:`time.perf_counter`."""
+    samples = np.empty(repeats, dtype=np.float64)
+    for i in range(repeats):
+        start = time.perf_counter()
+        fn()
+        samples[i] = time.perf_counter() - start
+    return float(np.median(samples))
+
+
+def _as_input(maps: npt.NDArray[np.uint8], dtype: str) -> npt.NDArray[np.generic]:
+    if dtype == "uint8":
+        return maps
+    return maps.astype(np.float32) / np.float32(_UINT8_FULL_SCALE)
+
+
+def run_bench(
+    clip_dir: str | os.PathLike[str],
+    *,
+    repeats: int = DEFAULT_REPEATS,
+    decode_repeats: int = DEFAULT_DECODE_REPEATS,
+    max_frames: int | None = None,
+    preset: str = "roneldv2",
+    dtypes: Sequence[str] = DTYPES,
+    progress: bool = True,
+) -> BenchResult:
+    """Time the tracker, the wrapper, PNG decoding and the floor on a clip's frames.
+
+    Parameters
+    ----------
+    clip_dir : path-like
+        A CULane-layout clip.
+    repeats, decode_repeats : int, optional
+        Repeats per frame (warm cache: the per-frame figure is their median).
+    max_frames : int, optional
+        Time only the first frames.
+    preset : str, optional
+        The tracker preset.
+    dtypes : sequence of str, optional
+        Inputs to time, among :data:`DTYPES`.
+    progress : bool, optional
+        Show a tqdm progress bar on stderr.
+
+    Returns
+    -------
+    BenchResult
+
+    Raises
+    ------
+    ValueError
+        Bad repeats or dtypes, or no readable frame.
+    """
+    if repeats < 1 or decode_repeats < 1:
+        raise ValueError(f"repeats must be at least 1, got {repeats} and {decode_repeats}")
+    unknown = sorted(set(dtypes) - set(DTYPES))
+    if unknown or not dtypes:
+        raise ValueError(f"unknown input type(s) {unknown}; choose from {list(DTYPES)}")
+    reader = ClipReader(clip_dir)
+    trackers = {dtype: Tracker(preset=preset) for dtype in dtypes}
+    figures: dict[str, dict[str, list[float]]] = {
+        dtype: {name: [] for name in (CORE, PYTHON, OVERHEAD, STREAM, NUMPY)} for dtype in dtypes
+    }
+    decode: list[float] = []
+    shape: tuple[int, ...] = ()
+    total = len(reader) if max_frames is None else min(len(reader), max_frames)
+    with tqdm(total=total, desc="bench", unit="frame", disable=not progress) as bar:
+        for item in reader:
+            if len(decode) >= total:
+                break
+            frame = item.frame
+            decode.append(_median_seconds(partial(culane.load_maps, frame), decode_repeats))
+            shape = item.maps.shape
+            for dtype in dtypes:
+                maps = _as_input(item.maps, dtype)
+                tracker = trackers[dtype]
+                out = figures[dtype]
+                core = float(np.median(_core.time_core(tracker, maps, repeats=repeats)))
+                call = _median_seconds(partial(tracker.update, maps), repeats)
+                out[CORE].append(core)
+                out[PYTHON].append(call)
+                out[OVERHEAD].append(call - core)
+                out[STREAM].append(float(np.median(_core.time_stream(maps, repeats=repeats))))
+                out[NUMPY].append(_median_seconds(maps.max, repeats))
+            bar.update(1)
+    if not decode:
+        raise ValueError(f"{reader.clip_dir}: no readable frame to time")
+    result = BenchResult(
+        clip=reader.clip_dir,
+        frames=len(decode),
+        maps_shape=tuple(shape),
+        repeats=repeats,
+        decode_repeats=decode_repeats,
+        preset=preset,
+        issues=reader.issues,
+    )
+    for dtype in dtypes:
+        result.stats[dtype] = {name: Stat.of(values) for name, values in figures[dtype].items()}
+        stream, numpy_max = result.stats[dtype][STREAM], result.stats[dtype][NUMPY]
+        result.floor[dtype] = STREAM if stream.median_us <= numpy_max.median_us else NUMPY
+    result.stats["png"] = {DECODE: Stat.of(decode)}
+    return result
+
+
+def format_bench(result: BenchResult) -> str:
+    """The printed table: per input and measure, median and p95 (us) and x floor."""
+    k, h, w = result.maps_shape
+    lines = [
+        f"{result.frames} frames of {k}x{h}x{w} maps from {result.clip}, preset "
+        f"{result.preset}; per frame: median of {result.repeats} warm-cache repeats "
+        f"(decoding: {result.decode_repeats})",
+        f"{'input':<8}  {'measure':<30}  {'median us':>10}  {'p95 us':>10}  {'x floor':>8}",
+    ]
+    for dtype in result.floor:
+        floor = result.floor_us(dtype)
+        for name, stat in result.stats[dtype].items():
+            mark = " *" if name == result.floor[dtype] else ""
+            ratio = f"{stat.median_us / floor:8.2f}" if name != OVERHEAD else f"{'':>8}"
+            lines.append(
+                f"{dtype:<8}  {name + mark:<30}  {stat.median_us:10.1f}  {stat.p95_us:10.1f}  "
+                f"{ratio}"
+            )
+    decode = result.stats["png"][DECODE]
+    lines.append(f"{'png':<8}  {DECODE:<30}  {decode.median_us:10.1f}  {decode.p95_us:10.1f}")
+    lines.append("* the floor: the faster of the two streaming passes")
+    for dtype in result.floor:
+        lines.append(
+            f"{dtype}: C core / floor = {result.ratio(dtype, CORE):.2f}, Python call adds "
+            f"{result.stats[dtype][OVERHEAD].median_us:.1f} us (median)"
+        )
+    return "\n".join(lines)
+
+
+def write_bench_json(result: BenchResult, path: str | os.PathLike[str]) -> Path:
+    """Write :meth:`BenchResult.as_dict` as JSON."""
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result.as_dict(), indent=1) + "\n", encoding="utf-8")
+    return out

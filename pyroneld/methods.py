@@ -1,0 +1,216 @@
+"""The methods a dataset run compares: the raw network baseline, the trackers, ablations.
+
+A :class:`MethodSpec` is picklable (it travels to the worker processes) and knows how to
+turn one frame's maps into lanes: ``"original"`` is the networks' own post-processing
+(:func:`pyroneld.baseline.original_lanes`, spec section 4), ``"roneld"`` and
+``"roneldv2"`` are :class:`pyroneld.Tracker` presets. An ablation ``KNOB=V1,V2,...``
+gives one RONELDv2 variant per value (the paper's ablation studies vary RONELDv2:
+roneldv2.tex, "Ablation study"); ``KNOB`` is any :class:`pyroneld.TrackerConfig` field or
+one of the short names of :data:`KNOB_ALIASES`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from pyroneld import baseline
+from pyroneld.config import PRESETS, TrackerConfig
+from pyroneld.errors import ConfigError
+from pyroneld.tracker import Tracker
+from pyroneld.tracking import ClipFrame, tracked_lanes
+
+__all__ = [
+    "ABLATION_PRESET",
+    "KNOB_ALIASES",
+    "ORIGINAL",
+    "MethodError",
+    "MethodRunner",
+    "MethodSpec",
+    "all_methods",
+    "parse_ablation",
+    "parse_methods",
+]
+
+#: The raw network output, post-processed as SCNN's prob2lines does (spec section 4).
+ORIGINAL = "original"
+#: The preset that ablations vary (the paper's ablation studies are of RONELDv2).
+ABLATION_PRESET = "roneldv2"
+#: Short names accepted by ``--ablate`` (the issue's spelling) for TrackerConfig fields.
+KNOB_ALIASES: dict[str, str] = {"merge": "use_merge"}
+#: Spellings of booleans accepted in ablation values.
+_TRUE = ("on", "true", "yes", "1")
+_FALSE = ("off", "false", "no", "0")
+
+LanePoints = npt.NDArray[np.floating]
+
+
+class MethodError(ValueError):
+    """A method name or ablation is not understood; the message says what is accepted."""
+
+
+@dataclass(frozen=True)
+class MethodSpec:
+    """One row of the tables.
+
+    Attributes
+    ----------
+    label : str
+        The row's name, e.g. ``"roneldv2"`` or ``"roneldv2 merge=off"``.
+    preset : str or None
+        The tracker preset, None for the original baseline.
+    knobs : tuple of (str, value) pairs
+        TrackerConfig settings changed from the preset.
+    ablation : str or None
+        The ablated knob as the user spelled it (``"merge"``), None for a plain method.
+    """
+
+    label: str
+    preset: str | None
+    knobs: tuple[tuple[str, Any], ...] = ()
+    ablation: str | None = None
+
+    def make_runner(self) -> MethodRunner:
+        """A fresh runner (a new tracker: state is per clip)."""
+        return MethodRunner(self)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-friendly description."""
+        return {
+            "label": self.label,
+            "preset": self.preset,
+            "knobs": dict(self.knobs),
+            "ablation": self.ablation,
+        }
+
+
+class MethodRunner:
+    """A method's state over one clip: feed frames in order, get each frame's lanes."""
+
+    def __init__(self, spec: MethodSpec) -> None:
+        self.spec = spec
+        self._tracker = (
+            None if spec.preset is None else Tracker(preset=spec.preset, **dict(spec.knobs))
+        )
+
+    @property
+    def config(self) -> TrackerConfig | None:
+        """The tracker's settings (None for the original baseline)."""
+        return None if self._tracker is None else self._tracker.config
+
+    def lanes(self, item: ClipFrame) -> Sequence[LanePoints]:
+        """The frame's lanes in map pixels, left lane first.
+
+        Raises
+        ------
+        pyroneld.errors.InvalidInputError
+            The tracker rejected the maps (e.g. larger than the library's limits).
+        """
+        if self._tracker is None:
+            frame = item.frame
+            return baseline.original_lanes(item.maps, frame.exist, frame.camera_size)
+        return tracked_lanes(self._tracker.update(item.maps))
+
+
+def parse_methods(text: str) -> list[MethodSpec]:
+    """Parse ``--methods``: comma-separated names among ``original``, ``roneld``, ``roneldv2``.
+
+    Raises
+    ------
+    MethodError
+        An unknown or empty name.
+    """
+    names = [name.strip().lower() for name in text.split(",")]
+    valid = [ORIGINAL, *sorted(PRESETS)]
+    specs: list[MethodSpec] = []
+    for name in names:
+        if name not in valid:
+            raise MethodError(f"unknown method {name!r} in --methods {text!r}; choose from {valid}")
+        if all(spec.label != name for spec in specs):
+            specs.append(MethodSpec(label=name, preset=None if name == ORIGINAL else name))
+    return specs
+
+
+def _parse_value(knob: str, field: str, raw: str, current: Any) -> Any:
+    """Convert one ablation value to the type of the field's preset value."""
+    text = raw.strip().lower()
+    if isinstance(current, bool):
+        if text in _TRUE:
+            return True
+        if text in _FALSE:
+            return False
+        raise MethodError(f"--ablate {knob}: {raw!r} is not a boolean; use one of {_TRUE + _FALSE}")
+    if isinstance(current, int | float):
+        kind = int if isinstance(current, int) else float
+        try:
+            return kind(text)
+        except ValueError:
+            raise MethodError(
+                f"--ablate {knob}: {raw!r} is not a number ({field} takes {kind.__name__})"
+            ) from None
+    if isinstance(current, str):
+        return text
+    raise MethodError(f"--ablate {knob}: {field} cannot be ablated from the command line")
+
+
+def parse_ablation(text: str) -> list[MethodSpec]:
+    """Parse one ``--ablate KNOB=V1,V2,...`` into one RONELDv2 variant per value.
+
+    Parameters
+    ----------
+    text : str
+        E.g. ``"alpha=0.25,0.5,0.75,1"`` or ``"merge=off,on"``.
+
+    Returns
+    -------
+    list of MethodSpec
+        Labelled ``"roneldv2 KNOB=V"`` in the user's spelling.
+
+    Raises
+    ------
+    MethodError
+        Bad syntax, an unknown knob, a value of the wrong type or out of range.
+    """
+    knob, sep, values = text.partition("=")
+    knob = knob.strip()
+    if not sep or not knob or not values.strip():
+        raise MethodError(f"--ablate {text!r}: expected KNOB=VALUE[,VALUE...]")
+    field = KNOB_ALIASES.get(knob, knob)
+    base = TrackerConfig.preset(ABLATION_PRESET)
+    fields = {f.name for f in dataclasses.fields(base)}
+    if field not in fields:
+        raise MethodError(
+            f"--ablate {text!r}: unknown knob {knob!r}; choose a TrackerConfig field "
+            f"({', '.join(sorted(fields))}) or an alias ({', '.join(sorted(KNOB_ALIASES))})"
+        )
+    specs: list[MethodSpec] = []
+    for raw in values.split(","):
+        value = _parse_value(knob, field, raw, getattr(base, field))
+        try:
+            base.replace(**{field: value})
+        except ConfigError as error:
+            raise MethodError(f"--ablate {knob}={raw.strip()}: {error}") from None
+        specs.append(
+            MethodSpec(
+                label=f"{ABLATION_PRESET} {knob}={raw.strip()}",
+                preset=ABLATION_PRESET,
+                knobs=((field, value),),
+                ablation=knob,
+            )
+        )
+    return specs
+
+
+def all_methods(methods: str, ablations: Sequence[str]) -> list[MethodSpec]:
+    """The rows of a run: ``--methods`` then every ``--ablate`` value, duplicates dropped."""
+    specs = parse_methods(methods)
+    for text in ablations:
+        for spec in parse_ablation(text):
+            if all(other.label != spec.label for other in specs):
+                specs.append(spec)
+    return specs

@@ -1,0 +1,58 @@
+"""``pyroneld bench`` on a hand-made clip: the report's structure and its arithmetic.
+
+No timing threshold here (house rule): the checks are that every measure is reported for
+both inputs, that the floor is the faster streaming pass, and that the ratios are the
+reported medians divided, i.e. the table says what it measured.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from pyroneld import bench
+from pyroneld.cli import main
+
+
+def test_bench_reports_every_measure_and_the_floor(
+    tmp_path: Path, make_clip, capsys: pytest.CaptureFixture[str]
+) -> None:
+    clip = make_clip(tmp_path / "clip")
+    out = tmp_path / "bench.json"
+    args = ["bench", str(clip), "--repeats", "3", "--decode-repeats", "1", "--json", str(out)]
+    assert main([*args, "--no-progress"]) == 0
+    printed = capsys.readouterr().out
+    data = json.loads(out.read_text())
+    assert data["frames"] == 4 and data["maps_shape"] == [4, 288, 800]
+    measures = {bench.CORE, bench.PYTHON, bench.OVERHEAD, bench.STREAM, bench.NUMPY}
+    for dtype in bench.DTYPES:
+        stats = data["stats"][dtype]
+        assert set(stats) == measures
+        for stat in stats.values():
+            assert stat["p95_us"] >= stat["median_us"]
+        assert all(stats[m]["median_us"] > 0 for m in measures - {bench.OVERHEAD})
+        floor = min(bench.STREAM, bench.NUMPY, key=lambda m: stats[m]["median_us"])
+        assert data["floor"][dtype] == floor
+        ratio = stats[bench.CORE]["median_us"] / stats[floor]["median_us"]
+        assert data["core_to_floor"][dtype] == pytest.approx(ratio)
+        assert f"{dtype}: C core / floor = {ratio:.2f}" in printed
+    assert data["stats"]["png"][bench.DECODE]["median_us"] > 0
+    assert bench.DECODE in printed
+
+
+def test_bench_options_and_errors(
+    tmp_path: Path, make_clip, capsys: pytest.CaptureFixture[str]
+) -> None:
+    clip = make_clip(tmp_path / "clip")
+    args = ["bench", str(clip), "--repeats", "1", "--decode-repeats", "1", "--no-progress"]
+    assert main([*args, "--frames", "2", "--dtypes", "float32"]) == 0
+    printed = capsys.readouterr().out
+    assert printed.startswith("2 frames of 4x288x800") and "uint8 " not in printed
+    assert main([*args, "--dtypes", "float16"]) == 2
+    assert "--dtypes 'float16'" in capsys.readouterr().err
+    assert main([*args, "--repeats", "0"]) == 2
+    (tmp_path / "empty").mkdir()
+    assert main(["bench", str(tmp_path / "empty"), "--no-progress"]) == 1
+    assert "no readable frame" in capsys.readouterr().err
