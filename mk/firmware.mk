@@ -154,7 +154,8 @@ worst-case: build/worst/worst_case
 FUZZ_SECONDS ?= 60
 FUZZ_CC ?= clang
 FUZZ_MAX_LEN := 16384
-FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
+# float-cast-overflow: part of clang's "undefined" but not of gcc's, so named explicitly
+FUZZ_SAN := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
 FUZZ_INPUTS = $(shell find fuzz/regressions fuzz/corpus -type f ! -name '*.md' | sort)
 
 build/fuzz/fuzz_roneld: fuzz/fuzz_roneld.c $(LIB_SRCS) $(LIB_HDRS)

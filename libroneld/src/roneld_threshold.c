@@ -92,11 +92,16 @@ static float threshold_row_f32_checked(const float *row, uint32_t width, size_t 
     return m;
 }
 
-/* An 8-bit-scale upper bound of float value v in [0, 1]: >= 255 v. */
+/* An 8-bit-scale upper bound of float value v in [0, 1]: >= 255 v. (Values
+ * outside [0, 1] only occur in frames that are then rejected; they are kept
+ * in range so the conversion below is always defined.) */
 static uint8_t threshold_bound_u8(float v)
 {
     if (!(v > 0.0f)) {
         return 0U;
+    }
+    if (!(v < 1.0f)) {
+        return (uint8_t)RONELD_U8_MAX;
     }
     float q = v * RONELD_U8_MAX_F;
     uint32_t b = (uint32_t)q + 1U; /* floor + 1 covers the rounding of the product */
