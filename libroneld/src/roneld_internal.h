@@ -67,17 +67,6 @@ static inline float roneld_map_value(const roneld_maps_t *maps, uint32_t map, ui
     return ((const float *)maps->data)[off];
 }
 
-/* Element value in the maps' own units (0..255 or [0, 1]). */
-static inline float roneld_map_raw(const roneld_maps_t *maps, uint32_t map, uint32_t row,
-                                   uint32_t col)
-{
-    size_t off = roneld_map_offset(maps, map, row, col);
-    if (maps->dtype == RONELD_DTYPE_U8) {
-        return (float)((const uint8_t *)maps->data)[off];
-    }
-    return ((const float *)maps->data)[off];
-}
-
 /* 1 if (x, y) lies inside the map's pixel centres [0, W-1] x [0, H-1]. */
 static inline int roneld_map_inside(const roneld_maps_t *maps, float x, float y)
 {
