@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 
@@ -100,6 +102,6 @@ def test_dict_round_trip_and_unknown_fields() -> None:
         ({"yaw": float("nan")}, "yaw must be finite"),
     ],
 )
-def test_bad_camera_parameters_are_named(kwargs: dict[str, float], message: str) -> None:
+def test_bad_camera_parameters_are_named(kwargs: dict[str, Any], message: str) -> None:
     with pytest.raises(ValueError, match=message):
         CameraModel(**kwargs)

@@ -84,7 +84,7 @@ def test_nothing_above_the_crop_row_even_with_noise() -> None:
 def test_clean_ridges_peak_near_250_and_dtypes_agree() -> None:
     sim = _offset_drive(0.0)
     m8 = sim.maps(0, 0.0, dtype=np.uint8)
-    mf = sim.maps(0, 0.0, dtype=np.float32)
+    mf = np.asarray(sim.maps(0, 0.0, dtype=np.float32), dtype=np.float32)
     assert m8.shape == mf.shape == (4, MAP_H, MAP_W)
     peaks = m8.reshape(4, -1).max(axis=1)
     assert np.all((peaks >= 240) & (peaks <= 252)), peaks

@@ -46,14 +46,21 @@ def test_both_trackers_beat_the_raw_network_output(
         assert r.accuracy(preset, STRICT) > r.accuracy("original", STRICT), (name, preset)
 
 
-def test_roneldv2_is_at_least_as_accurate_as_roneld_on_the_unfamiliar_road(
-    hard: dict[str, ScenarioResult],
+# Where RONELDv2 is at least as accurate as RONELD at every reported threshold, for every seed
+# measured (docs/EVALUATION.md): the degraded network of an unfamiliar road (where the paper
+# finds tracking helps most, its cross-dataset test), night, and road works. On `noisy` and, at
+# IoU 0.5, on `occlusion`, RONELD is ahead (the merge step lags lanes that move sideways);
+# docs/EVALUATION.md reports those figures too.
+V2_AT_LEAST_AS_ACCURATE = ("unfamiliar_road", "night", "roadworks")
+
+
+@pytest.mark.parametrize("name", V2_AT_LEAST_AS_ACCURATE)
+def test_roneldv2_is_at_least_as_accurate_as_roneld(
+    hard: dict[str, ScenarioResult], name: str
 ) -> None:
-    # The degraded network (lower peaks, wider ridges, weak far field) is where the paper finds
-    # tracking helps most and RONELDv2's gain largest (its cross-dataset TuSimple test).
-    r = hard["unfamiliar_road"]
+    r = hard[name]
     for t in REPORT_THRESHOLDS:
-        assert r.accuracy("roneldv2", t) >= r.accuracy("roneld", t), t
+        assert r.accuracy("roneldv2", t) >= r.accuracy("roneld", t), (name, t)
 
 
 def test_roneldv2_is_without_the_ego_lanes_for_fewer_frames_around_a_lane_change(
