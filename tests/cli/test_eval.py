@@ -124,7 +124,9 @@ def test_ablations_give_one_row_and_one_plot_each(
 def test_two_jobs_give_the_same_numbers_as_one(tmp_path: Path, make_clip, kit: ModuleType) -> None:
     data = tmp_path / "data"
     make_clip(data / "a")
-    make_clip(data / "b", truth={"00000": [kit.LEFT, kit.RIGHT]})  # 2 truth lanes, 2 TP
+    b = make_clip(data / "b", truth={"00000": [kit.LEFT, kit.RIGHT]})  # 2 truth lanes, 2 TP
+    kit.write_frame(b, "00001", kit.ridge_maps(), [kit.LEFT])
+    (b / "00001_2_avg.png").write_bytes(b"not a png")  # reported from the worker
     one = _run_eval(data, tmp_path / "one", "--jobs", "1", "--ablate", "merge=off")
     two = _run_eval(data, tmp_path / "two", "--jobs", "2", "--ablate", "merge=off")
     assert one["methods"] == two["methods"]
@@ -132,17 +134,22 @@ def test_two_jobs_give_the_same_numbers_as_one(tmp_path: Path, make_clip, kit: M
         one["frames"]
         == two["frames"]
         == {
-            "total": 5,
+            "total": 6,
             "processed": 5,
             "no_ground_truth": 1,
-            "bad_file": 0,
+            "bad_file": 1,
         }
+    )
+    assert (
+        one["issues"]
+        == two["issues"]
+        == [f"{b / '00001_2_avg.png'}: cannot decode the probability map (corrupt or not a PNG)"]
     )
     # the two clips merged: truth 4 + 2, true positives 3 + 2, predictions 6 + 2
     for row in one["methods"]:
         assert row["accuracy"]["0.4"] == pytest.approx(5 / 6)
         assert row["precision"]["0.4"] == pytest.approx(5 / 8)
-    assert one["clips"] == [str(data / "a"), str(data / "b")]
+    assert one["clips"] == two["clips"] == [str(data / "a"), str(b)]
 
 
 def test_the_module_runs_as_a_subprocess(tmp_path: Path, make_clip) -> None:
