@@ -328,13 +328,18 @@ def default_sample_dir() -> Path | None:
     Returns
     -------
     pathlib.Path or None
-        ``$RONELD_SAMPLE_DIR`` when set, else ``<repo>/../shared/data/culane-sample``;
-        None when that folder does not exist.
+        ``$RONELD_SAMPLE_DIR`` when set (None if that folder does not exist); else the
+        first existing ``../shared/data/culane-sample`` beside the source tree this
+        module was loaded from (a checkout or an editable install) or beside the current
+        directory (a regular install run from the repository); else None.
     """
     configured = os.environ.get(SAMPLE_DIR_ENV)
     if configured:
         candidate = Path(configured)
-    else:
-        repo = Path(__file__).resolve().parent.parent
-        candidate = repo.parent / "shared" / "data" / "culane-sample"
-    return candidate if candidate.is_dir() else None
+        return candidate if candidate.is_dir() else None
+    relative = Path("..") / "shared" / "data" / "culane-sample"
+    for base in (Path(__file__).resolve().parent.parent, Path.cwd()):
+        candidate = (base / relative).resolve()
+        if candidate.is_dir():
+            return candidate
+    return None

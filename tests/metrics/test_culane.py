@@ -172,7 +172,9 @@ def test_default_sample_dir(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> 
     monkeypatch.setenv(SAMPLE_DIR_ENV, str(tmp_path / "absent"))
     assert default_sample_dir() is None
     monkeypatch.delenv(SAMPLE_DIR_ENV)
-    repo_default = Path(__file__).resolve().parents[2].parent / "shared/data/culane-sample"
+    repo = Path(__file__).resolve().parents[2]
+    repo_default = (repo.parent / "shared/data/culane-sample").resolve()
+    monkeypatch.chdir(repo)  # found beside the repository, however the package is installed
     assert default_sample_dir() == (repo_default if repo_default.is_dir() else None)
 
 
