@@ -150,6 +150,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     be.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     be.add_argument("--no-progress", action="store_true", help="no progress bar")
+    for command in (track, ev, be):  # usage errors found after parsing print this usage
+        command.set_defaults(subparser=command)
     return parser
 
 
@@ -255,7 +257,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _eval(args, args_list)
         return _bench(args)
     except UsageError as error:
-        parser.print_usage(sys.stderr)
+        args.subparser.print_usage(sys.stderr)
         _warn(f"error: {error}")
         return EXIT_USAGE
     except OSError as error:
