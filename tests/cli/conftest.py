@@ -15,7 +15,6 @@ Tests reach the constants and writers through the ``kit`` fixture.
 
 from __future__ import annotations
 
-import os
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -141,25 +140,14 @@ def make_clip() -> Callable[..., Path]:
     return make
 
 
-#: The repository holding these tests (tests/cli/conftest.py -> the repo root).
-REPO = Path(__file__).resolve().parents[2]
-
-
 @pytest.fixture
 def sample_dir() -> Path:
-    """The CULane sample folder; skips the test when it is not there.
-
-    ``$RONELD_SAMPLE_DIR``, else ``<repo>/../shared/data/culane-sample`` with the repo found
-    from this file: pyroneld's own default is relative to the installed package, which
-    under a regular (non-editable) install is not inside the repo.
-    """
-    found = default_sample_dir() if os.environ.get(SAMPLE_DIR_ENV) else None
-    if found is None:
-        candidate = REPO.parent / "shared" / "data" / "culane-sample"
-        found = candidate if candidate.is_dir() else None
+    """The CULane sample folder (tests/conftest.py points $RONELD_SAMPLE_DIR at it); skips
+    the test when it is not there."""
+    found = default_sample_dir()
     if found is None:
         pytest.skip(
             f"CULane sample not found: set ${SAMPLE_DIR_ENV} or place it at "
-            f"{REPO.parent / 'shared' / 'data' / 'culane-sample'}"
+            "<repo>/../shared/data/culane-sample"
         )
     return found
