@@ -19,7 +19,7 @@ STRICT_CFLAGS := -std=c99 -Wall -Wextra -pedantic -Wconversion -Wdouble-promotio
 HOST_CFLAGS ?= -O2 -g
 LIB_CPPFLAGS := -Ilibroneld/include
 
-.PHONY: all lib lib-clang test demo clean venv check-heap sizeof format lint
+.PHONY: all lib lib-clang test demo clean venv check-heap sizeof format lint bench
 all: lib
 
 # ---------------------------------------------------------------- host library
@@ -94,6 +94,16 @@ test: lib check-heap sizeof venv
 	$(MAKE) --no-print-directory fuzz-regress
 	$(call optional_step,fuzz,$(HAVE_FUZZER),fuzz,clang with libFuzzer)
 	$(call optional_step,worst-case,$(HAVE_VALGRIND),worst-case,valgrind)
+
+# Benchmarks (docs/BENCHMARKS.md): never part of `make test`.
+SAMPLE ?= ../shared/data/culane-sample
+bench: venv
+	$(VENV)/bin/pyroneld bench $(SAMPLE) --repeats 50
+	$(VPY) tools/bench/dump_frames.py $(SAMPLE) build/bench/sample.raw
+	$(CC) -std=c99 -O3 -fno-math-errno -DRONELD_X86_DISPATCH=1 $(LIB_CPPFLAGS) $(LIB_SRCS) \
+	  tools/bench/roneld_bench.c -o build/bench/roneld_bench -lm
+	build/bench/roneld_bench build/bench/sample.raw 20
+	build/bench/roneld_bench build/bench/sample.raw 20 f32
 
 format:
 	clang-format -i libroneld/include/*.h libroneld/src/*.c libroneld/src/*.h tools/*.c
