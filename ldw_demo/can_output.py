@@ -1,0 +1,156 @@
+"""Sending the LDW frames with python-can, with a fallback, failure counting and a candump log.
+
+:class:`CanOutput` is a context manager around ``can.Bus(interface=..., channel=...)``: the
+interface and channel go to python-can unchanged, so socketcan, pcan, kvaser, ... all work.
+When the bus cannot be opened (no vcan0, or, as on kernels without CAN, no CAN sockets at all),
+one line on stderr says so and how to create vcan0, and python-can's virtual bus takes its place
+so the run still completes. A send that fails mid-run (interface down, transmit buffer full) is
+counted, the run goes on, and the next cycle simply sends again. Every frame that was sent is
+also written, in candump's log format, with python-can's ``can.Logger`` (a ``.log`` file).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from types import TracebackType
+from typing import TextIO
+
+import can
+
+DEFAULT_INTERFACE = "socketcan"
+DEFAULT_CHANNEL = "vcan0"
+FALLBACK_INTERFACE = "virtual"
+VCAN_HOWTO = "sudo ip link add dev vcan0 type vcan && sudo ip link set up vcan0"
+# Longest a send may block (s): a fifth of the 50 ms cycle; a full transmit queue then shows up
+# as a failed send instead of stalling the warning cycle.
+SEND_TIMEOUT_S = 0.01
+# Errors python-can raises when a bus cannot be opened: OSError from the kernel (no device, no
+# AF_CAN), CanError (unknown interface, initialisation failed), ValueError (bad settings),
+# ImportError (a backend's driver library is missing).
+OPEN_ERRORS: tuple[type[BaseException], ...] = (OSError, can.CanError, ValueError, ImportError)
+# Errors of a send: python-can wraps them in CanError (CanOperationError); OSError for the rest.
+SEND_ERRORS: tuple[type[BaseException], ...] = (can.CanError, OSError)
+
+
+@dataclass
+class SendCounts:
+    """Frames sent and failed so far; the first and the last failure's message."""
+
+    sent: int = 0
+    failed: int = 0
+    first_error: str | None = None
+    last_error: str | None = None
+
+
+def fallback_message(interface: str, channel: str, error: BaseException) -> str:
+    """The one line printed when the bus cannot be opened."""
+    hint = (
+        f"create vcan0 with `{VCAN_HOWTO}`"
+        if interface == "socketcan"
+        else "check --interface and --channel"
+    )
+    return (
+        f"ldw-demo: cannot open CAN interface {interface!r} channel {channel!r} ({error}); "
+        f"{hint}; falling back to python-can's virtual bus"
+    )
+
+
+class CanOutput:
+    """The bus, the candump log and the counts of one run (see the module docstring).
+
+    ``bus``: an already open bus to use instead of opening one (tests, embedding); it is not
+    shut down on exit. ``fallback``: open python-can's virtual bus when the real one fails
+    (otherwise the error propagates). ``warn``: where the fallback line goes.
+    """
+
+    def __init__(
+        self,
+        interface: str = DEFAULT_INTERFACE,
+        channel: str = DEFAULT_CHANNEL,
+        log_path: str | Path | None = None,
+        *,
+        bus: can.BusABC | None = None,
+        fallback: bool = True,
+        warn: TextIO | None = None,
+        clock: Callable[[], float] = time.time,
+    ) -> None:
+        self.interface = interface
+        self.channel = channel
+        self.log_path = Path(log_path) if log_path is not None else None
+        self.counts = SendCounts()
+        self.interface_used = interface
+        self.channel_used = channel
+        self.fallback_reason: str | None = None
+        self._given_bus = bus
+        self._fallback = fallback
+        self._warn = warn
+        self._clock = clock
+        self._bus: can.BusABC | None = None
+        self._logger: can.io.generic.MessageWriter | None = None
+
+    @property
+    def fell_back(self) -> bool:
+        return self.fallback_reason is not None
+
+    # ------------------------------------------------------------------ context
+    def __enter__(self) -> CanOutput:
+        if self._given_bus is not None:
+            self._bus = self._given_bus
+            self.interface_used = type(self._given_bus).__name__
+        else:
+            self._bus = self._open()
+        if self.log_path is not None:
+            self.log_path.parent.mkdir(parents=True, exist_ok=True)
+            self._logger = can.Logger(str(self.log_path))
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        if self._logger is not None:
+            self._logger.stop()
+            self._logger = None
+        if self._bus is not None and self._given_bus is None:
+            self._bus.shutdown()
+        self._bus = None
+
+    def _open(self) -> can.BusABC:
+        try:
+            return can.Bus(interface=self.interface, channel=self.channel)
+        except OPEN_ERRORS as error:
+            if not self._fallback:
+                raise
+            line = fallback_message(self.interface, self.channel, error)
+            print(line, file=self._warn if self._warn is not None else sys.stderr, flush=True)
+            self.fallback_reason = f"{type(error).__name__}: {error}"
+            self.interface_used = FALLBACK_INTERFACE
+            return can.Bus(interface=FALLBACK_INTERFACE, channel=self.channel)
+
+    # ------------------------------------------------------------------ sending
+    def send(self, msg: can.Message) -> bool:
+        """Send one frame; True when it went out (and was logged), False when the send failed."""
+        if self._bus is None:
+            raise RuntimeError("CanOutput.send() outside its `with` block")
+        msg.timestamp = self._clock()
+        msg.channel = self.channel_used
+        msg.is_rx = False
+        try:
+            self._bus.send(msg, timeout=SEND_TIMEOUT_S)
+        except SEND_ERRORS as error:
+            self.counts.failed += 1
+            text = f"{type(error).__name__}: {error}"
+            if self.counts.first_error is None:
+                self.counts.first_error = text
+            self.counts.last_error = text
+            return False
+        self.counts.sent += 1
+        if self._logger is not None:
+            self._logger(msg)
+        return True

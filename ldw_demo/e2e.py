@@ -1,0 +1,157 @@
+"""AUTOSAR E2E Profile 2 protection of the LDW messages, through cantools' end-to-end helpers.
+
+The DBC (ldw.dbc) says which messages are protected (attribute ``E2E_Profile`` = ``"P02"``)
+and with which data IDs (``E2E_DataIDList``: 16 values, one per counter value, as Profile 2
+prescribes). :func:`configure` copies them into each cantools message's
+``autosar.e2e`` properties, so that ``cantools.autosar.apply_profile2_crc`` and
+``check_profile2_crc`` find the data ID of a frame from its counter themselves. Layout of a
+protected frame: byte 0 the CRC-8 (AUTOSAR polynomial 0x2F), the low nibble of byte 1 the
+counter; the CRC covers bytes 1..7 and the data ID. No CRC is computed here by hand.
+
+:class:`E2EReceiver` is the receiving side's check (AUTOSAR E2E_P02Check, simplified): a frame
+passes when its CRC is right and its counter is the previous one + 1 (mod 16); a repeated
+counter, a jump of more than ``E2E_MaxDeltaCounter`` (1 here: any lost frame is reported) and a
+wrong CRC fail.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+
+import cantools
+from cantools.autosar.end_to_end import apply_profile2_crc, check_profile2_crc
+from cantools.database.can.formats.arxml.end_to_end_properties import AutosarEnd2EndProperties
+from cantools.database.can.formats.arxml.message_specifics import AutosarMessageSpecifics
+from cantools.database.can.message import Message
+
+PROFILE_2 = "P02"
+# Profile 2: 16 counter values, one data ID each; CRC in byte 0, counter in bits 8..11.
+COUNTER_MODULO = 16
+CRC_START_BIT, CRC_LENGTH = 0, 8
+COUNTER_START_BIT, COUNTER_LENGTH = 8, 4
+CRC_SUFFIX = "_CRC"
+COUNTER_SUFFIX = "_Counter"
+CATEGORY = "PROFILE_02"
+
+
+class E2EError(ValueError):
+    """The DBC's E2E description is missing or inconsistent; the message says where."""
+
+
+class E2EStatus(Enum):
+    """Result of checking one received frame."""
+
+    OK = "ok"
+    INITIAL = "initial"  # first frame of this message: CRC right, no counter to compare yet
+    WRONG_CRC = "wrong_crc"
+    REPEATED = "repeated"
+    WRONG_SEQUENCE = "wrong_sequence"
+    NOT_PROTECTED = "not_protected"
+
+    @property
+    def passed(self) -> bool:
+        return self in (E2EStatus.OK, E2EStatus.INITIAL)
+
+
+def _attribute(msg: Message, name: str) -> object | None:
+    if msg.dbc is None or name not in msg.dbc.attributes:
+        return None
+    return msg.dbc.attributes[name].value
+
+
+def data_id_list(msg: Message) -> list[int]:
+    """The 16 data IDs of a Profile 2 message, parsed from its E2E_DataIDList attribute."""
+    raw = _attribute(msg, "E2E_DataIDList")
+    if not isinstance(raw, str) or not raw.strip():
+        raise E2EError(f"{msg.name}: no E2E_DataIDList attribute in the DBC")
+    try:
+        ids = [int(tok, 0) for tok in raw.replace(",", " ").split()]
+    except ValueError:
+        raise E2EError(f"{msg.name}: E2E_DataIDList {raw!r} is not a list of integers") from None
+    if len(ids) != COUNTER_MODULO or not all(0 <= i <= 0xFF for i in ids):
+        raise E2EError(
+            f"{msg.name}: E2E_DataIDList must hold {COUNTER_MODULO} byte values, got {ids}"
+        )
+    return ids
+
+
+def is_protected(msg: Message) -> bool:
+    return _attribute(msg, "E2E_Profile") == PROFILE_2
+
+
+def crc_signal(msg: Message) -> str:
+    return msg.name + CRC_SUFFIX
+
+
+def counter_signal(msg: Message) -> str:
+    return msg.name + COUNTER_SUFFIX
+
+
+def max_delta_counter(msg: Message) -> int:
+    value = _attribute(msg, "E2E_MaxDeltaCounter")
+    return int(value) if isinstance(value, int) else 1
+
+
+def configure(db: cantools.database.can.Database) -> None:
+    """Attach the Profile 2 properties to every protected message of ``db``."""
+    for msg in db.messages:
+        if not is_protected(msg):
+            continue
+        for name, start, length in (
+            (crc_signal(msg), CRC_START_BIT, CRC_LENGTH),
+            (counter_signal(msg), COUNTER_START_BIT, COUNTER_LENGTH),
+        ):
+            try:
+                sig = msg.get_signal_by_name(name)
+            except KeyError:
+                raise E2EError(f"{msg.name}: Profile 2 needs a signal {name}") from None
+            if sig.start != start or sig.length != length or sig.byte_order != "little_endian":
+                raise E2EError(
+                    f"{msg.name}.{name}: Profile 2 needs bits {start}..{start + length - 1} "
+                    f"(Intel), the DBC has start {sig.start}, length {sig.length}"
+                )
+        props = AutosarEnd2EndProperties()
+        props.category = CATEGORY
+        props.data_ids = data_id_list(msg)
+        props.payload_length = msg.length
+        specifics = AutosarMessageSpecifics()
+        specifics.e2e = props
+        msg.autosar = specifics
+
+
+def protect(msg: Message, payload: bytes) -> bytes:
+    """The payload with its Profile 2 CRC in byte 0 (the counter must be encoded already)."""
+    out = apply_profile2_crc(payload, msg)
+    if out is None:
+        raise E2EError(f"{msg.name} is not configured for E2E Profile 2 (call configure())")
+    return bytes(out)
+
+
+@dataclass
+class E2EReceiver:
+    """Checks received frames of the protected messages of ``db`` (one counter per message)."""
+
+    db: cantools.database.can.Database
+    _last: dict[int, int] = field(default_factory=dict)
+
+    def reset(self) -> None:
+        self._last.clear()
+
+    def check(self, frame_id: int, data: bytes) -> E2EStatus:
+        msg = self.db.get_message_by_frame_id(frame_id)
+        if msg.autosar is None or msg.autosar.e2e is None:
+            return E2EStatus.NOT_PROTECTED
+        if not check_profile2_crc(bytes(data), msg):
+            return E2EStatus.WRONG_CRC
+        counter = int(msg.decode(bytes(data), decode_choices=False)[counter_signal(msg)])
+        last = self._last.get(frame_id)
+        self._last[frame_id] = counter
+        if last is None:
+            return E2EStatus.INITIAL
+        delta = (counter - last) % COUNTER_MODULO
+        if delta == 0:
+            return E2EStatus.REPEATED
+        if delta > max_delta_counter(msg):
+            return E2EStatus.WRONG_SEQUENCE
+        return E2EStatus.OK

@@ -1,0 +1,306 @@
+"""The vehicle's lateral motion in its lane over time: offset, rate of departure, lane width, TLC.
+
+A three-state Kalman filter (:class:`LaneFilter`) tracks the lateral offset ``o`` of the vehicle
+from the lane centre (m, positive left), its rate ``v = do/dt`` (m/s) and the lane width ``W``
+(m). Each frame's markings (:mod:`ldw_demo.geometry`) measure ``W/2 - o`` (left marking) and
+``-W/2 - o`` (right marking); the vehicle's heading relative to the lane, times its speed,
+measures ``v`` directly (``v = speed * sin(heading)``), which keeps the rate of departure free
+of the lag a differentiated offset would have. Only markings detected in the frame update the
+filter; a marking the tracker merely carries adds nothing new.
+
+Robustness, in the order applied to each frame:
+
+- a lane change: both markings, detected in the same frame, jump by about one lane width the
+  same way (the ego lanes swap over as the vehicle centre crosses a line): the state moves into
+  the new lane (``o -= W`` to the left, ``o += W`` to the right) and ``lane_shift`` counts it;
+- an outlier: a marking whose innovation exceeds the gate is not used; if no marking is
+  accepted for ``REINIT_AFTER_REJECTED`` frames in a row, the filter restarts from the
+  measurement;
+- an implausible lane width (both markings detected, outside ``LANE_WIDTH_RANGE_M``): the
+  marking that disagrees more with the prediction is dropped.
+
+Rates of departure are ``v`` towards the left marking and ``-v`` towards the right one (the
+markings are parallel near the vehicle); the time to line crossing is ``DLC / rate`` while
+departing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ldw_demo.geometry import DEFAULT_MARKING_WIDTH_M, MarkingFit, lane_position
+
+FloatArray = NDArray[np.float64]
+
+# Process noise: white lateral acceleration (m/s^2, 1 sigma). The scripted drifts ramp their
+# lateral velocity up along a 1 s cosine (pyroneld.synth.scenarios.DRIFT_RAMP_S): peak
+# acceleration pi/2 * 0.8 m/s / 1 s = 1.3 m/s^2 at the fastest rate of departure.
+LATERAL_ACCEL_SIGMA = 1.0
+# Lane width random walk (m / sqrt(s)): widths change over tens of metres at most.
+LANE_WIDTH_WALK = 0.05
+# Measurement noise of a detected marking's distance (m, 1 sigma): a few pixels of the map at
+# 10-20 m; the clean synthetic drives show ~3 mm RMS, noisy ones a few cm.
+MARKING_SIGMA_M = 0.03
+# Heading noise (rad, 1 sigma) for the rate-from-heading measurement speed * sin(heading).
+# Tuned on the synthetic drives: 0.004 rad gives 0.02-0.04 m/s RMS rate error on the clean ones
+# and the lowest on the noisy ones (0.07-0.08 m/s); 0.002 rad halves the first, but the noisy
+# ones get worse (0.10-0.12 m/s).
+HEADING_SIGMA_RAD = 0.004
+# Below this speed (m/s) the heading measurement's noise is taken at this speed.
+MIN_HEADING_SPEED_MPS = 1.0
+# Initial uncertainties (1 sigma): offset (m), rate (m/s), lane width (m).
+INIT_OFFSET_SIGMA = 0.1
+INIT_RATE_SIGMA = 0.3
+INIT_WIDTH_SIGMA = 0.1
+ONE_SIDED_WIDTH_SIGMA = 0.5
+# Lane width assumed before both markings were seen together (m): the 3.6 m lane of the
+# synthetic road and of the auto-calibration (pyroneld.synth.road.DEFAULT_LANE_WIDTH_M).
+DEFAULT_LANE_WIDTH_M = 3.6
+# Plausible lane widths (m): narrow road-works lanes (2.5 m) to wide rural lanes (5 m).
+LANE_WIDTH_RANGE_M = (2.5, 5.0)
+# Innovation gate (m): a marking further than this from where the filter expects it (or than
+# GATE_SIGMAS innovation sigmas, whichever is larger) is an outlier, unless it is a lane change.
+OUTLIER_GATE_M = 0.35
+GATE_SIGMAS = 4.0
+# Gate of the rate-from-heading measurement (m/s), the same way.
+RATE_GATE_MPS = 0.3
+# A lane change is recognised when the innovation is within this of +-W (m).
+LANE_CHANGE_GATE_M = 0.6
+# Frames in a row without an accepted marking before the filter restarts from the measurement.
+REINIT_AFTER_REJECTED = 10
+# Below this rate of departure (m/s) no time to line crossing is predicted.
+MIN_TLC_RATE_MPS = 0.02
+
+
+@dataclass(frozen=True)
+class SideState:
+    """One side of the lane after a frame: DLC (m, positive inside), rate of departure (m/s,
+    positive towards the marking), TLC (s; None when not departing), whether this frame's
+    marking was detected and accepted by the filter."""
+
+    dlc: float
+    rate: float
+    tlc: float | None
+    detected: bool
+    accepted: bool
+
+
+@dataclass(frozen=True)
+class LaneState:
+    """The filtered lane position after a frame (None before the filter has started)."""
+
+    offset: float
+    lateral_velocity: float
+    lane_width: float
+    heading: float
+    left: SideState
+    right: SideState
+    lane_shift: int
+    lane_changed: int
+
+
+def time_to_line_crossing(dlc_m: float, rate_mps: float) -> float | None:
+    """``DLC / rate`` while departing (s); 0 once the line is reached; None otherwise."""
+    if rate_mps < MIN_TLC_RATE_MPS:
+        return None
+    return max(dlc_m, 0.0) / rate_mps
+
+
+@dataclass
+class LaneFilter:
+    """Kalman filter of [offset, rate, lane width]; see the module docstring.
+
+    ``track_width``: outer edges of the front tyres (m); ``marking_width``: paint width of the
+    markings (m), for the inner edges.
+    """
+
+    track_width: float
+    marking_width: float = DEFAULT_MARKING_WIDTH_M
+    x: FloatArray = field(default_factory=lambda: np.zeros(3))
+    p: FloatArray = field(default_factory=lambda: np.eye(3))
+    started: bool = False
+    lane_shift: int = 0
+    heading: float = 0.0
+    rejected_run: int = 0
+    t_last: float | None = None
+
+    def reset(self) -> None:
+        """Forget the lane (a new clip)."""
+        self.started = False
+        self.lane_shift = 0
+        self.heading = 0.0
+        self.rejected_run = 0
+        self.t_last = None
+
+    # ------------------------------------------------------------------ one frame
+    def update(
+        self,
+        t: float,
+        left: MarkingFit | None,
+        right: MarkingFit | None,
+        speed: float | None,
+    ) -> LaneState | None:
+        """Advance to time ``t`` (s) and take this frame's markings; ``speed`` (m/s) or None."""
+        obs = _observations(left, right)
+        detected = {o.side for o in obs}
+        if not self.started:
+            self.t_last = t
+            if not self._start(obs):
+                return None
+            self._take_heading(obs, None)
+            return self._state(detected, detected, 0)
+        dt = 0.0 if self.t_last is None else max(t - self.t_last, 0.0)
+        self.t_last = t
+        self._predict(dt)
+        changed = self._lane_change(obs)
+        kept = self._gate(obs)
+        if obs and not kept:
+            self.rejected_run += 1
+            if self.rejected_run >= REINIT_AFTER_REJECTED and self._start(obs):
+                self.rejected_run = 0
+                self._take_heading(obs, None)
+                return self._state(detected, detected, 0)
+        elif obs:
+            self.rejected_run = 0
+        for o in kept:
+            self._correct(o.fit.distance, o.row, MARKING_SIGMA_M**2)
+        self._take_heading(kept, speed)
+        return self._state(detected, {o.side for o in kept}, changed)
+
+    # ------------------------------------------------------------------ pieces
+    def _start(self, obs: list[_Obs]) -> bool:
+        lo, hi = LANE_WIDTH_RANGE_M
+        sides = {o.side: o.fit for o in obs}
+        if "left" in sides and "right" in sides:
+            d_left, d_right = sides["left"].distance, sides["right"].distance
+            width = d_left - d_right
+            if lo <= width <= hi:
+                self.x = np.array([-(d_left + d_right) / 2.0, 0.0, width])
+                self.p = np.diag([INIT_OFFSET_SIGMA, INIT_RATE_SIGMA, INIT_WIDTH_SIGMA]) ** 2
+                self.started = True
+                return True
+        if not obs:
+            return False
+        one = obs[0]
+        width = float(self.x[2]) if self.started else DEFAULT_LANE_WIDTH_M
+        sign = 1.0 if one.side == "left" else -1.0
+        self.x = np.array([sign * width / 2.0 - one.fit.distance, 0.0, width])
+        self.p = np.diag([ONE_SIDED_WIDTH_SIGMA, INIT_RATE_SIGMA, ONE_SIDED_WIDTH_SIGMA]) ** 2
+        self.started = True
+        return True
+
+    def _predict(self, dt: float) -> None:
+        f = np.array([[1.0, dt, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+        qa = LATERAL_ACCEL_SIGMA**2
+        q = np.array(
+            [
+                [qa * dt**4 / 4.0, qa * dt**3 / 2.0, 0.0],
+                [qa * dt**3 / 2.0, qa * dt**2, 0.0],
+                [0.0, 0.0, LANE_WIDTH_WALK**2 * dt],
+            ]
+        )
+        self.x = f @ self.x
+        self.p = f @ self.p @ f.T + q
+
+    def _innovation(self, o: _Obs) -> float:
+        return o.fit.distance - float(o.row @ self.x)
+
+    def _lane_change(self, obs: list[_Obs]) -> int:
+        """Move the state into the neighbouring lane if both markings jumped by +-W.
+
+        One marking alone jumping by a lane width is far more often the tracker picking the
+        next line out than a lane change; it is left to the outlier gate.
+        """
+        if len(obs) != 2:
+            return 0
+        nu = np.array([self._innovation(o) for o in obs])
+        width = float(self.x[2])
+        for direction in (1, -1):
+            if np.all(np.abs(nu - direction * width) < LANE_CHANGE_GATE_M):
+                self.x[0] -= direction * width
+                self.lane_shift += direction
+                return direction
+        return 0
+
+    def _gate(self, obs: list[_Obs]) -> list[_Obs]:
+        """The markings that agree with the prediction (and with each other)."""
+        kept = []
+        for o in obs:
+            s = float(o.row @ self.p @ o.row) + MARKING_SIGMA_M**2
+            if abs(self._innovation(o)) <= max(OUTLIER_GATE_M, GATE_SIGMAS * np.sqrt(s)):
+                kept.append(o)
+        if len(kept) == 2:
+            lo, hi = LANE_WIDTH_RANGE_M
+            if not lo <= kept[0].fit.distance - kept[1].fit.distance <= hi:
+                kept.sort(key=lambda o: abs(self._innovation(o)))
+                kept = kept[:1]
+        return kept
+
+    def _take_heading(self, kept: list[_Obs], speed: float | None) -> None:
+        """Heading from the accepted markings; with the speed, a measurement of the rate."""
+        if not kept:
+            return
+        self.heading = float(np.mean([-o.fit.heading for o in kept]))
+        if speed is None:
+            return
+        v_meas = float(speed * np.sin(self.heading))
+        row = np.array([0.0, 1.0, 0.0])
+        r = (max(speed, MIN_HEADING_SPEED_MPS) * HEADING_SIGMA_RAD) ** 2
+        s = float(row @ self.p @ row) + r
+        if abs(v_meas - float(self.x[1])) <= max(RATE_GATE_MPS, GATE_SIGMAS * np.sqrt(s)):
+            self._correct(v_meas, row, r)
+
+    def _correct(self, z: float, h: FloatArray, r: float) -> None:
+        s = float(h @ self.p @ h) + r
+        k = self.p @ h / s
+        self.x = self.x + k * (z - float(h @ self.x))
+        self.p = (np.eye(3) - np.outer(k, h)) @ self.p
+        self.x[2] = float(np.clip(self.x[2], *LANE_WIDTH_RANGE_M))
+
+    def _state(self, detected: set[str], accepted: set[str], changed: int) -> LaneState:
+        offset, rate, width = (float(v) for v in self.x)
+        pos = lane_position(
+            width / 2.0 - offset,
+            -width / 2.0 - offset,
+            self.heading,
+            self.track_width,
+            self.marking_width,
+        )
+        return LaneState(
+            offset=offset,
+            lateral_velocity=rate,
+            lane_width=width,
+            heading=self.heading,
+            left=_side(pos.dlc_left, rate, "left" in detected, "left" in accepted),
+            right=_side(pos.dlc_right, -rate, "right" in detected, "right" in accepted),
+            lane_shift=self.lane_shift,
+            lane_changed=changed,
+        )
+
+
+@dataclass(frozen=True)
+class _Obs:
+    """A marking detected in this frame and its row of the observation matrix."""
+
+    side: str
+    fit: MarkingFit
+    row: FloatArray
+
+
+# Observation rows of [offset, rate, width]: left marking at W/2 - o, right marking at -W/2 - o.
+_ROWS = {"left": np.array([-1.0, 0.0, 0.5]), "right": np.array([-1.0, 0.0, -0.5])}
+
+
+def _observations(left: MarkingFit | None, right: MarkingFit | None) -> list[_Obs]:
+    out = []
+    for side, fit in (("left", left), ("right", right)):
+        if fit is not None and fit.seen:
+            out.append(_Obs(side, fit, _ROWS[side]))
+    return out
+
+
+def _side(dlc_m: float, rate: float, detected: bool, accepted: bool) -> SideState:
+    return SideState(dlc_m, rate, time_to_line_crossing(dlc_m, rate), detected, accepted)

@@ -1,0 +1,157 @@
+"""One LDW cycle: maps in, CAN frames out (tracker -> geometry -> filter -> rules -> codec).
+
+:class:`LdwPipeline` owns the per-clip state (the RONELD tracker, the lane filter, the rule
+state machine, the E2E counters) and turns one :class:`~ldw_demo.sources.FrameInput` into a
+:class:`Cycle`: the tracked lanes, the markings in metres, the filtered lane position, the rule
+decision and the three frames to send (LDW_Status, LDW_LaneLeft, LDW_LaneRight). A frame the
+tracker rejects (bad maps) is not silent: the cycle reports FAULT and still sends.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import can
+import numpy as np
+
+from ldw_demo.calibration import Calibration
+from ldw_demo.codec import LaneValues, LdwCodec, StatusValues
+from ldw_demo.geometry import MarkingFit, fit_lane
+from ldw_demo.motion import LaneFilter, LaneState
+from ldw_demo.rules import SIDES, RuleConfig, RuleOutput, SideInput, WarningRules
+from ldw_demo.sources import FrameInput
+from pyroneld import Lane, RoneldError, Tracker
+from pyroneld.synth.camera import CameraModel
+
+# Quality levels of ldw.dbc (QualityLeft/QualityRight, Quality).
+QUALITY_UNAVAILABLE, QUALITY_LOW, QUALITY_MEDIUM, QUALITY_HIGH = 0, 1, 2, 3
+# A marking detected and accepted counts as high quality with at least this mean point
+# confidence (probability) and this many fitted points; otherwise medium.
+HIGH_QUALITY_CONFIDENCE = 0.8
+HIGH_QUALITY_POINTS = 5
+
+
+@dataclass(frozen=True)
+class Cycle:
+    """Everything one cycle computed (see the module docstring)."""
+
+    frame: FrameInput
+    lanes: tuple[Lane | None, Lane | None]
+    fits: tuple[MarkingFit | None, MarkingFit | None]
+    lane: LaneState | None
+    rules: RuleOutput
+    quality: tuple[int, int]
+    messages: tuple[can.Message, ...]
+    fault: str | None
+
+
+def side_quality(available: bool, lane: Lane | None, fit: MarkingFit | None, accepted: bool) -> int:
+    """Quality of one side for ldw.dbc: 0 unavailable .. 3 high."""
+    if not available:
+        return QUALITY_UNAVAILABLE
+    if lane is None or fit is None or not (fit.seen and accepted):
+        return QUALITY_LOW
+    if lane.confidence >= HIGH_QUALITY_CONFIDENCE and fit.n_points >= HIGH_QUALITY_POINTS:
+        return QUALITY_HIGH
+    return QUALITY_MEDIUM
+
+
+class LdwPipeline:
+    """The LDW of one clip at a time; :meth:`reset` between clips."""
+
+    def __init__(
+        self,
+        calibration: Calibration,
+        rules: RuleConfig | None = None,
+        *,
+        preset: str = "roneldv2",
+        codec: LdwCodec | None = None,
+    ) -> None:
+        self.calibration = calibration
+        self.preset = preset
+        self.tracker = Tracker(preset=preset)
+        self.filter = LaneFilter(calibration.track_width, calibration.marking_width)
+        self.rules = WarningRules(rules or RuleConfig())
+        self.codec = codec or LdwCodec()
+        self._map_camera: CameraModel | None = None
+
+    def reset(self, calibration: Calibration | None = None) -> None:
+        """Start a new clip (optionally with another calibration); E2E counters run on."""
+        if calibration is not None:
+            self.calibration = calibration
+            self.filter = LaneFilter(calibration.track_width, calibration.marking_width)
+            self._map_camera = None
+        self.tracker.reset()
+        self.filter.reset()
+        self.rules.reset()
+
+    def map_camera(self, width: int, height: int) -> CameraModel:
+        cam = self._map_camera
+        if cam is None or (cam.width, cam.height) != (width, height):
+            cam = self.calibration.map_camera(width, height)
+            self._map_camera = cam
+        return cam
+
+    def step(self, frame: FrameInput) -> Cycle:
+        fault: str | None = None
+        lanes: tuple[Lane | None, Lane | None] = (None, None)
+        fits: tuple[MarkingFit | None, MarkingFit | None] = (None, None)
+        lane: LaneState | None = None
+        try:
+            res = self.tracker.update(frame.maps)
+            h, w = np.shape(frame.maps)[-2:]
+            cam = self.map_camera(int(w), int(h))
+            lanes = (res.left, res.right)
+            fits = (fit_lane(res.left, cam), fit_lane(res.right, cam))
+            lane = self.filter.update(frame.t, fits[0], fits[1], frame.speed)
+        except (RoneldError, ValueError) as error:
+            fault = f"{type(error).__name__}: {error}"
+        sides = None
+        if lane is not None:
+            sides = {
+                name: SideInput(st.dlc, st.rate, st.tlc, st.accepted)
+                for name, st in (("left", lane.left), ("right", lane.right))
+            }
+        out = self.rules.step(frame.t, frame.speed, frame.turn_signal, sides, fault is not None)
+        quality = tuple(
+            side_quality(
+                out.available[name],
+                lanes[k],
+                fits[k],
+                lane is not None and (lane.left if k == 0 else lane.right).accepted,
+            )
+            for k, name in enumerate(SIDES)
+        )
+        q = (quality[0], quality[1])
+        messages = self._messages(out, lane, fits, q)
+        return Cycle(frame, lanes, fits, lane, out, q, messages, fault)
+
+    def _messages(
+        self,
+        out: RuleOutput,
+        lane: LaneState | None,
+        fits: tuple[MarkingFit | None, MarkingFit | None],
+        quality: tuple[int, int],
+    ) -> tuple[can.Message, ...]:
+        status = StatusValues(
+            state=out.state,
+            warning_left=out.warning["left"],
+            warning_right=out.warning["right"],
+            quality_left=quality[0],
+            quality_right=quality[1],
+            dlc_left=None if lane is None else lane.left.dlc,
+            dlc_right=None if lane is None else lane.right.dlc,
+            tlc_left=None if lane is None else lane.left.tlc,
+            tlc_right=None if lane is None else lane.right.tlc,
+            lateral_offset=None if lane is None else lane.offset,
+            lane_width=None if lane is None else lane.lane_width,
+        )
+        frames = [self.codec.status_frame(status)]
+        for k, side in enumerate(SIDES):
+            fit = fits[k]
+            if fit is None:
+                values = LaneValues(None, None, None, quality[k], False, None)
+            else:
+                values = LaneValues(fit.c0, fit.c1, fit.c2, quality[k], fit.seen, fit.x_max)
+            frames.append(self.codec.lane_frame(side, values))
+        return tuple(frames)

@@ -1,0 +1,202 @@
+"""A whole run: segments through the pipeline, frames onto the bus, and every output file.
+
+:func:`run` drives each segment's frames through one :class:`~ldw_demo.pipeline.LdwPipeline`
+(reset between segments), sends each cycle's frames through a
+:class:`~ldw_demo.can_output.CanOutput` (which logs them to ldw_can.log), optionally paces the
+cycles in real time, and writes the video, the report plot and summary.json into the output
+folder. The latency of a cycle is measured from the maps going into the tracker to the last of
+its frames leaving ``bus.send``; producing the maps (the synthetic renderer or reading PNGs) and
+drawing the video are outside it.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import can
+import numpy as np
+from tqdm import tqdm
+
+from ldw_demo import __version__
+from ldw_demo.calibration import write_calibration
+from ldw_demo.can_output import DEFAULT_CHANNEL, DEFAULT_INTERFACE, CanOutput
+from ldw_demo.codec import LdwCodec
+from ldw_demo.pipeline import LdwPipeline
+from ldw_demo.records import FrameRecord, WarningRecord, record_cycle, warning_records
+from ldw_demo.rules import RuleConfig
+from ldw_demo.sources import Segment
+from ldw_demo.summary import SegmentSummary, evaluate_segment
+
+VIDEO_NAME = "ldw_demo.mp4"
+REPORT_NAME = "ldw_report.png"
+CAN_LOG_NAME = "ldw_can.log"
+SUMMARY_NAME = "summary.json"
+CAMERA_NAME = "camera.json"
+# Latency percentiles reported (summary.json "latency_ms").
+LATENCY_PERCENTILES = (50, 95, 99)
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """How to run (see ``ldw-demo --help``)."""
+
+    out_dir: Path = Path("out")
+    interface: str = DEFAULT_INTERFACE
+    channel: str = DEFAULT_CHANNEL
+    video: bool = True
+    plot: bool = True
+    realtime: bool = False
+    progress: bool = True
+    rules: RuleConfig = field(default_factory=RuleConfig)
+    preset: str = "roneldv2"
+
+
+@dataclass
+class RunResult:
+    """What a run produced (the summary dict is what summary.json holds)."""
+
+    records: list[FrameRecord]
+    warnings: list[WarningRecord]
+    segments: list[SegmentSummary]
+    summary: dict[str, Any]
+    out_dir: Path
+
+
+def _latency(values: Sequence[float]) -> dict[str, float | None]:
+    if not values:
+        return {"median": None, "p95": None, "p99": None, "max": None}
+    arr = np.asarray(values, dtype=np.float64)
+    p50, p95, p99 = (float(np.percentile(arr, q)) for q in LATENCY_PERCENTILES)
+    return {"median": p50, "p95": p95, "p99": p99, "max": float(arr.max())}
+
+
+def run(
+    segments: Sequence[Segment],
+    options: RunOptions,
+    *,
+    bus: can.BusABC | None = None,
+    input_info: dict[str, Any] | None = None,
+) -> RunResult:
+    """Run ``segments`` and write the outputs into ``options.out_dir``.
+
+    ``bus``: an open python-can bus to send on instead of opening ``options.interface`` /
+    ``options.channel`` (it is not shut down).
+    """
+    if not segments:
+        raise ValueError("nothing to run: no segments")
+    out = Path(options.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    codec = LdwCodec()
+    pipeline = LdwPipeline(
+        segments[0].calibration, options.rules, preset=options.preset, codec=codec
+    )
+    cycle_s = codec.cycle_time_s
+    records: list[FrameRecord] = []
+    warnings: list[WarningRecord] = []
+    latencies: list[float] = []
+    video = None
+    if options.video:
+        from ldw_demo.video import VideoWriter
+
+        video = VideoWriter(out / VIDEO_NAME, 1.0 / cycle_s, segments[0].calibration.track_width)
+    total = sum(s.n_frames for s in segments)
+    t_offset = 0.0
+    with (
+        CanOutput(options.interface, options.channel, out / CAN_LOG_NAME, bus=bus) as can_out,
+        tqdm(total=total, unit="frame", disable=not options.progress, desc="ldw-demo") as bar,
+    ):
+        t_wall0 = time.monotonic()
+        n_cycle = 0
+        for k, seg in enumerate(segments):
+            pipeline.reset(seg.calibration)
+            if video is not None:
+                video.track_width = seg.calibration.track_width
+            bar.set_postfix_str(seg.name)
+            for fr in seg.frames(options.video):
+                if options.realtime:
+                    delay = t_wall0 + n_cycle * cycle_s - time.monotonic()
+                    if delay > 0.0:
+                        time.sleep(delay)
+                t0 = time.perf_counter()
+                cycle = pipeline.step(fr)
+                sent = failed = 0
+                for msg in cycle.messages:
+                    if can_out.send(msg):
+                        sent += 1
+                    else:
+                        failed += 1
+                latency_ms = (time.perf_counter() - t0) * 1000.0
+                latencies.append(latency_ms)
+                records.append(record_cycle(cycle, k, t_offset + fr.t, sent, failed, latency_ms))
+                warnings.extend(warning_records(cycle, k))
+                if video is not None:
+                    video.write(cycle, fr.image(), seg.name)
+                n_cycle += 1
+                bar.update(1)
+            t_offset += seg.n_frames / seg.fps
+        counts = can_out.counts
+        can_info = {
+            "interface_requested": options.interface,
+            "channel_requested": options.channel,
+            "interface": can_out.interface_used,
+            "channel": can_out.channel_used,
+            "fell_back_to_virtual": can_out.fell_back,
+            "fallback_reason": can_out.fallback_reason,
+            "frames_sent": counts.sent,
+            "frames_failed": counts.failed,
+            "first_failure": counts.first_error,
+            "last_failure": counts.last_error,
+            "log": str(out / CAN_LOG_NAME),
+            "dbc": "ldw_demo/ldw.dbc",
+            "cycle_time_ms": cycle_s * 1000.0,
+        }
+    if video is not None:
+        video.close()
+    summaries = []
+    for k, seg in enumerate(segments):
+        seg_records = [r for r in records if r.segment == k]
+        seg_warnings = [w for w in warnings if w.segment == k]
+        summaries.append(evaluate_segment(seg, seg_records, seg_warnings, options.rules))
+    if options.plot:
+        from ldw_demo.report import plot_report
+
+        plot_report(records, [s.name for s in segments], out / REPORT_NAME)
+    write_calibration(segments[-1].calibration, out / CAMERA_NAME)
+    summary = {
+        "ldw_demo": __version__,
+        "input": input_info or {},
+        "calibration": [{"segment": s.name, **s.calibration.to_dict()} for s in segments],
+        "rules": options.rules.to_dict(),
+        "tracker_preset": options.preset,
+        "can": can_info,
+        "latency_ms": {
+            "what": "maps into the tracker to the cycle's last frame out of bus.send, "
+            "excluding map rendering and video",
+            **_latency(latencies),
+        },
+        "totals": {
+            "frames": len(records),
+            "departures_expected": sum(s.departures_expected for s in summaries),
+            "departures_warned": sum(s.departures_warned for s in summaries),
+            "missed_departures": sum(s.missed_departures for s in summaries),
+            "warnings_issued": sum(s.warnings_issued for s in summaries),
+            "false_warnings": sum(s.false_warnings for s in summaries),
+            "frames_sent": counts.sent,
+            "frames_failed": counts.failed,
+        },
+        "scenarios": [s.to_dict() for s in summaries],
+        "outputs": {
+            "video": str(out / VIDEO_NAME) if options.video else None,
+            "report": str(out / REPORT_NAME) if options.plot else None,
+            "can_log": str(out / CAN_LOG_NAME),
+            "camera": str(out / CAMERA_NAME),
+            "summary": str(out / SUMMARY_NAME),
+        },
+    }
+    (out / SUMMARY_NAME).write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
+    return RunResult(records, warnings, summaries, summary, out)

@@ -1,0 +1,205 @@
+"""Where the frames come from: a synthetic scenario of pyroneld.synth, or a CULane-layout clip.
+
+A :class:`Segment` is a stretch of input the tracker runs through without a reset: its frames
+(probability maps, time, the vehicle's speed and turn signal, ground truth when known, and the
+camera image on demand for the video), the calibration to measure with, and the line
+crossings a lane-departure warning is judged against (synthetic scenarios only).
+
+- :func:`synthetic_segment`: a named scenario (optionally cut after ``max_seconds``); speed and
+  turn signal come from the scenario, as a vehicle bus would give them.
+- :func:`clip_segment`: a CULane clip folder (spec section 5); a calibration file or the
+  auto-calibration gives the camera; frame times follow from the frame numbers (CULane names
+  frames by their index in a 30 frames/s video). A clip written by pyroneld.synth carries its
+  ground truth, speed and turn signal in ``synth_truth.json``; they are used when present,
+  otherwise the speed is ``speed_kmh`` and the turn signal off.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+from ldw_demo.calibration import (
+    DEFAULT_ASSUMED_LANE_WIDTH_M,
+    Calibration,
+    auto_calibrate,
+    load_calibration,
+)
+from pyroneld.culane import ClipFormatError, Frame, load_maps, read_clip
+from pyroneld.synth.culane_writer import SIDECAR_NAME, read_truth_sidecar
+from pyroneld.synth.scenario import LineCrossing, Scenario
+from pyroneld.synth.truth import FrameTruth
+from pyroneld.synth.vehicle import TurnSignal
+
+KMH = 1.0 / 3.6  # m/s per km/h
+# CULane frames are numbered by their index in the 30 frames/s source video (the sample's
+# names step by 30: one frame per second).
+CULANE_VIDEO_FPS = 30.0
+# Speed assumed for a clip without a vehicle bus (km/h): motorway driving, above the gate.
+DEFAULT_CLIP_SPEED_KMH = 100.0
+
+Image = NDArray[np.uint8]
+
+
+@dataclass(frozen=True)
+class FrameInput:
+    """One frame: ``index`` within its segment, time ``t`` (s from the segment start), the
+    (K, H, W) maps, the vehicle's speed (m/s) and turn signal ("off", "left", "right"), the
+    ground truth if known, and ``image()`` rendering or loading the camera image (BGR)."""
+
+    index: int
+    t: float
+    maps: NDArray[np.generic]
+    speed: float
+    turn_signal: str
+    truth: FrameTruth | None
+    image: Callable[[], Image | None]
+
+
+@dataclass
+class Segment:
+    """A stretch of frames with one calibration (see the module docstring)."""
+
+    name: str
+    description: str
+    fps: float
+    n_frames: int
+    calibration: Calibration
+    frames: Callable[[bool], Iterator[FrameInput]]
+    crossings: tuple[LineCrossing, ...] = ()
+    synthetic: bool = False
+    info: dict[str, object] = field(default_factory=dict)
+
+    @property
+    def duration(self) -> float:
+        return self.n_frames / self.fps
+
+
+def synthetic_segment(
+    scenario: Scenario, max_seconds: float | None = None, name: str | None = None
+) -> Segment:
+    """A segment over ``scenario``'s frames (the first ``max_seconds`` of it, if given)."""
+    n = scenario.n_frames
+    if max_seconds is not None:
+        n = min(n, int(np.floor(max_seconds * scenario.fps + 1e-9)) + 1)
+    t_end = (n - 1) / scenario.fps
+    crossings = tuple(c for c in scenario.crossings if c.t_cross <= t_end)
+    calibration = Calibration(
+        scenario.camera,
+        track_width=scenario.simulator.vehicle.track_width,
+        marking_width=scenario.simulator.road.styles[0].width,
+        source="scenario",
+    )
+
+    def frames(with_images: bool) -> Iterator[FrameInput]:
+        for i in range(n):
+            fr = scenario.frame(i, rgb=with_images)
+            yield FrameInput(
+                index=i,
+                t=scenario.time(i),
+                maps=fr.maps,
+                speed=fr.truth.speed,
+                turn_signal=fr.truth.turn_signal.value,
+                truth=fr.truth,
+                image=lambda rgb=fr.rgb: rgb,
+            )
+
+    return Segment(
+        name=name or scenario.name,
+        description=scenario.description,
+        fps=scenario.fps,
+        n_frames=n,
+        calibration=calibration,
+        frames=frames,
+        crossings=crossings,
+        synthetic=True,
+        info={"seed": scenario.seed, "tags": sorted(scenario.tags)},
+    )
+
+
+def _crossing(d: dict[str, Any]) -> LineCrossing:
+    """A LineCrossing from its ``to_dict`` form in a synthetic clip's sidecar."""
+    return LineCrossing(
+        side=str(d["side"]),
+        t_start=float(d["t_start"]),
+        t_cross=float(d["t_cross"]),
+        rate=float(d["rate"]),
+        speed=float(d["speed"]),
+        turn_signal=TurnSignal(d["turn_signal"]),
+        curvature=float(d["curvature"]),
+        frame=int(d["frame"]),
+    )
+
+
+def _frame_time(frame: Frame, index: int, fps: float) -> float:
+    return (int(frame.name) if frame.name.isdigit() else index) / fps
+
+
+def clip_segment(
+    clip_dir: str | Path,
+    *,
+    camera_file: str | Path | None = None,
+    lane_width: float = DEFAULT_ASSUMED_LANE_WIDTH_M,
+    speed_kmh: float = DEFAULT_CLIP_SPEED_KMH,
+    fps: float = CULANE_VIDEO_FPS,
+    preset: str = "roneldv2",
+) -> Segment:
+    """A segment over a CULane-layout clip; auto-calibrated unless ``camera_file`` is given."""
+    folder = Path(clip_dir)
+    frames_meta = read_clip(folder)
+    truths: dict[str, FrameTruth] = {}
+    crossings: tuple[LineCrossing, ...] = ()
+    if (folder / SIDECAR_NAME).is_file():
+        meta, truths = read_truth_sidecar(folder)
+        fps = float(meta.get("fps", fps))
+        crossings = tuple(_crossing(c) for c in meta.get("crossings", []))
+    image_size = frames_meta[0].camera_size
+    if camera_file is not None:
+        calibration = load_calibration(camera_file)
+        if (calibration.camera.width, calibration.camera.height) != tuple(image_size):
+            raise ClipFormatError(
+                f"{camera_file}: calibrated for {calibration.camera.width}x"
+                f"{calibration.camera.height} px images, but {folder} has "
+                f"{image_size.width}x{image_size.height} px frames"
+            )
+    else:
+        calibration = auto_calibrate(
+            (load_maps(f) for f in frames_meta),
+            (image_size.width, image_size.height),
+            lane_width=lane_width,
+            preset=preset,
+        )
+    first_t = _frame_time(frames_meta[0], 0, fps)
+
+    def frames(with_images: bool) -> Iterator[FrameInput]:
+        for i, fr in enumerate(frames_meta):
+            truth = truths.get(fr.name)
+            if truth is not None:
+                t, speed, signal = truth.t, truth.speed, truth.turn_signal.value
+            else:
+                t = _frame_time(fr, i, fps) - first_t
+                speed, signal = speed_kmh * KMH, "off"
+            path = fr.image_path
+
+            def image(p: Path = path) -> Image | None:
+                return cv2.imread(str(p), cv2.IMREAD_COLOR) if p.is_file() else None
+
+            yield FrameInput(i, t, load_maps(fr), speed, signal, truth, image)
+
+    return Segment(
+        name=folder.name,
+        description=f"CULane clip {folder}",
+        fps=fps,
+        n_frames=len(frames_meta),
+        calibration=calibration,
+        frames=frames,
+        crossings=crossings,
+        synthetic=False,
+        info={"clip": str(folder), "ground_truth": bool(truths)},
+    )
