@@ -6,8 +6,11 @@ lanes are scored against the frame's ground-truth ego lanes with the papers' met
 (``pyroneld.metrics``, spec section 4). After a lane change, the number of frames until a
 tracker's ego-left and ego-right lanes are the new lane's markings is counted.
 
-``python -m pyroneld.synth.evaluate [--seeds N] [NAME ...]`` prints the tables that
-docs/EVALUATION.md ("Synthetic scenarios") quotes.
+When the network misses the crossed marking (``*_missed`` scenarios), the frames are also
+counted from the marking's return to the maps.
+
+``python -m pyroneld.synth.evaluate [--seeds N] [--lane-change-speeds V,...] [NAME ...]`` prints
+the tables that docs/EVALUATION.md ("Synthetic scenarios") quotes.
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ from pyroneld.culane import ImageSize
 from pyroneld.metrics import REPORT_THRESHOLDS, LaneMetric, iou_matrix, truth_to_map
 from pyroneld.synth.culane_writer import exist_flags
 from pyroneld.synth.scenario import Scenario
-from pyroneld.synth.scenarios import make_scenario
+from pyroneld.synth.scenarios import MISSED_LANE_CHANGE_AFTER_S, lane_change, make_scenario
 
 PRESETS = ("roneldv2", "roneld")
 METHODS = (*PRESETS, "original")
@@ -33,6 +36,9 @@ METHODS = (*PRESETS, "original")
 # degraded scenarios").
 HARD_SCENARIOS = ("noisy", "night", "roadworks", "occlusion", "unfamiliar_road")
 LANE_CHANGE_SCENARIOS = ("lane_change_left", "lane_change_right")
+# Lane changes in which the network misses the crossed marking while it passes under the
+# vehicle, so that it comes back as a new track (pyroneld.synth.crossing_miss).
+MISSED_LANE_CHANGE_SCENARIOS = ("lane_change_left_missed", "lane_change_right_missed")
 # A tracker has adopted the new ego lanes when its ego-left lane overlaps the new ego-left
 # truth and its ego-right lane the new ego-right truth, each with IoU above the loosest
 # reported threshold (spec section 4: 0.3), for ADOPT_HOLD_FRAMES frames in a row.
@@ -56,21 +62,30 @@ class ScenarioResult:
     metrics: dict[str, LaneMetric] = field(default_factory=dict)
     side_iou: dict[str, NDArray[np.float64]] = field(default_factory=dict)
     lane_change_frame: int | None = None
+    # First frame in which the network sees the crossed marking again (None: it was not missed).
+    marking_back_frame: int | None = None
 
     def accuracy(self, method: str, threshold: float) -> float:
         return self.metrics[method].accuracy(threshold)
 
-    def adoption_frames(self, method: str) -> int | None:
-        """Frames from the lane change until ``method`` holds the new ego lanes (None: never,
-        or no lane change)."""
+    def adoption_frames(self, method: str, since: int | None = None) -> int | None:
+        """Frames from the lane change (or from frame ``since``) until ``method`` holds the new
+        ego lanes (None: never, or no lane change)."""
         if self.lane_change_frame is None:
             return None
         ok = np.all(self.side_iou[method] > ADOPT_IOU, axis=1)
-        f0 = self.lane_change_frame
+        f0 = self.lane_change_frame if since is None else since
         for f in range(f0, ok.size - ADOPT_HOLD_FRAMES + 1):
             if np.all(ok[f : f + ADOPT_HOLD_FRAMES]):
                 return f - f0
         return None
+
+    def adoption_frames_after_return(self, method: str) -> int | None:
+        """Frames from the crossed marking's return to the maps until ``method`` holds the new
+        ego lanes (None: never, or the marking was not missed)."""
+        if self.marking_back_frame is None:
+            return None
+        return self.adoption_frames(method, since=self.marking_back_frame)
 
     def disruption_frames(self, method: str) -> int | None:
         """Frames within DISRUPTION_BEFORE_S before to DISRUPTION_AFTER_S after the lane change
@@ -111,7 +126,15 @@ def run(scenario: Scenario, methods: Sequence[str] = METHODS) -> ScenarioResult:
     res.metrics = {m: LaneMetric() for m in methods}
     sides: dict[str, list[tuple[float, float]]] = {m: [] for m in methods}
     if scenario.lane_changes:
-        res.lane_change_frame = scenario.lane_changes[0].frame
+        change = scenario.lane_changes[0]
+        res.lane_change_frame = change.frame
+        crossed = min(change.from_lane, change.to_lane) + 1
+        back = [
+            m.first_frame_after(scenario.fps)
+            for m in scenario.marking_misses
+            if m.marking == crossed and m.t_start <= change.t < m.t_end
+        ]
+        res.marking_back_frame = back[0] if back else None
     for fr in scenario.frames():
         truth = fr.truth.ego_lanes
         truth_list = [t for t in truth if len(t) >= 2]
@@ -140,22 +163,79 @@ def pooled(results: Sequence[ScenarioResult], name: str, method: str) -> LaneMet
     return LaneMetric.merged(r.metrics[method] for r in results if r.name == name)
 
 
+def lateral_speed_sweep(
+    speeds: Sequence[float], seeds: Sequence[int], after_s: float = MISSED_LANE_CHANGE_AFTER_S
+) -> list[tuple[float, ScenarioResult]]:
+    """Both presets on lane changes with the crossed marking missed, at each lateral speed
+    (m/s), to the left and to the right, for every seed."""
+    return [
+        (
+            v,
+            run(
+                lane_change(
+                    side, seed=seed, missed_crossing=True, lateral_speed=v, after_s=after_s
+                ),
+                PRESETS,
+            ),
+        )
+        for v in speeds
+        for side in ("left", "right")
+        for seed in seeds
+    ]
+
+
+def _print_sweep(sweep: Sequence[tuple[float, ScenarioResult]]) -> None:
+    print(
+        "\nlane changes with the crossed marking missed, by lateral speed: frames from the "
+        "marking's return until the new ego lanes are held (None: not within the drive)"
+    )
+    for v in sorted({v for v, _ in sweep}):
+        runs = [r for w, r in sweep if w == v]
+        cells = [
+            f"{m}=" + ",".join(str(r.adoption_frames_after_return(m)) for r in runs)
+            for m in PRESETS
+        ]
+        print(f"  {v:g} m/s ({', '.join(f'{r.name} {r.seed}' for r in runs)}): {'; '.join(cells)}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("names", nargs="*", help="scenarios (default: the hard ones and lane changes)")
+    ap.add_argument(
+        "names",
+        nargs="*",
+        help="scenarios (default: the hard ones, lane keeping and the four lane changes)",
+    )
     ap.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per scenario")
+    ap.add_argument(
+        "--lane-change-speeds",
+        default="",
+        help="also sweep lane changes with the crossed marking missed over these lateral "
+        "speeds (m/s, comma-separated, e.g. 0.5,0.7,0.9)",
+    )
     args = ap.parse_args(argv)
-    names = args.names or [*HARD_SCENARIOS, "lane_keeping", *LANE_CHANGE_SCENARIOS]
+    try:
+        speeds = [float(v) for v in args.lane_change_speeds.split(",") if v.strip()]
+    except ValueError:
+        ap.error(
+            "--lane-change-speeds: not a comma-separated list of numbers: "
+            f"{args.lane_change_speeds!r}"
+        )
+    names = args.names or [
+        *HARD_SCENARIOS,
+        "lane_keeping",
+        *LANE_CHANGE_SCENARIOS,
+        *MISSED_LANE_CHANGE_SCENARIOS,
+    ]
     seeds = list(range(args.seeds))
     results = evaluate(names, seeds)
     head = " ".join(f"{m}@{t:g}".rjust(14) for m in METHODS for t in REPORT_THRESHOLDS)
-    print(f"{'scenario':20s} {head}")
+    print(f"{'scenario':26s} {head}")
     for n in names:
         cells = []
         for m in METHODS:
             met = pooled(results, n, m)
             cells += [f"{met.accuracy(t):14.3f}" for t in REPORT_THRESHOLDS]
-        print(f"{n:20s} {' '.join(cells)}")
+        print(f"{n:26s} {' '.join(cells)}")
     changes = [r for r in results if r.lane_change_frame is not None]
     if changes:
         print(
@@ -167,6 +247,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             adopt = " ".join(f"{m}={r.adoption_frames(m)}" for m in METHODS)
             miss = " ".join(f"{m}={r.disruption_frames(m)}" for m in METHODS)
             print(f"  {r.name} seed {r.seed}: adopted after {adopt}; frames without both: {miss}")
+            if r.marking_back_frame is not None:
+                back = " ".join(f"{m}={r.adoption_frames_after_return(m)}" for m in METHODS)
+                print(
+                    f"    crossed marking back at frame {r.marking_back_frame} "
+                    f"({r.marking_back_frame - (r.lane_change_frame or 0)} after the swap): "
+                    f"adopted {back} frames after it"
+                )
+    if speeds:
+        _print_sweep(lateral_speed_sweep(speeds, seeds))
     return 0
 
 

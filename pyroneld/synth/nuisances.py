@@ -6,6 +6,8 @@
 - spurious blobs, and false lines on the road: arrows and text in the lane, tar seams, the old
   markings left visible in road works;
 - occlusion by a vehicle ahead;
+- a marking missed over an interval of time (:class:`MarkingMiss`): the crossed marking of a
+  lane change while it passes under the camera (``pyroneld.synth.crossing_miss``);
 - the response of the network itself (peak, ridge width, far field) through
   :class:`~pyroneld.synth.render.ResponseModel`; :func:`unfamiliar_response` and
   :func:`night_response` are the degraded ones.
@@ -72,6 +74,37 @@ class Occluder:
 
 
 @dataclass(frozen=True)
+class MarkingMiss:
+    """The network misses road marking ``marking`` (0 = leftmost) from ``t_start`` to
+    ``t_end`` (s, start inclusive, end exclusive), over its whole length, in whichever map it
+    falls into; ``pyroneld.synth.crossing_miss`` works the interval out for a lane change."""
+
+    marking: int
+    t_start: float
+    t_end: float
+
+    def __post_init__(self) -> None:
+        if self.marking < 0:
+            raise ValueError(f"missed marking index must be >= 0, got {self.marking}")
+        if not self.t_end > self.t_start:
+            raise ValueError(
+                f"marking miss must end after it starts, got {self.t_start} .. {self.t_end} s"
+            )
+
+    def covers(self, t: float) -> bool:
+        """True when the marking is missed at time ``t`` (s)."""
+        return self.t_start <= t < self.t_end
+
+    def first_frame_after(self, fps: float) -> int:
+        """Index of the first frame (frame i at i / ``fps`` s) in which the marking is seen
+        again."""
+        i = max(int(np.floor(self.t_end * fps)), 0)
+        while i / fps < self.t_end:
+            i += 1
+        return i
+
+
+@dataclass(frozen=True)
 class FalseLine:
     """A line on the road that the network responds to although it is not a lane marking.
 
@@ -121,6 +154,9 @@ class Nuisances:
         none), drawn with ``ghost_gain``; real markings become ``THICK_MARKING_M`` wide.
     occluders
         Vehicles ahead that hide the markings behind them.
+    missed_markings
+        Road markings the network misses over an interval of time (drawn with ``miss_gain``),
+        e.g. the crossed marking of a lane change while it passes under the camera.
     """
 
     pixel_noise: float = 0.0
@@ -140,6 +176,7 @@ class Nuisances:
     ghost_offset_m: float = 0.0
     ghost_gain: float = 0.55
     occluders: tuple[Occluder, ...] = ()
+    missed_markings: tuple[MarkingMiss, ...] = ()
 
     def __post_init__(self) -> None:
         for name in ("worn_prob", "dropout_prob"):
@@ -303,6 +340,11 @@ def ridge_gain(
         hit = (rows.distance >= start) & (rows.distance <= start + length)
         gain = np.where(hit, knobs.miss_gain * gain, gain)
     return gain
+
+
+def marking_missed(knobs: Nuisances, marking_id: int, t: float) -> bool:
+    """True when road marking ``marking_id`` is missed by the network at time ``t`` (s)."""
+    return any(m.marking == marking_id and m.covers(t) for m in knobs.missed_markings)
 
 
 def spurious_blobs(

@@ -18,6 +18,7 @@ from numpy.typing import DTypeLike, NDArray
 from scipy.optimize import brentq
 
 from pyroneld.synth.camera import CameraModel
+from pyroneld.synth.nuisances import MarkingMiss
 from pyroneld.synth.simulator import Simulator, SynthFrame
 from pyroneld.synth.truth import FrameTruth, lane_position
 from pyroneld.synth.vehicle import Trajectory, TurnSignal
@@ -130,6 +131,12 @@ class Scenario:
         return index / self.fps
 
     @property
+    def marking_misses(self) -> tuple[MarkingMiss, ...]:
+        """Intervals in which the network misses a whole road marking (e.g. the crossed marking
+        of a lane change, ``pyroneld.synth.crossing_miss``)."""
+        return self.simulator.nuisances.missed_markings
+
+    @property
     def departures(self) -> tuple[LineCrossing, ...]:
         """Crossings without the turn signal on that side: the ones an LDW should warn about
         (when the speed is above its gate)."""
@@ -188,6 +195,15 @@ class Scenario:
             "track_width": self.simulator.vehicle.track_width,
             "crossings": [c.to_dict() for c in self.crossings],
             "lane_changes": [c.to_dict() for c in self.lane_changes],
+            "marking_misses": [
+                {
+                    "marking": m.marking,
+                    "t_start": m.t_start,
+                    "t_end": m.t_end,
+                    "first_frame_after": m.first_frame_after(self.fps),
+                }
+                for m in self.marking_misses
+            ],
         }
 
 
@@ -220,7 +236,7 @@ def _find_events(
             left = b.lane_index < a.lane_index
             j = a.lane_index if left else a.lane_index + 1
             d_mark = float(road.marking_offsets()[j])
-            tc = brentq(_centre_gap, t0, t1, args=(traj, d_mark), xtol=EVENT_TIME_TOL_S)
+            tc = _centre_crossing(traj, d_mark, t0, t1)
             first = _first_frame(float(tc), fps, partial(_in_lane, traj=traj, lane=b.lane_index))
             changes.append(LaneChange(float(tc), a.lane_index, b.lane_index, first))
             continue
@@ -265,6 +281,18 @@ def _past(dlc: Callable[[float, str, int], float], side: str, lane: int, t: floa
 
 def _centre_gap(t: float, traj: Trajectory, d_mark: float) -> float:
     return traj.profile.offset(t) - d_mark
+
+
+def _centre_crossing(traj: Trajectory, d_mark: float, t0: float, t1: float) -> float:
+    """Time in ``t0 .. t1`` at which the vehicle centre is on the marking at ``d_mark``.
+
+    ``Road.lane_of`` rounds: with the centre within rounding of the marking at a grid time, the
+    lane index can change there while the gap keeps its sign; the root is then that end.
+    """
+    g0, g1 = _centre_gap(t0, traj, d_mark), _centre_gap(t1, traj, d_mark)
+    if g0 * g1 > 0.0:
+        return t0 if abs(g0) <= abs(g1) else t1
+    return float(brentq(_centre_gap, t0, t1, args=(traj, d_mark), xtol=EVENT_TIME_TOL_S))
 
 
 def _motion_start(positions: list[Any], ts: NDArray[np.float64], i: int, side: str) -> float:

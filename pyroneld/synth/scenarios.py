@@ -13,6 +13,9 @@ a three-lane road with 3.6 m lanes (the vehicle in the middle lane unless said o
 - ``curve_r600_drift_{left,right}``, ``curve_r1200_drift_{left,right}``: the same at 0.5 m/s and
   100 km/h in a left-hand curve of 600 m and a right-hand curve of 1200 m radius.
 - ``lane_change_left``, ``lane_change_right``: a lane change with the turn signal on.
+- ``lane_change_left_missed``, ``lane_change_right_missed``: a slow lane change (0.5 m/s) with
+  the crossed marking missed by the network while it passes under the vehicle
+  (``pyroneld.synth.crossing_miss``), and 20 s in the new lane.
 - ``below_speed_gate``: 50 km/h, a drift out left and one out right at 0.5 m/s.
 - ``night``: low confidence, noise and flicker; weaving and a 0.4 m/s drift out left.
 - ``roadworks``: thick markings, old markings 0.9 m to the right, tar seams; weaving.
@@ -31,6 +34,7 @@ from functools import partial
 import numpy as np
 
 from pyroneld.synth.camera import CameraModel
+from pyroneld.synth.crossing_miss import crossing_miss
 from pyroneld.synth.nuisances import (
     Nuisances,
     Occluder,
@@ -82,6 +86,16 @@ LANE_CHANGE_RAMP_S = 1.5
 SIGNAL_LEAD_S = 2.0
 SIGNAL_TRAIL_S = 1.0
 LANE_CHANGE_AFTER_S = 7.0
+# The lane changes with the crossed marking missed (the paper's case for EWMA weights) are slow
+# ones: 0.5 m/s, 8.7 s of lateral motion, one standard deviation above the mean of 7192
+# naturalistic single lane changes (6.28 s, s.d. 2.0 s; Olsen, Lee, Wierwille, VTTI/NHTSA
+# 2004). Faster, RONELD's W/200 matching loses the lines' tracks while they move sideways at
+# 20 frames/s and its old weights are gone before the change ends (docs/EVALUATION.md).
+MISSED_LANE_CHANGE_SPEED_MPS = 0.5
+# Long enough in the new lane for RONELD's linear weights to give the old line up: they need
+# about e^2 / (e^2 - 1) = 1.16 times the frames the old line was an ego lane (spec section
+# 2.7), 13 s here (docs/EVALUATION.md).
+MISSED_LANE_CHANGE_AFTER_S = 20.0
 ROAD_LENGTH_M = 6000.0
 
 
@@ -239,18 +253,39 @@ def curve_drift(
     )
 
 
-def lane_change(side: str, seed: int = 0, speed_kmh: float = HIGHWAY_SPEED_KMH) -> Scenario:
-    """Change from the middle lane to the ``side`` lane with the turn signal on."""
+def lane_change(
+    side: str,
+    seed: int = 0,
+    speed_kmh: float = HIGHWAY_SPEED_KMH,
+    *,
+    missed_crossing: bool = False,
+    lateral_speed: float = LANE_CHANGE_SPEED_MPS,
+    after_s: float = LANE_CHANGE_AFTER_S,
+) -> Scenario:
+    """Change from the middle lane to the ``side`` lane with the turn signal on.
+
+    ``missed_crossing``: the network misses the crossed marking while it passes under the
+    vehicle (``pyroneld.synth.crossing_miss``); ``lateral_speed``: the steady lateral speed
+    between the two 1.5 s ramps (m/s); ``after_s``: time in the new lane after the manoeuvre (s).
+    """
     _check_side(side)
     road = _road(seed)
+    max_speed = road.lane_width / LANE_CHANGE_RAMP_S
+    if not 0.0 < lateral_speed <= max_speed:
+        raise ValueError(
+            f"lateral_speed must be in (0, {max_speed:g}] m/s (one lane width within the two "
+            f"ramps at most), got {lateral_speed}"
+        )
+    if not after_s > 0.0:
+        raise ValueError(f"after_s must be positive, got {after_s} s")
     lane = 1
     sign = 1.0 if side == "left" else -1.0
     t0 = LEAD_IN_S + 2.0 + SIGNAL_LEAD_S
-    hold = road.lane_width / LANE_CHANGE_SPEED_MPS - LANE_CHANGE_RAMP_S
+    hold = road.lane_width / lateral_speed - LANE_CHANGE_RAMP_S
     t1 = t0 + LANE_CHANGE_RAMP_S + hold
     steps = (
-        VelocityStep(t0, LANE_CHANGE_RAMP_S, sign * LANE_CHANGE_SPEED_MPS),
-        VelocityStep(t1, LANE_CHANGE_RAMP_S, -sign * LANE_CHANGE_SPEED_MPS),
+        VelocityStep(t0, LANE_CHANGE_RAMP_S, sign * lateral_speed),
+        VelocityStep(t1, LANE_CHANGE_RAMP_S, -sign * lateral_speed),
     )
     t_end = t1 + LANE_CHANGE_RAMP_S
     signal = SignalInterval(
@@ -259,16 +294,33 @@ def lane_change(side: str, seed: int = 0, speed_kmh: float = HIGHWAY_SPEED_KMH) 
         t_end + SIGNAL_TRAIL_S,
     )
     profile = LateralProfile(road.lane_centre(lane), steps=steps)
+    duration = t_end + after_s
+    name = f"lane_change_{side}"
+    description = (
+        f"straight road, {speed_kmh:g} km/h, lane change to the {side} with the turn signal on"
+    )
+    if lateral_speed != LANE_CHANGE_SPEED_MPS:
+        description += f", {lateral_speed:g} m/s sideways"
+    tags = {"clean", "lane_change"}
+    knobs = None
+    if missed_crossing:
+        traj = Trajectory(road, profile, speed_kmh * KMH, signals=(signal,))
+        miss = crossing_miss(traj, VehicleParams(), side, duration)
+        knobs = Nuisances(missed_markings=(miss,))
+        name += "_missed"
+        description += "; the network misses the crossed marking while it passes under the vehicle"
+        tags = {"lane_change", "missed_marking"}
     return _scenario(
-        f"lane_change_{side}",
-        f"straight road, {speed_kmh:g} km/h, lane change to the {side} with the turn signal on",
+        name,
+        description,
         seed,
         road,
         profile,
         speed_kmh,
-        t_end + LANE_CHANGE_AFTER_S,
+        duration,
         signals=(signal,),
-        tags=frozenset({"clean", "lane_change"}),
+        nuisances=knobs,
+        tags=frozenset(tags),
     )
 
 
@@ -450,6 +502,8 @@ def _registry() -> dict[str, Callable[[int], Scenario]]:
             reg[f"curve_r{radius:g}_drift_{side}"] = partial(_curve_named, radius, side, turn)
     reg["lane_change_left"] = partial(_lane_change_named, "left")
     reg["lane_change_right"] = partial(_lane_change_named, "right")
+    reg["lane_change_left_missed"] = partial(_missed_lane_change_named, "left")
+    reg["lane_change_right_missed"] = partial(_missed_lane_change_named, "right")
     reg["below_speed_gate"] = below_speed_gate
     reg["night"] = night
     reg["roadworks"] = roadworks
@@ -469,6 +523,16 @@ def _curve_named(radius: float, side: str, turn: str, seed: int = 0) -> Scenario
 
 def _lane_change_named(side: str, seed: int = 0) -> Scenario:
     return lane_change(side, seed=seed)
+
+
+def _missed_lane_change_named(side: str, seed: int = 0) -> Scenario:
+    return lane_change(
+        side,
+        seed=seed,
+        missed_crossing=True,
+        lateral_speed=MISSED_LANE_CHANGE_SPEED_MPS,
+        after_s=MISSED_LANE_CHANGE_AFTER_S,
+    )
 
 
 SCENARIOS: dict[str, Callable[[int], Scenario]] = _registry()

@@ -19,6 +19,7 @@ from pyroneld.synth.nuisances import (
     false_line_map,
     false_lines,
     frame_rng,
+    marking_missed,
     noise_field,
     occluder_box,
     ridge_gain,
@@ -191,6 +192,8 @@ class Simulator:
             pm = projected[j]
             rows = pm.rows(sx, sy, rend.crop_row, rend.height)
             gain = ridge_gain(knobs, rows, pm.style, j, self.seed, rng)
+            if marking_missed(knobs, j, t):
+                gain = knobs.miss_gain * gain
             ridges.append(Ridge(k, rows, gain=gain, style=pm.style))
         for target, p, false_gain in self._false_projected(state, lane):
             rows = p.rows(sx, sy, rend.crop_row, rend.height)

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from pyroneld.synth import make_scenario, unfamiliar_response, with_response
-from pyroneld.synth.nuisances import Nuisances
+from pyroneld.synth.nuisances import MarkingMiss, Nuisances
 from pyroneld.synth.render import ResponseModel
 from pyroneld.synth.road import MarkingStyle, Road, Segment, straight
-from pyroneld.synth.scenarios import drift
+from pyroneld.synth.scenarios import drift, lane_change
 from pyroneld.synth.vehicle import VehicleParams
 
 
@@ -30,6 +30,11 @@ from pyroneld.synth.vehicle import VehicleParams
         (lambda: ResponseModel(peak=1.5), "response peak must be in"),
         (lambda: drift("up", 0.5, 100.0), "side must be 'left' or 'right'"),
         (lambda: drift("left", 0.0, 100.0), "drift rate must be positive"),
+        (lambda: MarkingMiss(1, 2.0, 2.0), "marking miss must end after it starts"),
+        (lambda: MarkingMiss(-1, 1.0, 2.0), "missed marking index must be >= 0"),
+        (lambda: lane_change("left", lateral_speed=3.0), r"lateral_speed must be in \(0, 2.4\]"),
+        (lambda: lane_change("left", lateral_speed=0.0), "lateral_speed must be in"),
+        (lambda: lane_change("left", after_s=0.0), "after_s must be positive"),
     ],
 )
 def test_bad_parameters_are_named(build: Callable[[], object], message: str) -> None:
