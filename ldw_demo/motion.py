@@ -1,22 +1,28 @@
 """The vehicle's lateral motion in its lane over time: offset, rate of departure, lane width, TLC.
 
 A three-state Kalman filter (:class:`LaneFilter`) tracks the lateral offset ``o`` of the vehicle
-from the lane centre (m, positive left), its rate ``v = do/dt`` (m/s) and the lane width ``W``
-(m). Each frame's markings (:mod:`ldw_demo.geometry`) measure ``W/2 - o`` (left marking) and
-``-W/2 - o`` (right marking); the vehicle's heading relative to the lane, times its speed,
+from the centre of its lane (m, positive left), its rate ``v = do/dt`` (m/s) and the lane width
+``W`` (m). The road is a grid of parallel markings: marking ``j`` lies ``(j + 1/2) W - o`` to the
+left of the vehicle (``j = 0`` the ego-left marking, ``j = -1`` the ego-right one, ``j = 1`` the
+next one to the left, ...). Each marking detected in a frame (:mod:`ldw_demo.geometry`) is
+associated with the grid marking the filter predicts nearest, whatever the tracker called it,
+and measures ``-o + (j + 1/2) W``; the vehicle's heading relative to the lane, times its speed,
 measures ``v`` directly (``v = speed * sin(heading)``), which keeps the rate of departure free
-of the lag a differentiated offset would have. Only markings detected in the frame update the
-filter; a marking the tracker merely carries adds nothing new.
+of the lag a differentiated offset would have. A marking the tracker merely carries over from
+earlier frames adds nothing new and is not used.
 
-Robustness, in the order applied to each frame:
+Robustness:
 
-- a lane change: both markings, detected in the same frame, jump by about one lane width the
-  same way (the ego lanes swap over as the vehicle centre crosses a line): the state moves into
-  the new lane (``o -= W`` to the left, ``o += W`` to the right) and ``lane_shift`` counts it;
-- an outlier: a marking whose innovation exceeds the gate is not used; if no marking is
+- outliers: a marking farther from every grid marking than the gate is not used (nor is the
+  heading it gives); two markings on one grid marking keep the nearer; if no marking is
   accepted for ``REINIT_AFTER_REJECTED`` frames in a row, the filter restarts from the
-  measurement;
-- an implausible lane width (both markings detected, outside ``LANE_WIDTH_RANGE_M``): the
+  tracker's ego lanes;
+- lane changes: when the vehicle centre crosses a grid marking (``|o| > W/2`` by a small
+  hysteresis), the lane it is in changes: ``o -= W`` (left) or ``o += W`` (right) and
+  ``lane_shift`` counts it. This needs no help from the tracker, whose ego lanes swap over a
+  few frames around the crossing, and works when the network misses the crossed marking while
+  it passes under the vehicle;
+- implausible lane widths (two markings implying a width outside ``LANE_WIDTH_RANGE_M``): the
   marking that disagrees more with the prediction is dropped.
 
 Rates of departure are ``v`` towards the left marking and ``-v`` towards the right one (the
@@ -41,8 +47,9 @@ FloatArray = NDArray[np.float64]
 LATERAL_ACCEL_SIGMA = 1.0
 # Lane width random walk (m / sqrt(s)): widths change over tens of metres at most.
 LANE_WIDTH_WALK = 0.05
-# Measurement noise of a detected marking's distance (m, 1 sigma): a few pixels of the map at
-# 10-20 m; the clean synthetic drives show ~3 mm RMS, noisy ones a few cm.
+# Measurement noise of a detected ego marking's distance (m, 1 sigma): a few pixels of the map
+# at 10-20 m; the clean synthetic drives show ~3 mm RMS, noisy ones a few cm. Markings farther
+# out are seen smaller and count (1 + |j + 1/2| - 1/2) times noisier.
 MARKING_SIGMA_M = 0.03
 # Heading noise (rad, 1 sigma) for the rate-from-heading measurement speed * sin(heading).
 # Tuned on the synthetic drives: 0.004 rad gives 0.02-0.04 m/s RMS rate error on the clean ones
@@ -51,7 +58,8 @@ MARKING_SIGMA_M = 0.03
 HEADING_SIGMA_RAD = 0.004
 # Below this speed (m/s) the heading measurement's noise is taken at this speed.
 MIN_HEADING_SPEED_MPS = 1.0
-# Initial uncertainties (1 sigma): offset (m), rate (m/s), lane width (m).
+# Initial uncertainties (1 sigma): offset (m), rate (m/s), lane width (m); and both offset and
+# width when the filter starts from one marking.
 INIT_OFFSET_SIGMA = 0.1
 INIT_RATE_SIGMA = 0.3
 INIT_WIDTH_SIGMA = 0.1
@@ -61,25 +69,30 @@ ONE_SIDED_WIDTH_SIGMA = 0.5
 DEFAULT_LANE_WIDTH_M = 3.6
 # Plausible lane widths (m): narrow road-works lanes (2.5 m) to wide rural lanes (5 m).
 LANE_WIDTH_RANGE_M = (2.5, 5.0)
-# Innovation gate (m): a marking further than this from where the filter expects it (or than
-# GATE_SIGMAS innovation sigmas, whichever is larger) is an outlier, unless it is a lane change.
+# Association gate (m): a marking farther than this from its grid marking (or than GATE_SIGMAS
+# innovation sigmas, whichever is larger) is an outlier.
 OUTLIER_GATE_M = 0.35
 GATE_SIGMAS = 4.0
 # Gate of the rate-from-heading measurement (m/s), the same way.
 RATE_GATE_MPS = 0.3
-# A lane change is recognised when the innovation is within this of +-W (m).
-LANE_CHANGE_GATE_M = 0.6
-# Frames in a row without an accepted marking before the filter restarts from the measurement.
+# Grid markings considered: the ego lane's two and this many more on each side.
+OUTER_MARKINGS = 2
+# The vehicle has changed lanes once its centre is this far past the marking (m): no flicker
+# while it drives along a line.
+REINDEX_HYSTERESIS_M = 0.05
+# Frames in a row without an accepted marking before the filter restarts.
 REINIT_AFTER_REJECTED = 10
 # Below this rate of departure (m/s) no time to line crossing is predicted.
 MIN_TLC_RATE_MPS = 0.02
+# Grid indices of the ego markings.
+EGO_LEFT, EGO_RIGHT = 0, -1
 
 
 @dataclass(frozen=True)
 class SideState:
     """One side of the lane after a frame: DLC (m, positive inside), rate of departure (m/s,
-    positive towards the marking), TLC (s; None when not departing), whether this frame's
-    marking was detected and accepted by the filter."""
+    positive towards the marking), TLC (s; None when not departing), whether the tracker's lane
+    of that side was detected in this frame and whether this side's marking was measured."""
 
     dlc: float
     rate: float
@@ -90,7 +103,11 @@ class SideState:
 
 @dataclass(frozen=True)
 class LaneState:
-    """The filtered lane position after a frame (None before the filter has started)."""
+    """The filtered lane position after a frame.
+
+    ``lane_shift``: lanes changed since the start (+1 per change to the left);
+    ``lane_changed``: +1 / -1 when a change to the left / right happened in this frame.
+    """
 
     offset: float
     lateral_velocity: float
@@ -109,12 +126,42 @@ def time_to_line_crossing(dlc_m: float, rate_mps: float) -> float | None:
     return max(dlc_m, 0.0) / rate_mps
 
 
+@dataclass(frozen=True)
+class _Obs:
+    """A marking detected in this frame: the tracker's side, the fit, and (once associated)
+    its grid marking and the observation row of [offset, rate, width]."""
+
+    side: str
+    fit: MarkingFit
+    index: int = 0
+
+    @property
+    def row(self) -> FloatArray:
+        return np.array([-1.0, 0.0, self.index + 0.5])
+
+    @property
+    def variance(self) -> float:
+        return (MARKING_SIGMA_M * (1.0 + abs(self.index + 0.5) - 0.5)) ** 2
+
+
+def _observations(left: MarkingFit | None, right: MarkingFit | None) -> list[_Obs]:
+    out = []
+    for side, fit, index in (("left", left, EGO_LEFT), ("right", right, EGO_RIGHT)):
+        if fit is not None and fit.seen:
+            out.append(_Obs(side, fit, index))
+    return out
+
+
+def _side(dlc_m: float, rate: float, detected: bool, accepted: bool) -> SideState:
+    return SideState(dlc_m, rate, time_to_line_crossing(dlc_m, rate), detected, accepted)
+
+
 @dataclass
 class LaneFilter:
     """Kalman filter of [offset, rate, lane width]; see the module docstring.
 
     ``track_width``: outer edges of the front tyres (m); ``marking_width``: paint width of the
-    markings (m), for the inner edges.
+    markings (m), for their inner edges.
     """
 
     track_width: float
@@ -143,7 +190,10 @@ class LaneFilter:
         right: MarkingFit | None,
         speed: float | None,
     ) -> LaneState | None:
-        """Advance to time ``t`` (s) and take this frame's markings; ``speed`` (m/s) or None."""
+        """Advance to time ``t`` (s) and take this frame's markings; ``speed`` (m/s) or None.
+
+        Returns None until the filter has started (a first detected marking).
+        """
         obs = _observations(left, right)
         detected = {o.side for o in obs}
         if not self.started:
@@ -151,27 +201,29 @@ class LaneFilter:
             if not self._start(obs):
                 return None
             self._take_heading(obs, None)
-            return self._state(detected, detected, 0)
+            return self._state(detected, obs, 0)
         dt = 0.0 if self.t_last is None else max(t - self.t_last, 0.0)
         self.t_last = t
         self._predict(dt)
-        changed = self._lane_change(obs)
-        kept = self._gate(obs)
+        kept = self._associate(obs)
         if obs and not kept:
             self.rejected_run += 1
             if self.rejected_run >= REINIT_AFTER_REJECTED and self._start(obs):
                 self.rejected_run = 0
                 self._take_heading(obs, None)
-                return self._state(detected, detected, 0)
+                return self._state(detected, obs, 0)
         elif obs:
             self.rejected_run = 0
         for o in kept:
-            self._correct(o.fit.distance, o.row, MARKING_SIGMA_M**2)
+            self._correct(o.fit.distance, o.row, o.variance)
         self._take_heading(kept, speed)
-        return self._state(detected, {o.side for o in kept}, changed)
+        changed = self._reindex()
+        shifted = [_Obs(o.side, o.fit, o.index - changed) for o in kept]
+        return self._state(detected, shifted, changed)
 
     # ------------------------------------------------------------------ pieces
     def _start(self, obs: list[_Obs]) -> bool:
+        """(Re)start from the tracker's ego lanes."""
         lo, hi = LANE_WIDTH_RANGE_M
         sides = {o.side: o.fit for o in obs}
         if "left" in sides and "right" in sides:
@@ -208,36 +260,29 @@ class LaneFilter:
     def _innovation(self, o: _Obs) -> float:
         return o.fit.distance - float(o.row @ self.x)
 
-    def _lane_change(self, obs: list[_Obs]) -> int:
-        """Move the state into the neighbouring lane if both markings jumped by +-W.
-
-        One marking alone jumping by a lane width is far more often the tracker picking the
-        next line out than a lane change; it is left to the outlier gate.
-        """
-        if len(obs) != 2:
-            return 0
-        nu = np.array([self._innovation(o) for o in obs])
-        width = float(self.x[2])
-        for direction in (1, -1):
-            if np.all(np.abs(nu - direction * width) < LANE_CHANGE_GATE_M):
-                self.x[0] -= direction * width
-                self.lane_shift += direction
-                return direction
-        return 0
-
-    def _gate(self, obs: list[_Obs]) -> list[_Obs]:
-        """The markings that agree with the prediction (and with each other)."""
-        kept = []
+    def _associate(self, obs: list[_Obs]) -> list[_Obs]:
+        """The detected markings on their nearest grid marking, outliers dropped."""
+        offset, width = float(self.x[0]), float(self.x[2])
+        kept: dict[int, _Obs] = {}
         for o in obs:
-            s = float(o.row @ self.p @ o.row) + MARKING_SIGMA_M**2
-            if abs(self._innovation(o)) <= max(OUTLIER_GATE_M, GATE_SIGMAS * np.sqrt(s)):
-                kept.append(o)
-        if len(kept) == 2:
+            index = round((o.fit.distance + offset) / width - 0.5)
+            index = min(max(index, EGO_RIGHT - OUTER_MARKINGS), EGO_LEFT + OUTER_MARKINGS)
+            cand = _Obs(o.side, o.fit, index)
+            s = float(cand.row @ self.p @ cand.row) + cand.variance
+            nu = abs(self._innovation(cand))
+            if nu > max(OUTLIER_GATE_M, GATE_SIGMAS * np.sqrt(s)):
+                continue
+            other = kept.get(index)
+            if other is None or nu < abs(self._innovation(other)):
+                kept[index] = cand
+        out = sorted(kept.values(), key=lambda o: -o.index)
+        if len(out) == 2:
             lo, hi = LANE_WIDTH_RANGE_M
-            if not lo <= kept[0].fit.distance - kept[1].fit.distance <= hi:
-                kept.sort(key=lambda o: abs(self._innovation(o)))
-                kept = kept[:1]
-        return kept
+            implied = (out[0].fit.distance - out[1].fit.distance) / (out[0].index - out[1].index)
+            if not lo <= implied <= hi:
+                out.sort(key=lambda o: abs(self._innovation(o)))
+                out = out[:1]
+        return out
 
     def _take_heading(self, kept: list[_Obs], speed: float | None) -> None:
         """Heading from the accepted markings; with the speed, a measurement of the rate."""
@@ -260,7 +305,20 @@ class LaneFilter:
         self.p = (np.eye(3) - np.outer(k, h)) @ self.p
         self.x[2] = float(np.clip(self.x[2], *LANE_WIDTH_RANGE_M))
 
-    def _state(self, detected: set[str], accepted: set[str], changed: int) -> LaneState:
+    def _reindex(self) -> int:
+        """Move into the neighbouring lane once the centre is past a marking (+1 left)."""
+        half = float(self.x[2]) / 2.0 + REINDEX_HYSTERESIS_M
+        if self.x[0] > half:
+            direction = 1
+        elif self.x[0] < -half:
+            direction = -1
+        else:
+            return 0
+        self.x[0] -= direction * float(self.x[2])
+        self.lane_shift += direction
+        return direction
+
+    def _state(self, detected: set[str], kept: list[_Obs], changed: int) -> LaneState:
         offset, rate, width = (float(v) for v in self.x)
         pos = lane_position(
             width / 2.0 - offset,
@@ -269,38 +327,14 @@ class LaneFilter:
             self.track_width,
             self.marking_width,
         )
+        measured = {o.index for o in kept}
         return LaneState(
             offset=offset,
             lateral_velocity=rate,
             lane_width=width,
             heading=self.heading,
-            left=_side(pos.dlc_left, rate, "left" in detected, "left" in accepted),
-            right=_side(pos.dlc_right, -rate, "right" in detected, "right" in accepted),
+            left=_side(pos.dlc_left, rate, "left" in detected, EGO_LEFT in measured),
+            right=_side(pos.dlc_right, -rate, "right" in detected, EGO_RIGHT in measured),
             lane_shift=self.lane_shift,
             lane_changed=changed,
         )
-
-
-@dataclass(frozen=True)
-class _Obs:
-    """A marking detected in this frame and its row of the observation matrix."""
-
-    side: str
-    fit: MarkingFit
-    row: FloatArray
-
-
-# Observation rows of [offset, rate, width]: left marking at W/2 - o, right marking at -W/2 - o.
-_ROWS = {"left": np.array([-1.0, 0.0, 0.5]), "right": np.array([-1.0, 0.0, -0.5])}
-
-
-def _observations(left: MarkingFit | None, right: MarkingFit | None) -> list[_Obs]:
-    out = []
-    for side, fit in (("left", left), ("right", right)):
-        if fit is not None and fit.seen:
-            out.append(_Obs(side, fit, _ROWS[side]))
-    return out
-
-
-def _side(dlc_m: float, rate: float, detected: bool, accepted: bool) -> SideState:
-    return SideState(dlc_m, rate, time_to_line_crossing(dlc_m, rate), detected, accepted)
