@@ -147,4 +147,7 @@ class LdwCodec:
     def decode(self, frame: can.Message) -> dict[str, Any]:
         """Signals of a received frame (choices as names); KeyError for an unknown id."""
         msg = self.db.get_message_by_frame_id(frame.arbitration_id)
-        return dict(msg.decode(bytes(frame.data)))
+        decoded = msg.decode(bytes(frame.data))
+        if not isinstance(decoded, dict):
+            raise ValueError(f"{msg.name}: not a plain message (container frames are not used)")
+        return dict(decoded)

@@ -144,7 +144,13 @@ class E2EReceiver:
             return E2EStatus.NOT_PROTECTED
         if not check_profile2_crc(bytes(data), msg):
             return E2EStatus.WRONG_CRC
-        counter = int(msg.decode(bytes(data), decode_choices=False)[counter_signal(msg)])
+        decoded = msg.decode(bytes(data), decode_choices=False)
+        if not isinstance(decoded, dict):
+            raise E2EError(f"{msg.name}: cannot decode the counter")
+        value = decoded[counter_signal(msg)]
+        if not isinstance(value, int | float):
+            raise E2EError(f"{msg.name}: the counter signal has a value table")
+        counter = int(value)
         last = self._last.get(frame_id)
         self._last[frame_id] = counter
         if last is None:

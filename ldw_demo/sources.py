@@ -81,6 +81,13 @@ class Segment:
         return self.n_frames / self.fps
 
 
+def _constant(image: Image | None) -> Callable[[], Image | None]:
+    def get() -> Image | None:
+        return image
+
+    return get
+
+
 def synthetic_segment(
     scenario: Scenario, max_seconds: float | None = None, name: str | None = None
 ) -> Segment:
@@ -107,7 +114,7 @@ def synthetic_segment(
                 speed=fr.truth.speed,
                 turn_signal=fr.truth.turn_signal.value,
                 truth=fr.truth,
-                image=lambda rgb=fr.rgb: rgb,
+                image=_constant(fr.rgb),
             )
 
     return Segment(
@@ -188,7 +195,10 @@ def clip_segment(
             path = fr.image_path
 
             def image(p: Path = path) -> Image | None:
-                return cv2.imread(str(p), cv2.IMREAD_COLOR) if p.is_file() else None
+                if not p.is_file():
+                    return None
+                img = cv2.imread(str(p), cv2.IMREAD_COLOR)
+                return None if img is None else np.asarray(img, dtype=np.uint8)
 
             yield FrameInput(i, t, load_maps(fr), speed, signal, truth, image)
 

@@ -82,13 +82,13 @@ def evaluate_segment(
     gate_mps = rules.speed_gate_kmh * KMH
     departures: list[dict[str, Any]] = []
     for c in segment.crossings:
-        expected = not c.intentional and c.speed >= gate_mps
+        due = not c.intentional and c.speed >= gate_mps
         departures.append(
             {
                 **c.to_dict(),
-                "expected": expected,
+                "expected": due,
                 "why_not_expected": None
-                if expected
+                if due
                 else ("turn signal" if c.intentional else "below the speed gate"),
                 "warning": None,
             }

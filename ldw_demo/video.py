@@ -76,7 +76,7 @@ class VideoWriter:
             h, w = frame.shape[:2]
             self.path.parent.mkdir(parents=True, exist_ok=True)
             writer = cv2.VideoWriter(
-                str(self.path), cv2.VideoWriter_fourcc(*FOURCC), self.fps, (w, h)
+                str(self.path), cv2.VideoWriter.fourcc(*FOURCC), self.fps, (w, h)
             )
             if not writer.isOpened():
                 raise OSError(f"cannot open {self.path} for writing ({FOURCC} video)")
@@ -91,7 +91,7 @@ def render_frame(cycle: Cycle, image: Image | None, title: str, track_width: flo
     if image is None:
         road = np.zeros((h, w, 3), np.uint8)
     else:
-        road = cv2.resize(image, (w, h), interpolation=cv2.INTER_AREA)
+        road = np.asarray(cv2.resize(image, (w, h), interpolation=cv2.INTER_AREA), np.uint8)
     for k, side in enumerate(("left", "right")):
         lane = cycle.lanes[k]
         if lane is None:

@@ -1,0 +1,82 @@
+"""Lanes in pixels -> markings in metres, and the per-side distances, against known answers.
+
+Oracles: markings defined on the ground (y = c0 + c1 x + c2 x^2 / 2) are projected into the map
+with the camera model and must come back; DLC and offset are worked out by hand.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ldw_demo.geometry import dlc, fit_marking, lane_position
+from pyroneld.synth.camera import CameraModel
+
+TRACK = 1.755
+MARKING = 0.15
+
+
+def _project(cam: CameraModel, c0: float, c1: float, c2: float) -> np.ndarray:
+    x = np.linspace(3.0, 35.0, 40)
+    y = c0 + c1 * x + 0.5 * c2 * x * x
+    u, v = cam.ground_to_image(x, y)
+    return np.column_stack([u, v])
+
+
+@pytest.mark.parametrize(
+    "camera",
+    [
+        CameraModel.culane().scaled_to(976, 351),
+        CameraModel(pitch=0.04, yaw=-0.02, mount_height=1.4, mount_lateral=0.3).scaled_to(976, 351),
+    ],
+    ids=["culane", "pitched-yawed-offset"],
+)
+@pytest.mark.parametrize(
+    ("c0", "c1", "c2"), [(1.8, 0.0, 0.0), (-1.65, 0.02, 0.0), (1.7, -0.01, 1.0 / 600)]
+)
+def test_a_projected_ground_marking_is_recovered(
+    camera: CameraModel, c0: float, c1: float, c2: float
+) -> None:
+    fit = fit_marking(_project(camera, c0, c1, c2), camera)
+    assert fit is not None
+    assert fit.c0 == pytest.approx(c0, abs=1e-6)
+    assert fit.c1 == pytest.approx(c1, abs=1e-7)
+    assert fit.c2 == pytest.approx(c2, abs=1e-8)
+    assert fit.distance == pytest.approx(c0 / np.hypot(1.0, c1), abs=1e-6)
+    assert fit.x_max == pytest.approx(35.0, abs=1e-6)
+
+
+def test_a_short_marking_is_fitted_as_a_straight_line() -> None:
+    cam = CameraModel.culane().scaled_to(976, 351)
+    x = np.linspace(3.0, 8.0, 6)
+    u, v = cam.ground_to_image(x, 1.8 + 0.01 * x + x * x / 1200.0)
+    fit = fit_marking(np.column_stack([u, v]), cam)
+    assert fit is not None and fit.c2 == 0.0
+
+
+def test_points_above_the_horizon_are_not_enough() -> None:
+    cam = CameraModel.culane().scaled_to(976, 351)
+    sky = np.array([[400.0, 10.0], [420.0, 20.0], [440.0, 30.0]])
+    assert fit_marking(sky, cam) is None
+
+
+def test_lane_position_by_hand() -> None:
+    centred = lane_position(1.8, -1.8, 0.0, TRACK, MARKING)
+    # 1.8 - 0.15/2 - 1.755/2 = 0.8475 on each side.
+    assert centred.offset == pytest.approx(0.0)
+    assert centred.lane_width == pytest.approx(3.6)
+    assert centred.dlc_left == pytest.approx(0.8475)
+    assert centred.dlc_right == pytest.approx(0.8475)
+    left = lane_position(1.3, -2.3, 0.0, TRACK, MARKING)
+    assert left.offset == pytest.approx(0.5)
+    assert left.dlc_left == pytest.approx(0.3475)
+    assert left.dlc_right == pytest.approx(1.3475)
+    # Heading 0.1 rad: the tyre edge is 1.755/2 cos(0.1) across the lane.
+    turned = lane_position(1.8, -1.8, 0.1, TRACK, MARKING)
+    assert turned.dlc_left == pytest.approx(1.8 - 0.075 - 0.8775 * np.cos(0.1))
+    assert dlc(-0.2, 0.0, TRACK, MARKING) == pytest.approx(-0.2 - 0.075 - 0.8775)
+
+
+def test_lane_position_rejects_swapped_markings() -> None:
+    with pytest.raises(ValueError, match="left marking must lie left"):
+        lane_position(-1.8, 1.8, 0.0, TRACK)
