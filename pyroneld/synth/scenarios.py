@@ -87,10 +87,10 @@ SIGNAL_LEAD_S = 2.0
 SIGNAL_TRAIL_S = 1.0
 LANE_CHANGE_AFTER_S = 7.0
 # The lane changes with the crossed marking missed (the paper's case for EWMA weights) are slow
-# ones: 0.5 m/s, 8.7 s of lateral motion, one standard deviation above the mean of 7192
-# naturalistic single lane changes (6.28 s, s.d. 2.0 s; Olsen, Lee, Wierwille, VTTI/NHTSA
-# 2004). Faster, RONELD's W/200 matching loses the lines' tracks while they move sideways at
-# 20 frames/s and its old weights are gone before the change ends (docs/EVALUATION.md).
+# ones: 0.5 m/s, 8.7 s of lateral motion, 1.2 standard deviations above the mean of 7192 single
+# lane changes in a VTTI/NHTSA naturalistic study of 16 commuters (6.28 s, s.d. 2.0 s). Faster,
+# RONELD's W/200 matching often loses the lines' tracks while they move sideways at 20 frames/s,
+# and its old weights are gone before the change ends (docs/EVALUATION.md).
 MISSED_LANE_CHANGE_SPEED_MPS = 0.5
 # Long enough in the new lane for RONELD's linear weights to give the old line up: they need
 # about e^2 / (e^2 - 1) = 1.16 times the frames the old line was an ego lane (spec section

@@ -73,8 +73,9 @@ def test_both_trackers_beat_the_raw_network_output(
 # Where RONELDv2 is at least as accurate as RONELD at every reported threshold, for every seed
 # measured (docs/EVALUATION.md): the degraded network of an unfamiliar road (where the paper
 # finds tracking helps most, its cross-dataset test), night, and road works. On `noisy` and, at
-# IoU 0.5, on `occlusion`, RONELD is ahead (the merge step lags lanes that move sideways);
-# docs/EVALUATION.md reports those figures too.
+# IoU 0.5, on `occlusion`, RONELD is ahead; docs/EVALUATION.md reports those figures and, for
+# `occlusion`, the cause (lanes left at IoU 0.50 by a car hiding their far end, tipped below it by
+# the variance step's hill climb at the map's dimmed bottom rows).
 V2_AT_LEAST_AS_ACCURATE = ("unfamiliar_road", "night", "roadworks")
 
 
@@ -123,6 +124,9 @@ def test_roneldv2_adopts_the_new_ego_lanes_in_fewer_frames_when_the_crossed_mark
 def test_linear_weights_keep_the_old_line_for_1_16_times_its_frames_as_an_ego_line(
     missed_lane_changes: list[ScenarioResult],
 ) -> None:
+    # Seeds 0-2 keep RONELD's track of the old line through the change (35 of seeds 0-19 do; in
+    # the other 5 it restarts as a far-right line leaving the image and RONELD adopts after 4-8
+    # frames, docs/EVALUATION.md): the figures are deterministic per seed.
     for r in missed_lane_changes:
         assert r.lane_change_frame is not None
         # The old line was in an ego map from frame 0 until the swap.
