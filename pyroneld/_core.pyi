@@ -128,6 +128,7 @@ def point_sigma(
     limit: float,
     move: bool = True,
     subpixel: bool = True,
+    rows: bool = False,
     layout: str = "chw",
 ) -> tuple[float, float, float, float]: ...
 def lane_build(

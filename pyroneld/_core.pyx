@@ -78,6 +78,7 @@ cdef dict _config_to_dict(const roneld_config_t *c):
         "use_subpixel": bool(c.use_subpixel),
         "use_sigma_match": bool(c.use_sigma_match),
         "use_merge": bool(c.use_merge),
+        "use_row_walk": bool(c.use_row_walk),
         "ego_maps": (None if c.ego_left_map == RONELD_NO_MAP else int(c.ego_left_map),
                      None if c.ego_right_map == RONELD_NO_MAP else int(c.ego_right_map)),
         "cache_capacity": int(c.cache_capacity),
@@ -94,6 +95,7 @@ cdef int _u8_field(object v) except -1:
 
 
 cdef int _config_from_dict(dict d, roneld_config_t *c) except -1:
+    memset(c, 0, sizeof(roneld_config_t))
     c.alpha = float(d["alpha"])
     c.match_sigma = float(d["match_sigma"])
     c.match_width_ratio = float(d["match_width_ratio"])
@@ -109,6 +111,7 @@ cdef int _config_from_dict(dict d, roneld_config_t *c) except -1:
     c.use_subpixel = _u8_field(d["use_subpixel"])
     c.use_sigma_match = _u8_field(d["use_sigma_match"])
     c.use_merge = _u8_field(d["use_merge"])
+    c.use_row_walk = _u8_field(d["use_row_walk"])
     ego = tuple(d["ego_maps"])
     if len(ego) != 2:
         raise errors.ConfigError(f"ego_maps must be a pair (left, right); got {ego!r}", -2)
@@ -669,8 +672,12 @@ def hesse_to_line(float r, float theta):
 
 
 def point_sigma(maps, uint32_t map, float x, float y, float nx, float ny, float limit,
-                bint move=True, bint subpixel=True, str layout="chw"):
-    """Spec 2.5: variance walk of one point; returns (x, y, confidence, sigma)."""
+                bint move=True, bint subpixel=True, bint rows=False, str layout="chw"):
+    """Spec 2.5: variance walk of one point; returns (x, y, confidence, sigma).
+
+    ``rows``: walk along the point's row (the library's default inside the
+    tracker, TrackerConfig.use_row_walk) instead of along the normal (nx, ny).
+    """
     cdef _Maps mp = _make_maps(maps, layout)
     cdef roneld_point_t p
     p.x = x
@@ -678,8 +685,10 @@ def point_sigma(maps, uint32_t map, float x, float y, float nx, float ny, float 
     p.confidence = 0
     p.sigma = 0
     cdef roneld_status_t st
+    cdef uint8_t flags = ((RONELD_WALK_MOVE if move else 0) | (RONELD_WALK_SUBPIXEL if subpixel else 0)
+                          | (RONELD_WALK_ROWS if rows else 0))
     with nogil:
-        st = roneld_point_sigma(&mp.m, map, nx, ny, limit, move, subpixel, &p)
+        st = roneld_point_sigma(&mp.m, map, nx, ny, limit, flags, &p)
     _check(st, f"point ({x}, {y}), normal ({nx}, {ny}), limit {limit}")
     return p.x, p.y, p.confidence, p.sigma
 

@@ -75,6 +75,7 @@ cdef extern from "roneld.h" nogil:
         uint8_t ego_left_map
         uint8_t ego_right_map
         uint8_t cache_capacity
+        uint8_t use_row_walk
 
     roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t preset)
     roneld_status_t roneld_config_check(const roneld_config_t *cfg)
@@ -149,8 +150,13 @@ cdef extern from "roneld_stages.h" nogil:
     roneld_status_t roneld_r2_f32(const float *x, const float *y, uint32_t n, float *r2)
     void roneld_line_to_hesse_f32(float a, float b, float *r, float *theta)
     void roneld_hesse_to_line_f32(float r, float theta, float *a, float *b)
+    enum:
+        RONELD_WALK_MOVE
+        RONELD_WALK_SUBPIXEL
+        RONELD_WALK_ROWS
+
     roneld_status_t roneld_point_sigma(const roneld_maps_t *maps, uint32_t map, float nx,
-                                       float ny, float limit, uint8_t move, uint8_t subpixel,
+                                       float ny, float limit, uint8_t flags,
                                        roneld_point_t *point)
     roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map,
                                       float threshold_raw, const roneld_config_t *cfg,

@@ -53,6 +53,8 @@ class TrackerConfig:
     use_subpixel : refine points to sub-pixel along the normal (needs use_variance).
     use_sigma_match : k-sigma matching (RONELDv2) instead of the fixed W/200.
     use_merge : merge matched lanes' (r, theta) (RONELDv2).
+    use_row_walk : walk along rows in the variance step (libroneld's decision; False: along
+        the lane's normal, the paper's exact method).
     ego_maps : (ego-left, ego-right) map indices, or None for "no map".
     cache_capacity : tracked lanes kept.
     """
@@ -70,6 +72,7 @@ class TrackerConfig:
     use_subpixel: bool
     use_sigma_match: bool
     use_merge: bool
+    use_row_walk: bool
     ego_maps: tuple[int | None, int | None]
     cache_capacity: int
 

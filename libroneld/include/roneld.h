@@ -157,6 +157,9 @@ typedef struct roneld_config_s {
     uint8_t ego_left_map;     /* index of the ego-left map, or RONELD_NO_MAP; 1 */
     uint8_t ego_right_map;    /* index of the ego-right map, or RONELD_NO_MAP; 2 */
     uint8_t cache_capacity;   /* tracked lanes kept, 1..RONELD_MAX_TRACKS; RONELD_MAX_TRACKS */
+    uint8_t use_row_walk;     /* 1: variance walk along rows (option, docs/ALGORITHM.md 2.5); */
+                              /* 0: along the normal, the paper's method; 0 */
+    uint8_t reserved_[3];
 } roneld_config_t;
 
 /*

@@ -74,20 +74,30 @@ roneld_status_t roneld_r2_f32(const float *x, const float *y, uint32_t n, float 
 void roneld_line_to_hesse_f32(float a, float b, float *r, float *theta);
 void roneld_hesse_to_line_f32(float r, float theta, float *a, float *b);
 
+/* Flags of roneld_point_sigma(). */
+#define RONELD_WALK_MOVE     1U /* hill-climb to the local maximum and move the point there */
+#define RONELD_WALK_SUBPIXEL 2U /* refine the peak to sub-pixel (with RONELD_WALK_MOVE) */
+#define RONELD_WALK_ROWS     4U /* walk along the point's row (decision, docs/ALGORITHM.md) */
+
+/* Lanes flatter than this (|nx| of the unit normal below it) are walked along
+ * the normal even with RONELD_WALK_ROWS: a row would cross them too obliquely. */
+#define RONELD_ROW_WALK_MIN_NX 0.2f
+
 /*
- * 2.5: the variance walk for one point of map `map`. Walks along the unit
- * normal (nx, ny) from (point->x, point->y); with `move` set, hill-climbs to
- * the local maximum (and, with `subpixel`, refines it to sub-pixel) and
- * updates point->x, y, confidence; always sets point->sigma, the mean of the
- * two distances (px) at which the confidence falls to exp(-1/2) c_d.
- * `limit` is the search limit in px (>= 0).
+ * 2.5: the variance walk for one point of map `map`. Samples the map along the
+ * unit normal (nx, ny) of the lane from (point->x, point->y), or, with
+ * RONELD_WALK_ROWS, along the point's row with distances converted to the
+ * normal (row distance times nx). With RONELD_WALK_MOVE it hill-climbs to the
+ * local maximum (and with RONELD_WALK_SUBPIXEL refines it to sub-pixel) and
+ * updates point->x, y, confidence; it always sets point->sigma, the mean of
+ * the two distances (px, along the normal) at which the confidence falls to
+ * exp(-1/2) c_d. `limit` is the search limit in px along the normal (>= 0).
  * Returns RONELD_OK, an error of roneld_maps_check(), RONELD_ERR_MAP_COUNT,
  * RONELD_ERR_ARG (point outside the map, normal not of unit length, limit
- * out of range).
+ * out of range, unknown flag).
  */
 roneld_status_t roneld_point_sigma(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
-                                   float limit, uint8_t move, uint8_t subpixel,
-                                   roneld_point_t *point);
+                                   float limit, uint8_t flags, roneld_point_t *point);
 
 /*
  * 2.2-2.5: build the lane of map `map` at `threshold_raw`: extract points,

@@ -40,6 +40,10 @@ roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t pres
     cfg->ego_right_map = (uint8_t)RONELD_EGO_RIGHT_DEFAULT;
     cfg->cache_capacity = (uint8_t)RONELD_MAX_TRACKS;
     cfg->use_subpixel = 1U;
+    cfg->use_row_walk = 0U; /* the paper's walk along the normal (docs/ALGORITHM.md) */
+    cfg->reserved_[0] = 0U;
+    cfg->reserved_[1] = 0U;
+    cfg->reserved_[2] = 0U;
     if (preset == RONELD_PRESET_RONELDV2) {
         cfg->weighting = (uint8_t)RONELD_WEIGHTING_EWMA;
         cfg->use_variance = 1U;
@@ -83,6 +87,7 @@ roneld_status_t roneld_config_check(const roneld_config_t *cfg)
           cfg->weighting == (uint8_t)RONELD_WEIGHTING_LINEAR;
     ok &= config_flag(cfg->use_variance) && config_flag(cfg->use_subpixel);
     ok &= config_flag(cfg->use_sigma_match) && config_flag(cfg->use_merge);
+    ok &= config_flag(cfg->use_row_walk);
     ok &= cfg->ego_left_map < RONELD_MAX_MAPS || cfg->ego_left_map == RONELD_NO_MAP;
     ok &= cfg->ego_right_map < RONELD_MAX_MAPS || cfg->ego_right_map == RONELD_NO_MAP;
     ok &= cfg->cache_capacity >= 1U && cfg->cache_capacity <= RONELD_MAX_TRACKS;

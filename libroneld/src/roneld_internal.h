@@ -140,7 +140,7 @@ uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, const r
 
 /* Variance walk of one point with trusted arguments (spec 2.5). */
 void roneld_point_sigma_work(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
-                             float limit, uint8_t move, uint8_t subpixel, roneld_point_t *point);
+                             float limit, uint8_t flags, roneld_point_t *point);
 
 /* Store a built lane (work + info) as a detection in compact form. */
 void roneld_track_store(roneld_track_t *det, const roneld_work_t *work,

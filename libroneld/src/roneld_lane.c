@@ -108,8 +108,10 @@ static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_
                           float *sigma)
 {
     float limit = cfg->search_limit_ratio * (float)maps->width;
-    uint8_t move = cfg->use_variance;
-    uint8_t subpixel = (uint8_t)(cfg->use_variance && cfg->use_subpixel);
+    uint8_t flags = 0U;
+    flags |= cfg->use_variance ? RONELD_WALK_MOVE : 0U;
+    flags |= (cfg->use_variance && cfg->use_subpixel) ? RONELD_WALK_SUBPIXEL : 0U;
+    flags |= cfg->use_row_walk ? RONELD_WALK_ROWS : 0U;
     float nx;
     float ny;
     lane_normal(*a, 1.0f, &nx, &ny); /* straight lanes: the line's normal */
@@ -131,7 +133,7 @@ static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_
         p.y = w->y[i];
         p.confidence = w->c[i];
         p.sigma = 0.0f;
-        roneld_point_sigma_work(maps, map, nx, ny, limit, move, subpixel, &p);
+        roneld_point_sigma_work(maps, map, nx, ny, limit, flags, &p);
         w->x[i] = p.x;
         w->y[i] = p.y;
         w->c[i] = p.confidence;

@@ -15,15 +15,15 @@ typedef struct variance_walk_s {
     const roneld_maps_t *maps;
     uint32_t map;
     float x0, y0;  /* original point */
-    float nx, ny;  /* unit normal */
+    float dx, dy;  /* one step: the unit normal, or one column along the row */
     int32_t limit; /* steps */
 } variance_walk_t;
 
 /* Sample at offset s (steps) along the normal; 0 if outside the map. */
 static int variance_sample(const variance_walk_t *w, int32_t s, float *v)
 {
-    float x = w->x0 + (float)s * w->nx;
-    float y = w->y0 + (float)s * w->ny;
+    float x = w->x0 + (float)s * w->dx;
+    float y = w->y0 + (float)s * w->dy;
     if (!roneld_map_inside(w->maps, x, y)) {
         return 0;
     }
@@ -93,8 +93,7 @@ static float variance_subpixel(float vm, float cd, float vp)
 }
 
 roneld_status_t roneld_point_sigma(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
-                                   float limit, uint8_t move, uint8_t subpixel,
-                                   roneld_point_t *point)
+                                   float limit, uint8_t flags, roneld_point_t *point)
 {
     roneld_status_t st = roneld_maps_check(maps);
     if (st != RONELD_OK) {
@@ -107,26 +106,36 @@ roneld_status_t roneld_point_sigma(const roneld_maps_t *maps, uint32_t map, floa
         return RONELD_ERR_MAP_COUNT;
     }
     float len2 = nx * nx + ny * ny;
+    const uint8_t known = (uint8_t)(RONELD_WALK_MOVE | RONELD_WALK_SUBPIXEL | RONELD_WALK_ROWS);
     if (!(fabsf(len2 - 1.0f) <= VARIANCE_UNIT_TOL) ||
         !roneld_map_inside(maps, point->x, point->y) || !(limit >= 0.0f) ||
-        !(limit <= (float)RONELD_MAX_WIDTH)) {
+        !(limit <= (float)RONELD_MAX_WIDTH) || (flags & (uint8_t)~known) != 0U) {
         return RONELD_ERR_ARG;
     }
-    roneld_point_sigma_work(maps, map, nx, ny, limit, move, subpixel, point);
+    roneld_point_sigma_work(maps, map, nx, ny, limit, flags, point);
     return RONELD_OK;
 }
 
 void roneld_point_sigma_work(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
-                             float limit, uint8_t move, uint8_t subpixel, roneld_point_t *point)
+                             float limit, uint8_t flags, roneld_point_t *point)
 {
+    int move = (flags & RONELD_WALK_MOVE) != 0U;
+    int subpixel = move && (flags & RONELD_WALK_SUBPIXEL) != 0U;
+    /* Option (docs/ALGORITHM.md 2.5): the walk may follow the point's row, where
+     * a lane's confidence does not change along the lane (it does along the
+     * normal of a slanted lane: perspective fading, the network's border
+     * filter); a row step of 1 px is `scale` = |nx| px along the normal. */
+    float anx = fabsf(nx);
+    int rows = (flags & RONELD_WALK_ROWS) != 0U && anx >= RONELD_ROW_WALK_MIN_NX;
+    float scale = rows ? anx : 1.0f;
     variance_walk_t w;
     w.maps = maps;
     w.map = map;
     w.x0 = point->x;
     w.y0 = point->y;
-    w.nx = nx;
-    w.ny = ny;
-    w.limit = (int32_t)limit;
+    w.dx = rows ? 1.0f : nx;
+    w.dy = rows ? 0.0f : ny;
+    w.limit = (int32_t)(limit / scale);
 
     int32_t s0 = 0;
     float cd = roneld_map_bilinear(maps, map, point->x, point->y);
@@ -145,14 +154,14 @@ void roneld_point_sigma_work(const roneld_maps_t *maps, uint32_t map, float nx, 
         break; /* both sides walked from the final peak without a move */
     }
     float offset = (float)s0;
-    if (move && subpixel) {
+    if (subpixel) {
         /* both distances shift by the same amount, so sigma is unchanged */
         offset += variance_subpixel(v_minus, cd, v_plus);
     }
     if (move) {
-        point->x = w.x0 + offset * nx;
-        point->y = w.y0 + offset * ny;
+        point->x = w.x0 + offset * w.dx;
+        point->y = w.y0 + offset * w.dy;
         point->confidence = cd;
     }
-    point->sigma = 0.5f * (d_plus + d_minus);
+    point->sigma = 0.5f * scale * (d_plus + d_minus);
 }

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+import pyroneld
 from pyroneld import TrackerConfig, stages
 
 V2 = TrackerConfig.preset("roneldv2")
@@ -197,3 +198,43 @@ def test_hesse_to_line_is_accurate_over_the_lane_angle_range() -> None:
         t32 = float(np.float32(theta))
         assert a == pytest.approx(-math.tan(t32), rel=2e-6, abs=1e-6)
         assert b == pytest.approx(100.0 / math.cos(t32), rel=2e-6)
+
+
+@pytest.mark.parametrize("angle_deg", [0.0, 20.0, 40.0, 60.0])
+def test_row_walk_recovers_sigma_along_the_normal(maps_of, ridge, angle_deg: float) -> None:
+    # walking along the row, distances are converted to the normal: the same sigma
+    a = math.tan(math.radians(angle_deg))
+    maps = maps_of([ridge(0, a=a, b=150.0, sigma=3.0, peak=0.95)], h=200, w=400, dtype=np.float32)
+    norm = math.hypot(1.0, a)
+    for y in (60.0, 140.0):
+        x = round(a * y + 150.0)
+        _, _, _, s = stages.point_sigma(
+            maps, 0, float(x), y, 1.0 / norm, -a / norm, limit=30.0, move=False, rows=True
+        )
+        assert s == pytest.approx(3.0, rel=0.10), (angle_deg, y)
+
+
+def test_row_walk_is_immune_to_fading_along_the_lane(maps_of, ridge) -> None:
+    # a 45-degree lane whose confidence fades upwards (perspective, or the network's border
+    # filter): walking along the normal climbs the fade and leaves the point's row; walking
+    # along the row finds the ridge centre on the same row
+    h, w = 120, 300
+    a = 1.0
+    maps = maps_of([ridge(0, a=a, b=40.0, sigma=3.0, peak=1.0)], h=h, w=w, dtype=np.float32)
+    fade = np.linspace(0.3, 1.0, h, dtype=np.float32)[:, None]  # brighter downwards
+    maps[0] *= fade
+    y = 60.0
+    x_true = a * y + 40.0
+    n = (1 / math.sqrt(2.0), -1 / math.sqrt(2.0))
+    x_row, y_row, _, _ = stages.point_sigma(maps, 0, x_true + 2.0, y, *n, limit=20.0, rows=True)
+    x_nrm, y_nrm, _, _ = stages.point_sigma(maps, 0, x_true + 2.0, y, *n, limit=20.0, rows=False)
+    assert y_row == y and x_row == pytest.approx(x_true, abs=0.1)
+    assert y_nrm != y  # moved along the normal, so off the row it started on
+
+
+def test_row_walk_option_of_the_tracker(ego_frame) -> None:
+    maps = ego_frame()[0]
+    assert pyroneld.Tracker().config.use_row_walk is False  # the paper's walk by default
+    r = pyroneld.Tracker(use_row_walk=True).update(maps)
+    # points stay on the rows the extraction found them on
+    assert np.all(r.left.points[:, 1] == np.round(r.left.points[:, 1]))

@@ -46,7 +46,7 @@ int main(void)
     s += (int32_t)roneld_r2_f32(probe_f, probe_f, 1U, &r);
     roneld_line_to_hesse_f32(a, b, &r, &t);
     roneld_hesse_to_line_f32(r, t, &a, &b);
-    s += (int32_t)roneld_point_sigma(&maps, 0U, 1.0f, 0.0f, 1.0f, 1U, 1U, probe_points);
+    s += (int32_t)roneld_point_sigma(&maps, 0U, 1.0f, 0.0f, 1.0f, RONELD_WALK_MOVE, probe_points);
     s += (int32_t)roneld_lane_build(&maps, 0U, 1.0f, &cfg, &probe_tracker.work, &probe_lane);
     s += (int32_t)roneld_lane_distance_f32(a, b, a, b, 1.0f);
     s += (int32_t)roneld_weight_next_f32(&cfg, RONELD_WEIGHT_NEW, 0.0f, 1.0f, &a);
