@@ -152,6 +152,7 @@ static void fuzz_config(const uint8_t *h, roneld_config_t *cfg)
         cfg->use_sigma_match = (uint8_t)((h[13] >> 2) & 1U);
         cfg->use_merge = (uint8_t)((h[13] >> 3) & 1U);
         cfg->weighting = (uint8_t)((h[13] >> 4) & 1U);
+        cfg->use_row_walk = (uint8_t)((h[13] >> 5) & 1U);
     }
     if (h[9] & 0x20U) {
         cfg->center_ratio = (float)h[10] / 255.0f;
