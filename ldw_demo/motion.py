@@ -13,10 +13,12 @@ earlier frames adds nothing new and is not used.
 
 Robustness:
 
+- start-up: the filter starts from the tracker's two ego lanes once they have given a plausible,
+  steady lane for a few frames (a single frame can pair a marking with a false line);
 - outliers: a marking farther from every grid marking than the gate is not used (nor is the
-  heading it gives); two markings on one grid marking keep the nearer; if no marking is
-  accepted for ``REINIT_AFTER_REJECTED`` frames in a row, the filter restarts from the
-  tracker's ego lanes;
+  heading it gives); two markings on one grid marking keep the nearer; a marking that keeps
+  disagreeing for ``REINIT_AFTER_REJECTED`` frames restarts the filter (as at start-up) - the
+  filter itself may have been wrong;
 - lane changes: when the vehicle centre crosses a grid marking (``|o| > W/2`` by a small
   hysteresis), the lane it is in changes: ``o -= W`` (left) or ``o += W`` (right) and
   ``lane_shift`` counts it. This needs no help from the tracker, whose ego lanes swap over a
@@ -75,13 +77,34 @@ OUTLIER_GATE_M = 0.35
 GATE_SIGMAS = 4.0
 # Gate of the rate-from-heading measurement (m/s), the same way.
 RATE_GATE_MPS = 0.3
+# Two parallel markings whose headings differ by more than this (rad, 2.5 heading sigmas) do
+# not both give the vehicle's heading.
+HEADING_AGREEMENT_RAD = 0.01
+# A marking more than this off the expected heading (rad, 7.5 heading sigmas) is an outlier:
+# a 0.9 m/s lane change at 100 km/h turns the vehicle only 32 mrad, and the rate the filter
+# predicts follows it within a few mrad.
+HEADING_GATE_RAD = 0.03
 # Grid markings considered: the ego lane's two and this many more on each side.
 OUTER_MARKINGS = 2
 # The vehicle has changed lanes once its centre is this far past the marking (m): no flicker
 # while it drives along a line.
 REINDEX_HYSTERESIS_M = 0.05
-# Frames in a row without an accepted marking before the filter restarts.
+# Frames in a row a detected marking may disagree with the filter before the filter restarts
+# (0.5 s at 20 frames/s); and with nothing at all accepted, it then restarts from one marking.
 REINIT_AFTER_REJECTED = 10
+# A start needs both ego markings in this many frames in a row, their lane width and the offset
+# each within START_CONSISTENCY_M (m) over them; with only one marking in view, the filter
+# starts from it after ONE_SIDED_START_FRAMES frames.
+START_CONFIRM_FRAMES = 3
+START_CONSISTENCY_M = 0.2
+ONE_SIDED_START_FRAMES = 10
+# Once both ego markings have been accepted together for WIDTH_MEMORY_MIN_FRAMES frames, a
+# restart must come within RESTART_WIDTH_TOL_M (m) of the lane width remembered over
+# WIDTH_MEMORY_S (s, time constant): a marking and an old, parallel line beside the next one
+# (road works) also make a plausible lane, just not this road's.
+WIDTH_MEMORY_MIN_FRAMES = 20
+WIDTH_MEMORY_S = 10.0
+RESTART_WIDTH_TOL_M = 0.4
 # Below this rate of departure (m/s) no time to line crossing is predicted.
 MIN_TLC_RATE_MPS = 0.02
 # Grid indices of the ego markings.
@@ -171,16 +194,26 @@ class LaneFilter:
     started: bool = False
     lane_shift: int = 0
     heading: float = 0.0
-    rejected_run: int = 0
     t_last: float | None = None
+    _rejected: dict[str, int] = field(default_factory=lambda: {"left": 0, "right": 0})
+    _nothing_run: int = 0
+    _waiting: int = 0
+    _candidates: list[tuple[float, float]] = field(default_factory=list)
+    _width_memory: float = DEFAULT_LANE_WIDTH_M
+    _width_frames: int = 0
 
     def reset(self) -> None:
         """Forget the lane (a new clip)."""
         self.started = False
         self.lane_shift = 0
         self.heading = 0.0
-        self.rejected_run = 0
         self.t_last = None
+        self._rejected = {"left": 0, "right": 0}
+        self._nothing_run = 0
+        self._waiting = 0
+        self._candidates.clear()
+        self._width_memory = DEFAULT_LANE_WIDTH_M
+        self._width_frames = 0
 
     # ------------------------------------------------------------------ one frame
     def update(
@@ -192,57 +225,104 @@ class LaneFilter:
     ) -> LaneState | None:
         """Advance to time ``t`` (s) and take this frame's markings; ``speed`` (m/s) or None.
 
-        Returns None until the filter has started (a first detected marking).
+        Returns None until the filter has started (START_CONFIRM_FRAMES consistent frames of
+        both ego markings, or ONE_SIDED_START_FRAMES frames with only one).
         """
         obs = _observations(left, right)
         detected = {o.side for o in obs}
         if not self.started:
             self.t_last = t
-            if not self._start(obs):
+            if not self._try_start(obs, one_sided=self._waiting >= ONE_SIDED_START_FRAMES):
+                self._waiting += 1
                 return None
-            self._take_heading(obs, None)
+            self._take_heading(obs, speed)
             return self._state(detected, obs, 0)
         dt = 0.0 if self.t_last is None else max(t - self.t_last, 0.0)
         self.t_last = t
         self._predict(dt)
-        kept = self._associate(obs)
-        if obs and not kept:
-            self.rejected_run += 1
-            if self.rejected_run >= REINIT_AFTER_REJECTED and self._start(obs):
-                self.rejected_run = 0
-                self._take_heading(obs, None)
+        kept = self._associate(obs, speed)
+        kept_sides = {o.side for o in kept}
+        for side in detected:
+            self._rejected[side] = 0 if side in kept_sides else self._rejected[side] + 1
+        self._nothing_run = self._nothing_run + 1 if obs and not kept else 0
+        if max(self._rejected.values()) >= REINIT_AFTER_REJECTED:
+            # A marking disagrees frame after frame: the filter itself may be wrong (a false
+            # start, a lane width taken from a wrong line). Restart once the markings agree.
+            one_sided = self._nothing_run >= REINIT_AFTER_REJECTED
+            if self._try_start(obs, one_sided=one_sided):
+                self._take_heading(obs, speed)
                 return self._state(detected, obs, 0)
-        elif obs:
-            self.rejected_run = 0
+        else:
+            self._candidates.clear()
         for o in kept:
             self._correct(o.fit.distance, o.row, o.variance)
+        self._remember_width(kept, dt)
         self._take_heading(kept, speed)
         changed = self._reindex()
         shifted = [_Obs(o.side, o.fit, o.index - changed) for o in kept]
         return self._state(detected, shifted, changed)
 
     # ------------------------------------------------------------------ pieces
-    def _start(self, obs: list[_Obs]) -> bool:
-        """(Re)start from the tracker's ego lanes."""
+    def _try_start(self, obs: list[_Obs], *, one_sided: bool) -> bool:
+        """(Re)start from the tracker's ego lanes once they are plausible and consistent.
+
+        Both markings: a lane width in LANE_WIDTH_RANGE_M, the same (within
+        START_CONSISTENCY_M) for START_CONFIRM_FRAMES frames in a row, and so the offset.
+        ``one_sided``: with no such pair, start from the single marking that best fits a lane
+        of the current (or default) width.
+        """
         lo, hi = LANE_WIDTH_RANGE_M
         sides = {o.side: o.fit for o in obs}
         if "left" in sides and "right" in sides:
             d_left, d_right = sides["left"].distance, sides["right"].distance
             width = d_left - d_right
-            if lo <= width <= hi:
-                self.x = np.array([-(d_left + d_right) / 2.0, 0.0, width])
+            known = self._width_frames >= WIDTH_MEMORY_MIN_FRAMES
+            if lo <= width <= hi and (
+                not known or abs(width - self._width_memory) <= RESTART_WIDTH_TOL_M
+            ):
+                self._candidates.append((d_left, d_right))
+                del self._candidates[:-START_CONFIRM_FRAMES]
+            else:
+                self._candidates.clear()
+        else:
+            self._candidates.clear()
+        if len(self._candidates) == START_CONFIRM_FRAMES:
+            pairs = np.asarray(self._candidates)
+            widths = pairs[:, 0] - pairs[:, 1]
+            offsets = -(pairs[:, 0] + pairs[:, 1]) / 2.0
+            if np.ptp(widths) <= START_CONSISTENCY_M and np.ptp(offsets) <= START_CONSISTENCY_M:
+                self.x = np.array([offsets[-1], 0.0, widths[-1]])
                 self.p = np.diag([INIT_OFFSET_SIGMA, INIT_RATE_SIGMA, INIT_WIDTH_SIGMA]) ** 2
-                self.started = True
+                self._started()
                 return True
-        if not obs:
+        if not (one_sided and obs):
             return False
-        one = obs[0]
         width = float(self.x[2]) if self.started else DEFAULT_LANE_WIDTH_M
+        one = min(obs, key=lambda o: abs(abs(o.fit.distance) - width / 2.0))
         sign = 1.0 if one.side == "left" else -1.0
         self.x = np.array([sign * width / 2.0 - one.fit.distance, 0.0, width])
         self.p = np.diag([ONE_SIDED_WIDTH_SIGMA, INIT_RATE_SIGMA, ONE_SIDED_WIDTH_SIGMA]) ** 2
-        self.started = True
+        self._started()
         return True
+
+    def _remember_width(self, kept: list[_Obs], dt: float) -> None:
+        """Slow memory of the lane width from frames with both ego markings accepted."""
+        sides = {o.index: o.fit.distance for o in kept}
+        if EGO_LEFT in sides and EGO_RIGHT in sides:
+            width = sides[EGO_LEFT] - sides[EGO_RIGHT]
+            if self._width_frames == 0:
+                self._width_memory = width
+            else:
+                gain = min(dt / WIDTH_MEMORY_S, 1.0)
+                self._width_memory += gain * (width - self._width_memory)
+            self._width_frames += 1
+
+    def _started(self) -> None:
+        self.started = True
+        self._candidates.clear()
+        self._rejected = {"left": 0, "right": 0}
+        self._nothing_run = 0
+        self._waiting = 0
 
     def _predict(self, dt: float) -> None:
         f = np.array([[1.0, dt, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
@@ -260,11 +340,24 @@ class LaneFilter:
     def _innovation(self, o: _Obs) -> float:
         return o.fit.distance - float(o.row @ self.x)
 
-    def _associate(self, obs: list[_Obs]) -> list[_Obs]:
-        """The detected markings on their nearest grid marking, outliers dropped."""
+    def _associate(self, obs: list[_Obs], speed: float | None) -> list[_Obs]:
+        """The detected markings on their nearest grid marking, outliers dropped.
+
+        With the speed known, a marking whose direction is further off the heading the filter's
+        rate implies than HEADING_GATE_RAD (or GATE_SIGMAS sigmas of that heading) is no lane
+        marking either (a tar seam, a merged false line).
+        """
         offset, width = float(self.x[0]), float(self.x[2])
+        expected_heading = heading_gate = None
+        if speed is not None and speed >= MIN_HEADING_SPEED_MPS:
+            expected_heading = float(np.arcsin(np.clip(float(self.x[1]) / speed, -1.0, 1.0)))
+            sigma = np.sqrt(float(self.p[1, 1]) / speed**2 + HEADING_SIGMA_RAD**2)
+            heading_gate = max(HEADING_GATE_RAD, GATE_SIGMAS * float(sigma))
         kept: dict[int, _Obs] = {}
         for o in obs:
+            if expected_heading is not None and heading_gate is not None:
+                if abs(-o.fit.heading - expected_heading) > heading_gate:
+                    continue
             index = round((o.fit.distance + offset) / width - 0.5)
             index = min(max(index, EGO_RIGHT - OUTER_MARKINGS), EGO_LEFT + OUTER_MARKINGS)
             cand = _Obs(o.side, o.fit, index)
@@ -285,15 +378,25 @@ class LaneFilter:
         return out
 
     def _take_heading(self, kept: list[_Obs], speed: float | None) -> None:
-        """Heading from the accepted markings; with the speed, a measurement of the rate."""
+        """Heading from the accepted markings; with the speed, a measurement of the rate.
+
+        The markings are parallel: two headings further apart than HEADING_AGREEMENT_RAD mean
+        one of them is off (a thick or worn line, a false line nearby), and only the one that
+        agrees better with the filter's rate is used.
+        """
         if not kept:
             return
-        self.heading = float(np.mean([-o.fit.heading for o in kept]))
+        headings = [-o.fit.heading for o in kept]
+        if speed is not None and len(headings) == 2:
+            if abs(headings[0] - headings[1]) > HEADING_AGREEMENT_RAD:
+                rate = float(self.x[1])
+                headings = [min(headings, key=lambda h: abs(speed * np.sin(h) - rate))]
+        self.heading = float(np.mean(headings))
         if speed is None:
             return
         v_meas = float(speed * np.sin(self.heading))
         row = np.array([0.0, 1.0, 0.0])
-        r = (max(speed, MIN_HEADING_SPEED_MPS) * HEADING_SIGMA_RAD) ** 2
+        r = (max(speed, MIN_HEADING_SPEED_MPS) * HEADING_SIGMA_RAD) ** 2 / len(headings)
         s = float(row @ self.p @ row) + r
         if abs(v_meas - float(self.x[1])) <= max(RATE_GATE_MPS, GATE_SIGMAS * np.sqrt(s)):
             self._correct(v_meas, row, r)

@@ -3,7 +3,8 @@
 Three panels over the whole run (segments one after the other, their boundaries marked): the
 lateral offset, the DLC of both sides with the ISO 17361 latest warning line, and the rate of
 departure towards the left marking; estimates as solid lines, ground truth (synthetic runs)
-dashed; the time each side warns is shaded (left red, right blue).
+dashed; the time each side warns is shaded (left red, right blue), and a strip at the foot of
+the first panel marks the turn signal (green) and standby below the speed gate (grey).
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from ldw_demo.rules import LATEST_WARNING_LINE_M  # noqa: E402
 FIGSIZE_IN = (13.0, 9.0)
 DPI = 110
 SHADE_ALPHA = 0.25
+STRIP_HEIGHT = 0.06  # share of the panel height
 SIDE_COLOURS = {"left": "tab:red", "right": "tab:blue"}
 
 
@@ -79,6 +81,13 @@ def plot_report(
                 ax.axvspan(
                     t[i0], t[i1 - 1], color=SIDE_COLOURS[side], alpha=SHADE_ALPHA, label=label
                 )
+    signal = np.array([r.turn_signal != "off" for r in records], dtype=bool)
+    standby = np.array([r.state == "STANDBY" for r in records], dtype=bool)
+    strips = ((signal, "tab:green", "turn signal on"), (standby, "0.6", "standby"))
+    for mask, colour, name in strips:
+        for k, (i0, i1) in enumerate(_runs(mask)):
+            label = name if k == 0 else None
+            ax_off.axvspan(t[i0], t[i1 - 1], ymax=STRIP_HEIGHT, color=colour, label=label)
     seg = np.array([r.segment for r in records])
     for k, name in enumerate(segment_names):
         idx = np.flatnonzero(seg == k)

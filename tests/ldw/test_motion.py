@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from ldw_demo.geometry import MarkingFit
-from ldw_demo.motion import LaneFilter, LaneState, time_to_line_crossing
+from ldw_demo.motion import START_CONFIRM_FRAMES, LaneFilter, LaneState, time_to_line_crossing
 
 W = 3.6
 TRACK = 1.755
@@ -40,6 +40,9 @@ def _drive(
         o = start + velocity * t
         left, right = _grid(o, heading)
         st = f.update(t, left, right, SPEED)
+        if k < START_CONFIRM_FRAMES - 1:
+            assert st is None  # the start waits for a steady pair of markings
+            continue
         assert st is not None
         states.append(st)
     return f, states
@@ -80,7 +83,9 @@ def test_a_lane_change_moves_into_the_next_lane_and_counts_it(missed: bool) -> N
             else:
                 right = None
         st = f.update(t, left, right, SPEED)
-        assert st is not None
+        if st is None:
+            assert k < START_CONFIRM_FRAMES - 1
+            continue
         shifts.append(st.lane_shift)
         offsets.append(st.offset + st.lane_shift * W)
     assert shifts[0] == 0 and shifts[-1] == 1
@@ -108,6 +113,36 @@ def test_carried_markings_are_not_measurements() -> None:
     assert st is not None
     assert st.offset == pytest.approx(states[-1].offset, abs=0.005)
     assert not st.left.detected and not st.left.accepted
+
+
+def test_a_false_line_at_the_start_is_not_taken_for_the_lane() -> None:
+    # First frame: the left "marking" is a false line 0.5 m left of the vehicle (a 2.3 m lane:
+    # implausible); the filter starts from the steady pair that follows.
+    f = LaneFilter(TRACK)
+    left, right = _grid(0.0, 0.0)
+    assert f.update(0.0, _marking(0.5), right, SPEED) is None
+    states = [f.update(k * DT, left, right, SPEED) for k in range(1, START_CONFIRM_FRAMES + 1)]
+    last = states[-1]
+    assert last is not None
+    assert last.offset == pytest.approx(0.0, abs=1e-6)
+    assert last.lane_width == pytest.approx(W, abs=1e-6)
+
+
+def test_a_wrong_start_is_recovered_from() -> None:
+    # Three frames pair the right marking with a line 3.1 m to the left (a plausible 4.9 m
+    # lane); then the true left marking keeps disagreeing and the filter restarts on the true
+    # lane.
+    f = LaneFilter(TRACK)
+    left, right = _grid(0.0, 0.0)
+    wide = _marking(3.1)
+    for k in range(START_CONFIRM_FRAMES):
+        st = f.update(k * DT, wide, right, SPEED)
+    assert st is not None and st.lane_width == pytest.approx(4.9, abs=1e-6)
+    for k in range(START_CONFIRM_FRAMES, 40):
+        st = f.update(k * DT, left, right, SPEED)
+    assert st is not None
+    assert st.lane_width == pytest.approx(W, abs=0.01)
+    assert st.offset == pytest.approx(0.0, abs=0.01)
 
 
 def test_nothing_seen_means_no_state() -> None:
