@@ -57,6 +57,10 @@ MIN_CALIBRATION_FRAMES = 5
 HEIGHT_ITERATIONS = 2
 # Height the first back-projection assumes (m); any positive value works (linear scaling).
 UNIT_HEIGHT_M = 1.0
+# Accepted vehicle and paint widths (m): pyroneld.synth.vehicle.VehicleParams' track range, and
+# up to 0.5 m of paint (MUTCD 3A.05 wide lines are 8 in.; road-works lines wider still).
+TRACK_WIDTH_RANGE_M = (0.5, 3.0)
+MARKING_WIDTH_RANGE_M = (0.0, 0.5)
 
 _CAMERA_KEYS = {
     "image_width_px",
@@ -237,10 +241,16 @@ def parse_calibration(data: dict[str, Any], path: Path = Path("<calibration>")) 
     marking = _number(
         path, "road", "marking_width_m", road.get("marking_width_m", DEFAULT_MARKING_WIDTH_M)
     )
-    if not 0.5 <= track <= 3.0:
-        raise CalibrationError(f"{path}: [vehicle] track_width_m must be 0.5-3 m, got {track}")
-    if not 0.0 <= marking <= 0.5:
-        raise CalibrationError(f"{path}: [road] marking_width_m must be 0-0.5 m, got {marking}")
+    lo, hi = TRACK_WIDTH_RANGE_M
+    if not lo <= track <= hi:
+        raise CalibrationError(
+            f"{path}: [vehicle] track_width_m must be {lo:g}-{hi:g} m, got {track}"
+        )
+    lo, hi = MARKING_WIDTH_RANGE_M
+    if not lo <= marking <= hi:
+        raise CalibrationError(
+            f"{path}: [road] marking_width_m must be {lo:g}-{hi:g} m, got {marking}"
+        )
     return Calibration(
         camera, track, marking, source=f"file {path}", assumptions=tuple(assumptions)
     )

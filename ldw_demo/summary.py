@@ -33,6 +33,8 @@ from ldw_demo.sources import Segment
 # A warning still belongs to a crossing this long after the vehicle passed its latest warning
 # line (s); later ones are false.
 MATCH_SLACK_S = 0.5
+# Crossings slower than this (m/s) are taken at this rate to time the latest warning line.
+MIN_CROSSING_RATE_MPS = 0.01
 
 
 @dataclass
@@ -70,7 +72,7 @@ def _rms(est: Sequence[float | None], truth: Sequence[float | None]) -> float | 
 
 def _latest_time(t_cross: float, rate: float) -> float:
     """When the vehicle passes the latest warning line after crossing at ``rate`` (s)."""
-    return t_cross + abs(LATEST_WARNING_LINE_M) / max(rate, 1e-6)
+    return t_cross + abs(LATEST_WARNING_LINE_M) / max(rate, MIN_CROSSING_RATE_MPS)
 
 
 def evaluate_segment(
