@@ -106,44 +106,58 @@ def render_frame(cycle: Cycle, image: Image | None, title: str, track_width: flo
     return np.vstack([road, panel])
 
 
+# Panel layout (px): text lines, the warning lamps at both ends, the offset gauge between them.
+MARGIN = 8
+TEXT_ROWS = (18, 38)
+TEXT_SCALE, SMALL_TEXT_SCALE = 0.5, 0.4
+LAMP_SIZE = (100, 62)  # wide enough for "unavailable"
+LAMP_TOP = 50
+LAMP_TEXT_ROWS = (25, 42, 56)  # label, DLC, TLC below the lamp's top
+GAUGE_INSET = 120  # from each side of the panel
+GAUGE_ROW = 85
+MARK_HALF_HEIGHT, VEHICLE_HALF_HEIGHT, TRUTH_HALF_HEIGHT = 22, 10, 14
+GAUGE_TEXT_OFFSET = (-110, 34)
+
+
+def _text(panel: Image, text: str, org: tuple[int, int], scale: float = TEXT_SCALE) -> None:
+    cv2.putText(panel, text, org, FONT, scale, WHITE, 1, cv2.LINE_AA)
+
+
 def _draw_panel(panel: Image, cycle: Cycle, title: str, track_width: float) -> None:
     w = panel.shape[1]
     out, lane, fr = cycle.rules, cycle.lane, cycle.frame
-    cv2.putText(panel, f"{title}  t={fr.t:5.2f} s", (8, 18), FONT, 0.5, WHITE, 1, cv2.LINE_AA)
+    _text(panel, f"{title}  t={fr.t:5.2f} s", (MARGIN, TEXT_ROWS[0]))
     state = out.state.name + (f"  ({cycle.fault})" if cycle.fault else "")
-    info = f"{state}  {fr.speed * KMH:.0f} km/h  signal {fr.turn_signal}"
-    cv2.putText(panel, info, (8, 38), FONT, 0.5, WHITE, 1, cv2.LINE_AA)
-    # Warning lamps at both ends.
+    _text(
+        panel,
+        f"{state}  {fr.speed * KMH:.0f} km/h  signal {fr.turn_signal}",
+        (MARGIN, TEXT_ROWS[1]),
+    )
+    # Warning lamps at both ends: filled while warning, outlined in the side's status colour.
+    lamp_w, lamp_h = LAMP_SIZE
     for k, side in enumerate(("left", "right")):
-        x0 = 8 if k == 0 else w - 88
+        x0 = MARGIN if k == 0 else w - MARGIN - lamp_w
         colour = STATUS_COLOURS[out.status[side]]
-        filled = -1 if out.warning[side] else 2
-        cv2.rectangle(panel, (x0, 50), (x0 + 80, 112), colour, filled)
-        label = "LDW!" if out.warning[side] else out.status[side].value[:7]
-        cv2.putText(panel, label, (x0 + 6, 75), FONT, 0.5, WHITE, 1, cv2.LINE_AA)
+        thickness = cv2.FILLED if out.warning[side] else 2
+        cv2.rectangle(panel, (x0, LAMP_TOP), (x0 + lamp_w, LAMP_TOP + lamp_h), colour, thickness)
+        label = "LDW!" if out.warning[side] else out.status[side].value
         st = None if lane is None else (lane.left if k == 0 else lane.right)
-        cv2.putText(
+        rows = [LAMP_TOP + r for r in LAMP_TEXT_ROWS]
+        _text(panel, label, (x0 + MARGIN // 2, rows[0]))
+        _text(
             panel,
             "DLC " + _fmt(None if st is None else st.dlc, "m"),
-            (x0 + 4, 92),
-            FONT,
-            0.4,
-            WHITE,
-            1,
-            cv2.LINE_AA,
+            (x0 + MARGIN // 2, rows[1]),
+            SMALL_TEXT_SCALE,
         )
-        cv2.putText(
+        _text(
             panel,
             "TLC " + _fmt(None if st is None else st.tlc, "s", ".1f"),
-            (x0 + 4, 106),
-            FONT,
-            0.4,
-            WHITE,
-            1,
-            cv2.LINE_AA,
+            (x0 + MARGIN // 2, rows[2]),
+            SMALL_TEXT_SCALE,
         )
-    # Offset gauge: the screen's left is the vehicle's left.
-    g0, g1, gy = 110, w - 110, 85
+    # Offset gauge, centred on the vehicle: the screen's left is the vehicle's left.
+    g0, g1, gy = GAUGE_INSET, w - GAUGE_INSET, GAUGE_ROW
     scale = (g1 - g0) / (2.0 * GAUGE_HALF_RANGE_M)
     mid = (g0 + g1) / 2.0
 
@@ -151,16 +165,27 @@ def _draw_panel(panel: Image, cycle: Cycle, title: str, track_width: float) -> N
         return round(mid - y_left_m * scale)
 
     cv2.line(panel, (g0, gy), (g1, gy), GREY, 1, cv2.LINE_AA)
-    if lane is not None:
-        half = lane.lane_width / 2.0
-        for mark in (half - lane.offset, -half - lane.offset):
-            cv2.line(panel, (px(mark), gy - 22), (px(mark), gy + 22), WHITE, 3, cv2.LINE_AA)
-        half_track = track_width / 2.0
-        cv2.rectangle(panel, (px(half_track), gy - 10), (px(-half_track), gy + 10), BLUE, -1)
-        text = f"offset {lane.offset * 100:+.0f} cm  lane {lane.lane_width:.2f} m"
-        cv2.putText(panel, text, (round(mid) - 110, gy + 34), FONT, 0.45, WHITE, 1, cv2.LINE_AA)
+    if lane is None:
+        return
+    half = lane.lane_width / 2.0
+    for mark in (half - lane.offset, -half - lane.offset):
+        top, bottom = (px(mark), gy - MARK_HALF_HEIGHT), (px(mark), gy + MARK_HALF_HEIGHT)
+        cv2.line(panel, top, bottom, WHITE, 3, cv2.LINE_AA)
+    half_track = track_width / 2.0
+    cv2.rectangle(
+        panel,
+        (px(half_track), gy - VEHICLE_HALF_HEIGHT),
+        (px(-half_track), gy + VEHICLE_HALF_HEIGHT),
+        BLUE,
+        cv2.FILLED,
+    )
+    dx, dy = GAUGE_TEXT_OFFSET
+    text = f"offset {lane.offset * 100:+.0f} cm  lane {lane.lane_width:.2f} m"
+    _text(panel, text, (round(mid) + dx, gy + dy), SMALL_TEXT_SCALE)
     truth = cycle.frame.truth
-    if truth is not None and lane is not None:
-        # The true vehicle centre relative to the estimated lane centre.
+    if truth is not None:
+        # The true vehicle centre against the estimated markings.
         x = px(truth.lateral_offset - lane.offset)
-        cv2.line(panel, (x, gy - 14), (x, gy + 14), ORANGE, 2, cv2.LINE_AA)
+        cv2.line(
+            panel, (x, gy - TRUTH_HALF_HEIGHT), (x, gy + TRUTH_HALF_HEIGHT), ORANGE, 2, cv2.LINE_AA
+        )
