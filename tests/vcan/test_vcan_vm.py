@@ -5,10 +5,10 @@ vcan0 while candump and a python-can receiver listen, and checks on the host tha
 the sender logged was seen by both, in order, with the same id and data, that each sent frame
 passes the scenario's own check, and that the sender reported no send failure.
 
-Seam for the LDW demo (issue 5): add a BusScenario whose command is
-`ldw-demo --interface socketcan --channel vcan0 ...`, whose sender_log is its ldw_can.log,
-whose send_failures reads its summary.json, and whose validate_frame decodes the frame with the
-DBC and runs the E2E check.
+Two senders: a stand-in python-can sender (tools/vcan_vm/can_sender.py) and the LDW demo
+itself (issue 5), `ldw-demo --interface socketcan --channel vcan0` on its short smoke drive,
+whose frames must each decode with ldw.dbc and pass the AUTOSAR E2E Profile 2 check, and whose
+summary.json must say that it used socketcan (not the virtual-bus fallback) and lost nothing.
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ class BusScenario:
     command: Callable[[Path], list[str]]  # results folder -> argv run in the guest
     sender_log: Callable[[Path], Path]  # results folder -> its log of sent frames
     send_failures: Callable[[VmRun], int]  # sends the command itself reported as failed
-    validate_frame: FrameValidator  # raises AssertionError for a bad frame
+    validator: Callable[[], FrameValidator]  # a fresh validator per run (it may keep state)
 
 
 def _sender_command(results: Path) -> list[str]:
@@ -60,13 +60,46 @@ def _validate_sender_frame(index: int, msg: can.Message) -> None:
     assert frame_key(msg) == frame_key(can_sender.frame(index)), f"sent frame {index}: {msg}"
 
 
+def _ldw_command(results: Path) -> list[str]:
+    # the console script of this venv (the guest sees the host's root, so the same path)
+    ldw_demo = Path(sys.executable).parent / "ldw-demo"
+    return [
+        str(ldw_demo), "--scenario", "smoke", "--interface", "socketcan", "--channel", CHANNEL,
+        "--no-video", "--no-plot", "--no-progress", "--out", str(results / "ldw"),
+    ]  # fmt: skip
+
+
+def _ldw_failures(run: VmRun) -> int:
+    summary = json.loads((run.results_dir / "ldw" / "summary.json").read_text())
+    can_report = summary["can"]
+    # it really sent on the kernel's vcan0, not on python-can's in-process fallback
+    assert can_report["interface"] == "socketcan" and not can_report["fell_back_to_virtual"], (
+        can_report
+    )
+    assert can_report["frames_sent"] > 0, can_report
+    return int(can_report["frames_failed"])
+
+
+def _ldw_validator() -> FrameValidator:
+    from ldw_demo.verify import FrameChecker  # DBC decode + E2E check, stateful per run
+
+    return FrameChecker()
+
+
 SCENARIOS = [
     BusScenario(
         name="can_sender",
         command=_sender_command,
         sender_log=lambda results: results / "sender.log",
         send_failures=_sender_failures,
-        validate_frame=_validate_sender_frame,
+        validator=lambda: _validate_sender_frame,
+    ),
+    BusScenario(
+        name="ldw_demo",
+        command=_ldw_command,
+        sender_log=lambda results: results / "ldw" / "ldw_can.log",
+        send_failures=_ldw_failures,
+        validator=_ldw_validator,
     ),
 ]
 
@@ -88,7 +121,7 @@ def test_frames_cross_a_real_vcan0(
     sent = check_bus_capture(
         scenario.sender_log(run_dir),
         {name: run.capture(name) for name in CAPTURE_FILES},
-        scenario.validate_frame,
+        scenario.validator(),
     )
     assert len(sent) > 0, "the command logged no frame"
     # Independent count: the kernel's own tx counter of the interface.

@@ -86,7 +86,7 @@ def test_auto_accel_is_tcg_without_vmx_or_svm(tmp_path: Path) -> None:
         choose_accel("hvf", cpuinfo)
 
 
-def test_qemu_line_uses_tcg_qemu64_one_cpu_and_both_9p_shares(tmp_path: Path) -> None:
+def test_qemu_line_uses_tcg_max_cpu_one_cpu_and_both_9p_shares(tmp_path: Path) -> None:
     spec = VmSpec(
         kernel=Path("/k/vmlinux"),
         initramfs=Path("/k/initramfs.cpio"),
@@ -96,7 +96,7 @@ def test_qemu_line_uses_tcg_qemu64_one_cpu_and_both_9p_shares(tmp_path: Path) ->
     )
     argv = qemu_argv(spec)
     joined = " ".join(argv)
-    assert "-accel tcg -cpu qemu64 -smp 1 -m 1024" in joined
+    assert "-accel tcg -cpu max -smp 1 -m 1024" in joined
     assert argv[argv.index("-append") + 1].endswith(" vcanvm_results=/r")
     shares = [argv[i + 1] for i, a in enumerate(argv) if a == "-virtfs"]
     assert shares[0].startswith("local,path=/,mount_tag=hostroot,") and "readonly=on" in shares[0]

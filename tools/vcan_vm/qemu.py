@@ -1,8 +1,10 @@
 """The QEMU command line of the vcan VM, and the choice of accelerator.
 
 KVM only where the CPU has hardware virtualisation (vmx or svm among /proc/cpuinfo's flags):
-issue 6 found a /dev/kvm without it that cannot run a stock kernel. Otherwise TCG with the
-plain qemu64 CPU and one vCPU (two were slower under TCG). Firmware: QEMU's small qboot, which
+issue 6 found a /dev/kvm without it that cannot run a stock kernel. Otherwise TCG with QEMU's
+"max" CPU model and one vCPU (two were slower under TCG): the guest runs this machine's own
+Python stack, and numpy 2.x needs x86-64-v2 instructions that the plain qemu64 model lacks
+(`import numpy` dies on an illegal instruction there). Firmware: QEMU's small qboot, which
 boots the uncompressed vmlinux through its PVH entry; SeaBIOS (QEMU's default) when qboot is not
 installed.
 """
@@ -27,6 +29,11 @@ HW_VIRT_FLAGS = frozenset({"vmx", "svm"})
 BASE_CMDLINE = ["console=ttyS0", "panic=-1", "loglevel=4"]
 #: Characters a kernel command-line value or a -virtfs path cannot carry unquoted.
 _UNSAFE = frozenset(" \t\n\"',=")
+
+
+#: TCG CPU model: "max" emulates every instruction set extension QEMU knows (numpy needs
+#: x86-64-v2; see the module docstring).
+TCG_CPU = "max"
 
 
 def has_hw_virtualisation(cpuinfo: str) -> bool:
@@ -78,7 +85,7 @@ def qemu_argv(spec: VmSpec) -> list[str]:
     if spec.accel == "kvm":
         cpu = ["-accel", "kvm", "-cpu", "host", "-smp", "1"]
     else:
-        cpu = ["-accel", "tcg", "-cpu", "qemu64", "-smp", "1"]
+        cpu = ["-accel", "tcg", "-cpu", TCG_CPU, "-smp", "1"]
     firmware = ["-bios", str(QBOOT_ROM)] if QBOOT_ROM.exists() else []
     results = check_safe("results folder", str(spec.results_dir))
     console = check_safe("console log", str(spec.console_log))
