@@ -1,7 +1,8 @@
 # mk/vcan.mk - python-can's socketcan path on a real kernel's vcan0, in QEMU (issue 6;
 # tools/vcan_vm/README.md). This machine's kernel has no CAN, so Debian's stock kernel boots
 # under QEMU on this machine's own root (read-only over virtio-9p).
-#   make test-vcan            the VM tests (tests/vcan): frames sent with python-can on vcan0
+#   make test-vcan            the VM tests (tests/vcan): frames sent on vcan0 by a stand-in
+#                             python-can sender and by ldw-demo (socketcan)
 #                             must reach candump and a python-can receiver, in order; skips
 #                             with a message when qemu-system-x86_64 or another tool is missing
 #   make vcan-demo            one VM run of the built-in python-can sender, with a summary
