@@ -100,8 +100,8 @@ SAMPLE ?= ../shared/data/culane-sample
 bench: venv
 	$(VENV)/bin/pyroneld bench $(SAMPLE) --repeats 50
 	$(VPY) tools/bench/dump_frames.py $(SAMPLE) build/bench/sample.raw
-	$(CC) -std=c99 -O3 -fno-math-errno -DRONELD_X86_DISPATCH=1 $(LIB_CPPFLAGS) $(LIB_SRCS) \
-	  tools/bench/roneld_bench.c -o build/bench/roneld_bench -lm
+	$(CC) -std=c99 -O3 -fno-math-errno -DRONELD_X86_DISPATCH=1 $(LIB_CPPFLAGS) -Ipyroneld $(LIB_SRCS) \
+	  pyroneld/_floor.c tools/bench/roneld_bench.c -o build/bench/roneld_bench -lm
 	build/bench/roneld_bench build/bench/sample.raw 20
 	build/bench/roneld_bench build/bench/sample.raw 20 f32
 

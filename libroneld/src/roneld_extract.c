@@ -233,15 +233,12 @@ uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, const rone
     return n;
 }
 
-roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
-                                      roneld_point_t *points, uint32_t capacity, uint32_t *count)
+roneld_status_t roneld_stage_scan(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                                  roneld_scan_t *scan)
 {
     roneld_status_t st = roneld_maps_check(maps);
     if (st != RONELD_OK) {
         return st;
-    }
-    if (points == NULL || count == NULL) {
-        return RONELD_ERR_NULL;
     }
     if (map >= maps->count) {
         return RONELD_ERR_MAP_COUNT;
@@ -249,11 +246,24 @@ roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map, f
     if (!(threshold_raw > 0.0f) || !(threshold_raw <= FLT_MAX)) {
         return RONELD_ERR_ARG;
     }
-    roneld_scan_t scan; /* no row bounds: every row is read */
-    scan.threshold_raw = threshold_raw;
-    scan.threshold = 0.0f;
-    scan.row_skip = 0U;
-    scan.rowmax = NULL;
+    scan->threshold_raw = threshold_raw;
+    scan->threshold = 0.0f;
+    scan->row_skip = 0U;
+    scan->rowmax = NULL; /* no row bounds: every row is read */
+    return RONELD_OK;
+}
+
+roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                                      roneld_point_t *points, uint32_t capacity, uint32_t *count)
+{
+    roneld_scan_t scan;
+    roneld_status_t st = roneld_stage_scan(maps, map, threshold_raw, &scan);
+    if (st != RONELD_OK) {
+        return st;
+    }
+    if (points == NULL || count == NULL) {
+        return RONELD_ERR_NULL;
+    }
     const size_t stride = sizeof(roneld_point_t) / sizeof(float);
     uint32_t n = extract_scan(maps, map, &scan, &points[0].x, &points[0].y, &points[0].confidence,
                               stride, capacity);

@@ -116,6 +116,12 @@ typedef struct roneld_scan_s {
 roneld_status_t roneld_threshold_scan(const roneld_maps_t *maps, roneld_scan_t *scan,
                                       uint8_t *rowmax);
 
+/* The argument checks of the stage functions that scan one map at a given
+ * threshold (maps, map index, threshold > 0), and a scan without row bounds.
+ * Returns RONELD_OK or the status of the first failed check. */
+roneld_status_t roneld_stage_scan(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
+                                  roneld_scan_t *scan);
+
 /* Points of one map into work->x/y/c (spec 2.2); returns their number
  * (<= RONELD_MAX_POINTS, the extraction's own bound). */
 uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,

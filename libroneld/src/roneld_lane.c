@@ -194,7 +194,8 @@ roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float
                                   const roneld_config_t *cfg, roneld_work_t *work,
                                   roneld_lane_t *lane)
 {
-    roneld_status_t st = roneld_maps_check(maps);
+    roneld_scan_t scan;
+    roneld_status_t st = roneld_stage_scan(maps, map, threshold_raw, &scan);
     if (st != RONELD_OK) {
         return st;
     }
@@ -205,17 +206,6 @@ roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float
     if (lane == NULL || work == NULL) {
         return RONELD_ERR_NULL;
     }
-    if (map >= maps->count) {
-        return RONELD_ERR_MAP_COUNT;
-    }
-    if (!(threshold_raw > 0.0f) || !(threshold_raw <= FLT_MAX)) {
-        return RONELD_ERR_ARG;
-    }
-    roneld_scan_t scan; /* no row bounds: every row is read */
-    scan.threshold_raw = threshold_raw;
-    scan.threshold = 0.0f;
-    scan.row_skip = 0U;
-    scan.rowmax = NULL;
     roneld_lane_info_t info;
     uint32_t n = roneld_lane_build_work(maps, map, &scan, cfg, work, &info);
     /* zero every byte, padding included, so results compare bytewise */

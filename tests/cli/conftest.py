@@ -26,8 +26,6 @@ import numpy as np
 import numpy.typing as npt
 import pytest
 
-from pyroneld.culane import SAMPLE_DIR_ENV, default_sample_dir
-
 #: Map size: SCNN's 800x288, the width at which the metric's line widths are defined.
 MAP_W, MAP_H = 800, 288
 #: Camera pixels per map pixel (CULane's 1640x590 frames are about 1.68x ENet-SAD's maps).
@@ -138,16 +136,3 @@ def make_clip() -> Callable[..., Path]:
         return folder
 
     return make
-
-
-@pytest.fixture
-def sample_dir() -> Path:
-    """The CULane sample folder (tests/conftest.py points $RONELD_SAMPLE_DIR at it); skips
-    the test when it is not there."""
-    found = default_sample_dir()
-    if found is None:
-        pytest.skip(
-            f"CULane sample not found: set ${SAMPLE_DIR_ENV} or place it at "
-            "<repo>/../shared/data/culane-sample"
-        )
-    return found

@@ -15,21 +15,7 @@ import numpy as np
 import numpy.typing as npt
 import pytest
 
-from pyroneld.culane import SAMPLE_DIR_ENV, default_sample_dir
-
 FrameWriter = Callable[..., Path]
-
-
-@pytest.fixture
-def sample_dir() -> Path:
-    """The CULane sample folder; skips the test when it is not there."""
-    found = default_sample_dir()
-    if found is None:
-        pytest.skip(
-            f"CULane sample not found: set ${SAMPLE_DIR_ENV} or place it at "
-            "<repo>/../shared/data/culane-sample"
-        )
-    return found
 
 
 @pytest.fixture

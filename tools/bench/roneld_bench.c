@@ -18,6 +18,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "_floor.h" /* the floor pass of pyroneld bench, pyroneld/_floor.c */
 #include "roneld.h"
 
 static double bench_now(void)
@@ -32,37 +33,6 @@ static int bench_cmp(const void *a, const void *b)
     double x = *(const double *)a;
     double y = *(const double *)b;
     return (x > y) - (x < y);
-}
-
-/* The floor: one pass reading every element, compiled like the library's
- * scanning kernels (same flags; AVX2 clone on x86-64 with RONELD_X86_DISPATCH). */
-#if defined(RONELD_X86_DISPATCH) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define BENCH_KERNEL __attribute__((target_clones("avx2", "default")))
-#else
-#define BENCH_KERNEL
-#endif
-
-BENCH_KERNEL static uint8_t bench_stream_u8(const uint8_t *p, size_t n)
-{
-    uint8_t m = 0U;
-    for (size_t i = 0U; i < n; ++i) {
-        m = p[i] > m ? p[i] : m;
-    }
-    return m;
-}
-
-/* Non-negative floats order like their bits: integer max instructions. */
-BENCH_KERNEL static float bench_stream_f32(const float *p, size_t n)
-{
-    uint32_t m = 0U;
-    for (size_t i = 0U; i < n; ++i) {
-        uint32_t u;
-        memcpy(&u, &p[i], sizeof(u));
-        m = u > m ? u : m;
-    }
-    float f;
-    memcpy(&f, &m, sizeof(f));
-    return f;
 }
 
 static roneld_tracker_t bench_tracker;
@@ -113,8 +83,7 @@ int main(int argc, char **argv)
             roneld_result_t res;
             /* both timings with the frame in cache (as when the network has just
              * written it): one untimed pass first */
-            sink = use_f32 ? bench_stream_f32(f32 + i * frame, frame)
-                           : (float)bench_stream_u8(u8 + i * frame, frame);
+            sink = pyroneld_floor_pass(&maps);
             double t0 = bench_now();
             roneld_status_t st = roneld_process(&bench_tracker, &maps, &res);
             tc[k] = bench_now() - t0;
@@ -123,8 +92,7 @@ int main(int argc, char **argv)
                 return 1;
             }
             t0 = bench_now();
-            sink = use_f32 ? bench_stream_f32(f32 + i * frame, frame)
-                           : (float)bench_stream_u8(u8 + i * frame, frame);
+            sink = pyroneld_floor_pass(&maps);
             ts[k] = bench_now() - t0;
         }
     }
