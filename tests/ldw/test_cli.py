@@ -83,11 +83,14 @@ def test_bad_input_exits_1_with_a_message(
     assert message in capsys.readouterr().err
 
 
-def test_list_and_module_entry_point() -> None:
+def test_list_and_module_entry_point(tmp_path: Path) -> None:
+    # cwd away from the repository root: `python -m` puts the cwd first on sys.path, and the
+    # source tree there (without the compiled extension) would shadow the installed package
     listed = subprocess.run(
         [sys.executable, "-m", "ldw_demo", "--list-scenarios"],
         capture_output=True,
         text=True,
         check=True,
+        cwd=tmp_path,
     ).stdout.split()
     assert listed[0] == "smoke" and "lane_keeping" in listed and "below_speed_gate" in listed
