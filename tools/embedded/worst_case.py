@@ -31,10 +31,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 # Bound constants: x86-64 instructions (gcc -O2, callgrind Ir) per unit. C_PIX is about
-# 1.3x the most expensive frame measured when the bound was written down (15.3 per
-# element, docs/EMBEDDED.md "Worst-case cost"), so a slower scan trips it; C_WALK
-# prices one bilinear sample with its walk bookkeeping; S(L) is the structural maximum.
-C_PIX = 20  # per map element (threshold pass + point extraction)
+# 1.3x the most expensive frame measured when the bound was written down (6.3 per element
+# since the one-pass scan, docs/EMBEDDED.md "Worst-case cost"), so a slower scan trips it;
+# C_WALK prices one bilinear sample with its walk bookkeeping; S(L) is the structural maximum.
+C_PIX = 8  # per map element (threshold pass + point extraction)
 C_WALK = 60  # per bilinear sample the variance walk may take
 C_FIXED = 100_000  # fits, curve test, weights, output: per frame
 C_TRACK = 50  # per (detection or track) x track pair: matching, cache, selection
