@@ -1,6 +1,7 @@
 """What makes a network's maps hard to track, each with its own knob.
 
-- per-pixel (or per-cell) additive noise, a Gaussian blur, frame-to-frame flicker of the ridges;
+- per-pixel (or per-cell) additive noise (fresh per frame, or for fine cells windows of a
+  per-drive bank, :class:`NoiseBank`), a Gaussian blur, frame-to-frame flicker of the ridges;
 - worn paint (missed dashes, road-fixed: the same dash is missed in every frame) and per-frame
   dropouts of stretches of a ridge;
 - spurious blobs, and false lines on the road: arrows and text in the lane, tar seams, the old
@@ -50,6 +51,14 @@ _SALT_FRAME = 0x5EED
 _SALT_WORN = 0x3011
 _SALT_ARROW = 0xA770
 _SALT_SEAM = 0x5EA3
+_SALT_NOISE = 0x4015E
+# Height and width of the noise bank relative to the noise region (NoiseBank): twice, so that a
+# frame's window is one of (rows + 1) x (width + 1).
+NOISE_BANK_SCALE = 2
+# Most normal deviates drawn fresh for one frame's noise: 50 000 take numpy ~0.5 ms on this
+# machine (10 ns each, docs/SYNTH.md), an eighth of a frame at 230 frames/s. More (small cells)
+# come from a NoiseBank.
+FRESH_NOISE_MAX_VALUES = 50_000
 
 
 @dataclass(frozen=True)
@@ -388,6 +397,63 @@ def noise_field(
     grid = rng.standard_normal((4, -(-rows // c), -(-width // c)), dtype=np.float32)
     grid *= np.float32(knobs.pixel_noise)
     return grid
+
+
+def noise_values(knobs: Nuisances, width: int, rows: int) -> int:
+    """How many normal deviates one frame's noise takes (four maps, one per cell)."""
+    c = knobs.noise_cell_px
+    return 4 * -(-rows // c) * -(-width // c)
+
+
+def uses_noise_bank(knobs: Nuisances, width: int, rows: int) -> bool:
+    """True when a frame's noise is too dear to draw fresh (FRESH_NOISE_MAX_VALUES) and comes
+    from the drive's :class:`NoiseBank` instead; False without noise."""
+    return knobs.pixel_noise > 0.0 and noise_values(knobs, width, rows) > FRESH_NOISE_MAX_VALUES
+
+
+class NoiseBank:
+    """Additive noise for ``rows`` x ``width`` px of each of the four maps, drawn once per drive.
+
+    Fresh noise costs numpy about 10 ns per normal deviate on this machine: 1.6 ms a frame for
+    ``noisy``'s 2 px cells (168 000 values), more than all its drawing. Above
+    FRESH_NOISE_MAX_VALUES per frame,
+    one bank per map, NOISE_BANK_SCALE times the noise region's height and width, is drawn once
+    from the drive's seed instead, as independent Gaussian values (standard deviation
+    ``pixel_noise``), one per ``noise_cell_px`` square cell, at pixel resolution; each frame
+    takes the window at an offset drawn from its own random stream (one offset for the four
+    maps, whose banks are independent). Every frame's noise has the distribution of fresh noise,
+    the maps' noise is independent of each other, a frame still depends only on (seed, frame),
+    and frames are shifted windows of one field: one of (rows + 1) x (width + 1) windows,
+    ~170 000 for the default maps, against at most a few thousand frames in a drive
+    (docs/SYNTH.md). The trackers see every frame on its own, and the field's values at a fixed
+    pixel differ from frame to frame.
+
+    The renderer adds the noise below the horizon only: networks do not fire in the sky (the
+    sample's maps are zero down to the horizon, docs/SYNTH.md).
+    """
+
+    def __init__(self, knobs: Nuisances, seed: int, width: int, rows: int) -> None:
+        if knobs.pixel_noise <= 0.0:
+            raise ValueError("a noise bank needs pixel_noise > 0")
+        if width < 1 or rows < 1:
+            raise ValueError(f"noise region must be at least 1 x 1 px, got {width}x{rows}")
+        self.width = int(width)
+        self.rows = int(rows)
+        c = knobs.noise_cell_px
+        bank_rows, bank_cols = NOISE_BANK_SCALE * self.rows, NOISE_BANK_SCALE * self.width
+        rng = np.random.default_rng((seed & 0xFFFFFFFF, _SALT_NOISE))
+        cells = rng.standard_normal((4, -(-bank_rows // c), -(-bank_cols // c)), dtype=np.float32)
+        cells *= np.float32(knobs.pixel_noise)
+        if c > 1:
+            cells = np.repeat(np.repeat(cells, c, axis=1), c, axis=2)
+        self.bank = np.ascontiguousarray(cells[:, :bank_rows, :bank_cols])
+
+    def window(self, rng: np.random.Generator) -> NDArray[np.float32]:
+        """The noise of one frame: a (4, rows, width) view of the bank at a random offset."""
+        bank_rows, bank_cols = self.bank.shape[1:]
+        oy = int(rng.integers(0, bank_rows - self.rows + 1))
+        ox = int(rng.integers(0, bank_cols - self.width + 1))
+        return self.bank[:, oy : oy + self.rows, ox : ox + self.width]
 
 
 def occluder_box(

@@ -7,17 +7,26 @@ drawn above the network's crop row (CULane networks see only camera rows 240 and
 docs/SYNTH.md compares the result with the real maps of ../shared/data/culane-sample.
 
 Drawing is vectorised per ridge: for every image row the marking covers, a window of columns
-around the marking centre gets its Gaussian profile in one numpy expression, so a frame of four
-976 x 351 maps costs a few milliseconds.
+around the marking centre gets its Gaussian profile in one numpy expression, written through a
+strided view of the row windows (one block copy per row, not one index per pixel). Buffers are
+allocated once per renderer; only what the previous frame drew is cleared, and only the
+rectangle of a map that can be non-zero is filtered and converted. A Gaussian blur of the maps
+is folded into the ridges' and blobs' profiles (a Gaussian convolved with a Gaussian is a
+Gaussian: the variances add) instead of filtering the maps, unless occluding boxes cut the
+ridges (then the maps are blurred). A frame of four 976 x 351 maps costs 1.5-4 ms on this
+machine (docs/SYNTH.md, "Speed"; tests/synth/test_render_shortcuts.py checks each shortcut
+against the plain computation).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import cv2
 import numpy as np
+from numpy.lib.stride_tricks import as_strided
 from numpy.typing import DTypeLike, NDArray
 
 from pyroneld.synth.camera import CameraModel
@@ -163,9 +172,24 @@ class MapRenderer:
     map_size: tuple[int, int] = (DEFAULT_MAP_WIDTH, DEFAULT_MAP_HEIGHT)
     response: ResponseModel = field(default_factory=ResponseModel)
     crop_rows: float = CULANE_CROP_ROWS
+    # Drawing buffer: the network region of each map, MAX_HALF_WINDOW * 2 columns of margin on
+    # either side so that row windows never leave it.
     _buf: NDArray[np.float32] = field(init=False, repr=False)
+    # The mean-filtered maps (8-bit output), the blurred maps (blur with occluders) and a map
+    # plus its noise (8-bit output).
+    _net: NDArray[np.float32] = field(init=False, repr=False)
+    _blurred: NDArray[np.float32] = field(init=False, repr=False)
+    _with_noise: NDArray[np.float32] = field(init=False, repr=False)
     _map_camera: CameraModel = field(init=False, repr=False)
-    _fresh: list[bool] = field(init=False, repr=False)
+    # Bounding box of what each map got since the last clear (rows [r0, r1) of the network
+    # region, columns [c0, c1) of the map, unclipped), None if nothing.
+    _bbox: list[tuple[int, int, int, int] | None] = field(init=False, repr=False)
+    # Row windows of the buffer by (map, window width): (rows, columns, width) strided views.
+    _windows: dict[tuple[int, int], NDArray[np.float32]] = field(init=False, repr=False)
+    # crop_row, fixed with the buffers' size at construction.
+    _crop: int = field(init=False, repr=False)
+    # What was written since the last clear: (view, index) pairs to zero again.
+    _written: list[tuple[NDArray[np.float32], Any]] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         width, height = self.map_size
@@ -177,8 +201,14 @@ class MapRenderer:
                 f"got {self.crop_rows}"
             )
         self._buf = np.zeros((N_MAPS, self.net_rows, width + 4 * MAX_HALF_WINDOW), np.float32)
+        self._net = np.empty((N_MAPS, self.net_rows, width), np.float32)
+        self._blurred = np.empty((self.net_rows, width), np.float32)
+        self._with_noise = np.empty((self.net_rows, width), np.float32)
         self._map_camera = self.camera.scaled_to(width, height)
-        self._fresh = [True] * N_MAPS
+        self._bbox = [None] * N_MAPS
+        self._written = []
+        self._windows = {}
+        self._crop = self.crop_row
 
     # ------------------------------------------------------------------ geometry
     @property
@@ -225,48 +255,136 @@ class MapRenderer:
         if dt not in (np.dtype(np.uint8), np.dtype(np.float32)):
             raise ValueError(f"maps can be uint8 or float32, not {dt}")
         effects = effects or MapEffects()
-        buf = self._buf
-        buf.fill(0.0)
-        self._fresh = [True] * N_MAPS
-        horizon = self._map_camera.horizon_row()
         for ridge in ridges:
             if not 0 <= ridge.map_index < N_MAPS:
                 raise ValueError(f"ridge map_index must be 0..{N_MAPS - 1}, got {ridge.map_index}")
-            self._draw_ridge(ridge, horizon)
+        noise, noise_top = self._noise_rows(effects)
+        self._clear()
+        # A Gaussian blur commutes with drawing Gaussian profiles (the variances add), so it is
+        # folded into them; occluding boxes cut the ridges after drawing, and then the maps
+        # themselves are blurred.
+        fold = 0.0 if effects.boxes else effects.blur_sigma
+        map_blur = effects.blur_sigma if effects.boxes else 0.0
+        horizon = self._map_camera.horizon_row()
+        for ridge in ridges:
+            self._draw_ridge(ridge, horizon, fold)
         for blob in effects.blobs:
-            self._draw_blob(blob)
+            self._draw_blob(blob, fold)
         pad = 2 * MAX_HALF_WINDOW
-        view = buf[:, :, pad : pad + self.width]
+        view = self._buf[:, :, pad : pad + self.width]
         for box in effects.boxes:
             self._apply_box(view, box)
-        net = np.empty((N_MAPS, self.net_rows, self.width), np.float32)
-        for k in range(N_MAPS):
-            src = view[k]
-            if effects.blur_sigma > 0.0:
-                src = cv2.GaussianBlur(np.ascontiguousarray(src), (0, 0), effects.blur_sigma)
-            if self.response.box > 1:
-                b = self.response.box
-                cv2.blur(src, (b, b), dst=net[k], borderType=cv2.BORDER_CONSTANT)
-            else:
-                net[k] = src
-        if effects.noise is not None:
-            self._add_noise(net, effects.noise, effects.noise_first_row)
-        np.clip(net, 0.0, 1.0, out=net)
         out = np.zeros((N_MAPS, self.height, self.width), dt)
-        if dt == np.dtype(np.uint8):
-            for k in range(N_MAPS):
-                cv2.convertScaleAbs(net[k], dst=out[k, self.crop_row :], alpha=U8_SCALE)
-        else:
-            out[:, self.crop_row :] = net
+        for k in range(N_MAPS):
+            self._finish(k, view[k], out[k, self.crop_row :], noise, noise_top, map_blur)
         return out
 
-    def _draw_ridge(self, ridge: Ridge, horizon: float) -> None:
+    def _clear(self) -> None:
+        """Zero what the previous frame drew (the rest of the buffer is still zero)."""
+        for view, index in self._written:
+            view[index] = 0.0
+        self._written = []
+        self._bbox = [None] * N_MAPS
+
+    def _mark(self, k: int, r0: int, r1: int, c0: int, c1: int) -> bool:
+        """Record that rows [r0, r1) x columns [c0, c1) of map ``k`` are drawn; True if the
+        map was still empty."""
+        was = self._bbox[k]
+        if was is None:
+            self._bbox[k] = (r0, r1, c0, c1)
+            return True
+        self._bbox[k] = (min(was[0], r0), max(was[1], r1), min(was[2], c0), max(was[3], c1))
+        return False
+
+    def _finish(
+        self,
+        k: int,
+        src: NDArray[np.float32],
+        dst: NDArray[Any],
+        noise: NDArray[np.float32] | None,
+        noise_top: int,
+        map_blur: float,
+    ) -> None:
+        """Blur (if asked), mean-filter, add noise and scale map ``k`` from the drawing buffer
+        ``src`` into the network rows ``dst`` of the output.
+
+        Only the rectangle that can be non-zero is filtered: what was drawn, widened by the mean
+        filter's reach (everything with the Gaussian blur of the maps). Outside it the filtered
+        map is exactly zero, as the zero padding makes it inside the rectangle's own filtering.
+        """
+        rows, width = self.net_rows, self.width
+        b = self.response.box
+        reach = b // 2
+        u8 = dst.dtype == np.uint8
+        rect: tuple[int, int, int] | None = None  # first row, first and last + 1 column
+        box = self._bbox[k]
+        if box is not None:
+            r0, c0, c1 = box[0], max(box[2], 0), min(box[3], width)
+            if c1 > c0:
+                if map_blur > 0.0:
+                    rect = (0, 0, width)
+                else:
+                    rect = (max(r0 - reach, 0), max(c0 - reach, 0), min(c1 + reach, width))
+        if rect is None and noise is None:
+            return
+        base = src  # zero outside what was drawn
+        if rect is not None:
+            y0, x0, x1 = rect
+            if map_blur > 0.0:
+                cv2.GaussianBlur(src, (0, 0), map_blur, dst=self._blurred)
+                base = self._blurred
+            if b > 1:
+                target = self._net[k] if u8 else dst
+                cv2.blur(
+                    base[y0:, x0:x1],
+                    (b, b),
+                    dst=target[y0:, x0:x1],
+                    borderType=cv2.BORDER_CONSTANT,
+                )
+                base = target
+        if u8:
+            # Without noise the values are >= 0 up to float rounding, so convertScaleAbs's
+            # absolute value is harmless and it rounds and saturates at 255 (the clip at 1).
+            if rect is not None:
+                y0, x0, x1 = rect
+                y1 = rows if noise is None else noise_top
+                if y0 < y1:
+                    cv2.convertScaleAbs(base[y0:y1, x0:x1], dst=dst[y0:y1, x0:x1], alpha=U8_SCALE)
+            if noise is None:
+                return
+            # With noise: map + noise (the map is zero outside the rectangle); multiply with an
+            # 8-bit result rounds and saturates to 0..255 (the clip to 0..1).
+            total = self._with_noise[noise_top:]
+            self._noise_plane(noise[k], total)
+            if rect is not None:
+                y0, x0, x1 = rect
+                ys = max(y0, noise_top)
+                part = total[ys - noise_top :, x0:x1]
+                cv2.add(part, base[ys:, x0:x1], dst=part)
+            cv2.multiply(total, U8_SCALE, dst=dst[noise_top:], dtype=cv2.CV_8U)
+        else:
+            first = rows
+            if rect is not None:
+                y0, x0, x1 = rect
+                if base is not dst:
+                    dst[y0:, x0:x1] = base[y0:, x0:x1]
+                first = y0
+            if noise is not None:
+                total = self._with_noise[noise_top:]
+                self._noise_plane(noise[k], total)
+                dst[noise_top:] += total
+                first = min(first, noise_top)
+            np.clip(dst[first:], 0.0, 1.0, out=dst[first:])
+
+    def _draw_ridge(self, ridge: Ridge, horizon: float, blur_sigma: float) -> None:
         mr = ridge.rows
         if mr.empty:
             return
         resp = self.response
+        crop = self._crop
         below = mr.rows.astype(np.float64) - horizon
-        amp = resp.peak * np.asarray(ridge.gain, dtype=np.float64) * np.ones(mr.rows.shape)
+        amp = np.full(mr.rows.shape, resp.peak)
+        amp *= ridge.gain
         amp *= 1.0 - np.exp(-np.maximum(below, 0.0) / resp.far_fade_rows)
         if np.isfinite(resp.far_decay_m):
             amp *= np.exp(-np.maximum(mr.distance, 0.0) / resp.far_decay_m)
@@ -274,7 +392,7 @@ class MapRenderer:
             amp *= np.where(ridge.style.painted(mr.s), 1.0, resp.gap_fill)
         sigma_n = self.sigma_px * ridge.sigma_scale
         stretch2 = 1.0 + mr.slope**2
-        paint2 = np.nan_to_num(mr.paint, nan=0.0) ** 2 / 12.0
+        paint2 = np.fmax(mr.paint, 0.0) ** 2 / 12.0  # no paint width (NaN edges): 0
         # Normal and horizontal variance of the ridge before the mean filter.
         var_n = sigma_n**2 + paint2 / stretch2
         var_h = sigma_n**2 * stretch2 + paint2
@@ -282,64 +400,135 @@ class MapRenderer:
         # pre-compensate so that the peak after filtering is `peak`.
         var_box = (resp.box**2 - 1) / 12.0
         amp *= np.sqrt(1.0 + var_box / var_n)
+        sigma_along = sigma_n
+        if blur_sigma > 0.0:
+            # The blur adds its variance to the ridge's across the line (the peak falls by the
+            # ratio of the standard deviations) and mixes neighbouring rows: a row's response
+            # (dashes, worn paint, the far fade) is drawn constant along the row, and at the
+            # ridge centre the vertical blur averages the rows within blur_sigma * sh /
+            # sqrt(sh^2 + slope^2 blur_sigma^2) (sh: the ridge's horizontal sigma; the middle
+            # row stands for all: the slope of a straight line is the same in every row, and its
+            # width grows steadily down the rows, so the middle row is the median one). The far
+            # end fades over the combined sigma along the line.
+            blur_var = blur_sigma * blur_sigma
+            mid = mr.rows.size // 2
+            sh2 = float(var_h[mid])
+            slope2 = float(mr.slope[mid] ** 2)
+            amp *= np.sqrt(var_n / (var_n + blur_var))
+            var_h = var_h + blur_var * stretch2
+            amp = _smooth_rows(amp, blur_sigma * np.sqrt(sh2 / (sh2 + slope2 * blur_var)))
+            sigma_along = float(np.hypot(sigma_n, blur_sigma))
         sig_h = np.sqrt(var_h)
         rows, x = mr.rows, mr.x
-        if rows[0] > self.crop_row:
-            rows, x, amp, sig_h = _end_cap(rows, x, amp, sig_h, mr.slope[0], sigma_n)
-        half = int(min(np.ceil(PROFILE_EXTENT_SIGMA * float(sig_h.max())), MAX_HALF_WINDOW))
-        centre = np.rint(x)
-        keep = (
-            (amp > 0.0)
-            & (centre - half <= self.width - 1)
-            & (centre + half >= 0)
-            & (rows >= self.crop_row)
-        )
-        if not np.any(keep):
+        if rows[0] > crop:
+            rows, x, amp, sig_h = _end_cap(rows, x, amp, sig_h, mr.slope[0], sigma_along)
+        keep = (amp > 0.0) & (rows >= crop)
+        if not keep.all():
+            rows, x, amp, sig_h = rows[keep], x[keep], amp[keep], sig_h[keep]
+        if rows.size == 0:
             return
-        r = rows[keep] - self.crop_row
-        c0 = centre[keep].astype(np.int64)
+        # The profile reaches zero PROFILE_EXTENT_SIGMA from the centre: one window width for
+        # all rows, the widest row's.
+        half = int(min(np.ceil(PROFILE_EXTENT_SIGMA * float(sig_h.max())), MAX_HALF_WINDOW))
+        self._draw_rows(ridge.map_index, rows, x, amp, sig_h, half)
+
+    def _draw_rows(
+        self,
+        k: int,
+        rows: NDArray[np.int64],
+        x: FloatArray,
+        amp: FloatArray,
+        sig_h: FloatArray,
+        half: int,
+    ) -> None:
+        """Draw the Gaussian profiles of a ridge's rows into map ``k`` through windows of
+        2 * ``half`` + 1 columns (the maximum of what is there, unless the map is empty)."""
+        centre = np.rint(x)
+        keep = (centre - half <= self.width - 1) & (centre + half >= 0)
+        if not keep.all():
+            if not keep.any():
+                return
+            rows, x, amp, sig_h, centre = rows[keep], x[keep], amp[keep], sig_h[keep], centre[keep]
+        r = rows - self._crop
+        c0 = centre.astype(np.int64)
         # Distance of every window column from the marking centre, in standard deviations.
         offs = np.arange(-half, half + 1, dtype=np.float32)
-        z = ((c0 - x[keep]).astype(np.float32)[:, None] + offs) * (1.0 / sig_h[keep]).astype(
-            np.float32
-        )[:, None]
+        z = ((c0 - x).astype(np.float32)[:, None] + offs) * (1.0 / sig_h).astype(np.float32)[
+            :, None
+        ]
         q = z * z
         np.minimum(q, PROFILE_EXTENT_SIGMA**2, out=q)
         vals = np.exp(np.float32(-0.5) * q)
         # Subtract the value at the cut so the profile reaches zero smoothly there.
         vals -= np.float32(np.exp(-0.5 * PROFILE_EXTENT_SIGMA**2))
-        vals *= amp[keep].astype(np.float32)[:, None] / np.float32(
+        vals *= amp.astype(np.float32)[:, None] / np.float32(
             1.0 - np.exp(-0.5 * PROFILE_EXTENT_SIGMA**2)
         )
-        pad = 2 * MAX_HALF_WINDOW
-        plane = self._buf[ridge.map_index]
-        stride = plane.shape[1]
-        flat = (r * stride + c0 + (pad - half))[:, None] + np.arange(2 * half + 1)
-        pv = plane.reshape(-1)
-        if self._fresh[ridge.map_index]:
-            pv[flat] = vals
-            self._fresh[ridge.map_index] = False
+        windows = self._row_windows(k, 2 * half + 1)
+        cols = c0 + (2 * MAX_HALF_WINDOW - half)
+        # Rows are distinct and ascending (one centre per row), so the windows written never
+        # overlap.
+        self._written.append((windows, (r, cols)))
+        if self._mark(k, int(r[0]), int(r[-1]) + 1, int(c0.min()) - half, int(c0.max()) + half + 1):
+            windows[r, cols] = vals
         else:
-            pv[flat] = np.maximum(pv[flat], vals)
+            windows[r, cols] = np.maximum(windows[r, cols], vals)
 
-    def _add_noise(
-        self, net: NDArray[np.float32], grid: NDArray[np.float32], first_row: int
-    ) -> None:
+    def _row_windows(self, k: int, n: int) -> NDArray[np.float32]:
+        """Map ``k``'s buffer as (rows, columns, n) windows: [r, c] is row r, columns c..c+n-1."""
+        windows = self._windows.get((k, n))
+        if windows is None:
+            plane = self._buf[k]
+            step = plane.strides[1]
+            windows = as_strided(
+                plane,
+                shape=(plane.shape[0], plane.shape[1] - n + 1, n),
+                strides=(plane.strides[0], step, step),
+                writeable=True,
+            )
+            self._windows[(k, n)] = windows
+        return windows
+
+    def _noise_rows(self, effects: MapEffects) -> tuple[NDArray[np.float32] | None, int]:
+        """The noise grid and the first network row it covers; (None, net_rows) without
+        noise."""
+        grid = effects.noise
+        if grid is None:
+            return None, self.net_rows
         if grid.ndim != 3 or grid.shape[0] != N_MAPS:
             raise ValueError(f"noise grid must have shape ({N_MAPS}, rows, cols), got {grid.shape}")
-        top = min(max(first_row - self.crop_row, 0), self.net_rows)
-        rows = self.net_rows - top
-        if rows == 0:
-            return
-        for k in range(N_MAPS):
-            up = cv2.resize(grid[k], (self.width, rows), interpolation=cv2.INTER_NEAREST)
-            net[k, top:] += up
+        top = min(max(effects.noise_first_row - self.crop_row, 0), self.net_rows)
+        if top == self.net_rows:
+            return None, self.net_rows
+        return np.asarray(grid, dtype=np.float32), top
 
-    def _draw_blob(self, blob: Blob) -> None:
+    @staticmethod
+    def _noise_plane(grid: NDArray[np.float32], dst: NDArray[np.float32]) -> None:
+        """One map's noise grid stretched (nearest neighbour, as ``cv2.resize``) over ``dst``;
+        copied if it has that size already."""
+        if grid.shape == dst.shape:
+            np.copyto(dst, grid)
+            return
+        (rows, cols), (grid_rows, grid_cols) = dst.shape, grid.shape
+        fy, fx = rows // grid_rows, cols // grid_cols
+        if fy * grid_rows == rows and fx * grid_cols == cols and _power_of_two(fx * fy):
+            # Whole power-of-two cells (2 and 4 px in the scenarios): cv2.resize's nearest
+            # source index floor(i / f) is exact for them, so the block copy is the same.
+            wide = np.repeat(grid, fx, axis=1)
+            dst.reshape(grid_rows, fy, cols)[:] = wide[:, None, :]
+        else:
+            cv2.resize(grid, (cols, rows), dst=dst, interpolation=cv2.INTER_NEAREST)
+
+    def _draw_blob(self, blob: Blob, blur_sigma: float) -> None:
         if not 0 <= blob.map_index < N_MAPS:
             raise ValueError(f"blob map_index must be 0..{N_MAPS - 1}, got {blob.map_index}")
-        hx = int(np.ceil(PROFILE_EXTENT_SIGMA * blob.sx))
-        hy = int(np.ceil(PROFILE_EXTENT_SIGMA * blob.sy))
+        sx, sy, amplitude = blob.sx, blob.sy, blob.amplitude
+        if blur_sigma > 0.0:
+            # Blurring an elliptical Gaussian adds the variances and keeps the volume.
+            sx, sy = float(np.hypot(sx, blur_sigma)), float(np.hypot(sy, blur_sigma))
+            amplitude *= blob.sx * blob.sy / (sx * sy)
+        hx = int(np.ceil(PROFILE_EXTENT_SIGMA * sx))
+        hy = int(np.ceil(PROFILE_EXTENT_SIGMA * sy))
         cx, cy = int(np.rint(blob.x)), int(np.rint(blob.y - self.crop_row))
         y0, y1 = max(cy - hy, 0), min(cy + hy + 1, self.net_rows)
         x0, x1 = (
@@ -348,13 +537,15 @@ class MapRenderer:
         )
         if y1 <= y0 or x1 <= x0:
             return
-        yy = (np.arange(y0, y1) - (blob.y - self.crop_row))[:, None] / blob.sy
-        xx = (np.arange(x0, x1) - blob.x)[None, :] / blob.sx
-        patch = (blob.amplitude * np.exp(-0.5 * (xx * xx + yy * yy))).astype(np.float32)
+        yy = (np.arange(y0, y1) - (blob.y - self.crop_row))[:, None] / sy
+        xx = (np.arange(x0, x1) - blob.x)[None, :] / sx
+        # exp(-(x^2 + y^2) / 2) as the product of its two factors: two 1-D exponentials.
+        patch = ((amplitude * np.exp(-0.5 * yy * yy)) * np.exp(-0.5 * xx * xx)).astype(np.float32)
         pad = 2 * MAX_HALF_WINDOW
         region = self._buf[blob.map_index, y0:y1, x0 + pad : x1 + pad]
+        self._mark(blob.map_index, y0, y1, x0, x1)
+        self._written.append((region, Ellipsis))
         np.maximum(region, patch, out=region)
-        self._fresh[blob.map_index] = False
 
     def _apply_box(self, view: NDArray[np.float32], box: Box) -> None:
         x0 = max(int(np.floor(box.x0)), 0)
@@ -363,6 +554,24 @@ class MapRenderer:
         y1 = min(int(np.ceil(box.y1)) - self.crop_row, self.net_rows)
         if x1 > x0 and y1 > y0:
             view[:, y0:y1, x0:x1] *= np.float32(box.keep)
+
+
+def _power_of_two(n: int) -> bool:
+    return n > 0 and n & (n - 1) == 0
+
+
+def _smooth_rows(values: FloatArray, sigma_rows: float) -> FloatArray:
+    """``values`` (one per row) convolved with a Gaussian of ``sigma_rows`` rows; the first and
+    last values continue beyond the ends (a ridge runs on past the image's bottom edge, and its
+    far end is faded afterwards by the end cap)."""
+    radius = int(np.ceil(PROFILE_EXTENT_SIGMA * sigma_rows))
+    if radius < 1 or values.size < 2:
+        return values
+    k = np.arange(-radius, radius + 1, dtype=np.float64)
+    kernel = np.exp(-0.5 * (k / sigma_rows) ** 2)
+    kernel /= kernel.sum()
+    padded = np.concatenate([np.full(radius, values[0]), values, np.full(radius, values[-1])])
+    return np.convolve(padded, kernel, mode="valid")
 
 
 def _end_cap(

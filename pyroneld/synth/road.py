@@ -111,6 +111,24 @@ class Marking:
         return self.offset + self.slope * (sa - base)
 
 
+def lateral_offsets(markings: Sequence[Marking], s: ArrayLike) -> FloatArray:
+    """Lateral offsets (m) of the centres of ``markings`` at arc lengths ``s``, shape
+    (len(markings), *s.shape): :meth:`Marking.lateral` of each (the same arithmetic, so the
+    same values), in one vectorised expression for a frame's projection."""
+    sa = np.asarray(s, dtype=np.float64)
+    offset = np.array([mk.offset for mk in markings], dtype=np.float64)
+    slope = np.array([mk.slope for mk in markings], dtype=np.float64)
+    base = np.array([mk.s_start if np.isfinite(mk.s_start) else 0.0 for mk in markings])
+    grid = (1,) * sa.ndim
+    out = np.broadcast_to(offset.reshape(-1, *grid), (len(markings), *sa.shape)).copy()
+    tilted = slope != 0.0
+    if tilted.any():
+        # Markings parallel to the centre line keep their offset exactly.
+        t = slope[tilted].reshape(-1, *grid)
+        out[tilted] += t * (sa - base[tilted].reshape(-1, *grid))
+    return out
+
+
 @dataclass(frozen=True)
 class Segment:
     """A clothoid piece of the centre line: curvature goes linearly from ``curvature_start`` to

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pyroneld.synth.camera import CameraModel
-from pyroneld.synth.road import Marking, MarkingStyle, Road
+from pyroneld.synth.road import Marking, MarkingStyle, Road, lateral_offsets
 from pyroneld.synth.vehicle import VehicleState
 
 FloatArray = NDArray[np.float64]
@@ -106,7 +106,7 @@ class ProjectedMarking:
         xl = _edge(self.u_left, self.v_left, run, rf, scale_x, scale_y)
         xr = _edge(self.u_right, self.v_right, run, rf, scale_x, scale_y)
         paint = np.abs(xr - xl)
-        slope = np.gradient(x) if x.size > 1 else np.zeros_like(x)
+        slope = _gradient(x)
         # Drop the far part where the line lies flatter than MAX_SLOPE_PX_PER_ROW (e.g. a curve
         # bending away near the horizon): one centre per row cannot draw it.
         flat = np.nonzero(np.abs(slope) > MAX_SLOPE_PX_PER_ROW)[0]
@@ -167,41 +167,35 @@ def project_markings(
 ) -> list[ProjectedMarking]:
     """Sample and project ``markings`` (road markings or false lines) for one vehicle state.
 
-    Markings without an ``s`` limit share one sampling of the road; limited ones (false lines,
-    road-works paint) are sampled over their own extent.
+    Every marking is sampled on one grid of the road ahead and projected in one vectorised
+    call over (markings, 3 lines, samples); limited ones (false lines, road-works paint) keep
+    the samples within their own extent and are left out with fewer than two.
     """
+    if not markings:
+        return []
     ahead = sample_distances(max_distance)
     s_grid = state.s + ahead
     cx, cy, heading = road.pose(s_grid)
-    sin_h, cos_h = np.sin(heading), np.cos(heading)
-    out: list[ProjectedMarking | None] = [None] * len(markings)
-    # Markings over the whole grid: one vectorised projection of (markings, 3 lines, samples).
-    full = [
-        i for i, mk in enumerate(markings) if not (np.isfinite(mk.s_start) or np.isfinite(mk.s_end))
-    ]
-    if full:
-        d = np.stack([_three_lines(markings[i], s_grid) for i in full])
-        u, v, fwd = _project(state, camera, cx, cy, sin_h, cos_h, d)
-        for n, i in enumerate(full):
-            out[i] = _projected(markings[i], u[n], v[n], fwd[n], s_grid)
+    d = _three_lines(markings, s_grid)
+    u, v, fwd = _project(state, camera, cx, cy, np.sin(heading), np.cos(heading), d)
+    out: list[ProjectedMarking] = []
     for i, mk in enumerate(markings):
-        if out[i] is not None:
+        if not (np.isfinite(mk.s_start) or np.isfinite(mk.s_end)):
+            out.append(_projected(mk, u[i], v[i], fwd[i], s_grid))
             continue
         sel = (s_grid >= mk.s_start) & (s_grid <= mk.s_end)
         if np.count_nonzero(sel) < 2:
             continue
-        s = s_grid[sel]
-        d = _three_lines(mk, s)[None]
-        u, v, fwd = _project(state, camera, cx[sel], cy[sel], sin_h[sel], cos_h[sel], d)
-        out[i] = _projected(mk, u[0], v[0], fwd[0], s)
-    return [pm for pm in out if pm is not None]
+        out.append(_projected(mk, u[i][:, sel], v[i][:, sel], fwd[i][:, sel], s_grid[sel]))
+    return out
 
 
-def _three_lines(mk: Marking, s: FloatArray) -> FloatArray:
-    """Lateral offsets of the centre line and the left and right paint edges, shape (3, N)."""
-    d = mk.lateral(s)
-    half = 0.5 * mk.style.width
-    return np.stack([d, d + half, d - half])
+def _three_lines(markings: Sequence[Marking], s: FloatArray) -> FloatArray:
+    """Lateral offsets of each marking's centre line and left and right paint edges, shape
+    (markings, 3, N)."""
+    d = lateral_offsets(markings, s)[:, None, :]
+    half = np.array([0.5 * mk.style.width for mk in markings])[:, None, None]
+    return np.concatenate([d, d + half, d - half], axis=1)
 
 
 def _project(
@@ -253,8 +247,10 @@ def _visible_run(v: FloatArray) -> slice:
     On the roads this package builds a marking never turns back towards the camera within the
     drawn range; the cut only guards against degenerate geometry.
     """
+    if v.size > 1 and (np.diff(v) < 0.0).all():
+        return slice(0, v.size)  # the usual case: all visible, climbing all the way
     finite = np.isfinite(v)
-    if not np.any(finite):
+    if not finite.any():
         return slice(0, 0)
     first = int(np.argmax(finite))
     tail = v[first:]
@@ -268,14 +264,28 @@ def _edge(
 ) -> FloatArray:
     vv = v[run][::-1] * scale_y
     uu = u[run][::-1] * scale_x
+    if vv.size > 1 and (np.diff(vv) > 0.0).all():
+        return np.interp(rows, vv, uu)  # the usual case: finite and climbing
     ok = np.isfinite(vv)
-    if np.count_nonzero(ok) < 2:
-        return np.full(rows.shape, np.nan)
-    vv, uu = vv[ok], uu[ok]
+    if not ok.all():
+        if np.count_nonzero(ok) < 2:
+            return np.full(rows.shape, np.nan)
+        vv, uu = vv[ok], uu[ok]
     if np.any(np.diff(vv) <= 0.0):
         order = np.argsort(vv, kind="stable")
         vv, uu = vv[order], uu[order]
     return np.interp(rows, vv, uu)
+
+
+def _gradient(x: FloatArray) -> FloatArray:
+    """``np.gradient(x)`` for unit spacing (central differences, one-sided at the ends), without
+    its generic-argument overhead; zeros for fewer than two values."""
+    g = np.zeros_like(x)
+    if x.size > 1:
+        g[1:-1] = (x[2:] - x[:-2]) / 2.0
+        g[0] = x[1] - x[0]
+        g[-1] = x[-1] - x[-2]
+    return g
 
 
 def _no_rows() -> MarkingRows:

@@ -15,6 +15,7 @@ from numpy.typing import DTypeLike, NDArray
 from pyroneld.synth.camera import CameraModel
 from pyroneld.synth.nuisances import (
     FalseLine,
+    NoiseBank,
     Nuisances,
     false_line_map,
     false_lines,
@@ -24,6 +25,7 @@ from pyroneld.synth.nuisances import (
     occluder_box,
     ridge_gain,
     spurious_blobs,
+    uses_noise_bank,
 )
 from pyroneld.synth.render import MapEffects, MapRenderer, Ridge
 from pyroneld.synth.rgb import RgbRenderer
@@ -86,6 +88,7 @@ class Simulator:
     _false: list[FalseLine] = field(init=False, repr=False)
     _lane0: int = field(init=False, repr=False)
     _rgb: RgbRenderer | None = field(init=False, repr=False, default=None)
+    _noise: NoiseBank | None = field(init=False, repr=False, default=None)
 
     def __post_init__(self) -> None:
         road = self.trajectory.road
@@ -147,8 +150,8 @@ class Simulator:
     ) -> SynthFrame:
         """Render frame ``index`` at time ``t`` (s)."""
         state = self.state(t)
-        projected = self.project(state)
         lane = self.road.lane_of(state.d)
+        projected, false = self._project_scene(state, lane)
         assignment = map_markings(self.road, lane)
         truth = frame_truth(
             index,
@@ -160,16 +163,16 @@ class Simulator:
             self.camera.height,
             assignment,
         )
-        maps = self._maps(index, t, state, projected, lane, assignment, dtype)
-        image = self._rgb_image(t, state, projected) if rgb else None
+        maps = self._maps(index, t, state, projected, false, assignment, dtype)
+        image = self._rgb_image(t, state, projected, false) if rgb else None
         return SynthFrame(maps=maps, truth=truth, rgb=image)
 
     def maps(self, index: int, t: float, dtype: DTypeLike = np.uint8) -> NDArray[np.generic]:
         """Only the maps of frame ``index`` (skips the ground truth's polylines)."""
         state = self.state(t)
-        projected = self.project(state)
         lane = self.road.lane_of(state.d)
-        return self._maps(index, t, state, projected, lane, map_markings(self.road, lane), dtype)
+        projected, false = self._project_scene(state, lane)
+        return self._maps(index, t, state, projected, false, map_markings(self.road, lane), dtype)
 
     def _maps(
         self,
@@ -177,7 +180,7 @@ class Simulator:
         t: float,
         state: VehicleState,
         projected: list[ProjectedMarking],
-        lane: int,
+        false: list[tuple[int, ProjectedMarking, float]],
         assignment: tuple[int | None, int | None, int | None, int | None],
         dtype: DTypeLike,
     ) -> NDArray[np.generic]:
@@ -195,7 +198,7 @@ class Simulator:
             if marking_missed(knobs, j, t):
                 gain = knobs.miss_gain * gain
             ridges.append(Ridge(k, rows, gain=gain, style=pm.style))
-        for target, p, false_gain in self._false_projected(state, lane):
+        for target, p, false_gain in false:
             rows = p.rows(sx, sy, rend.crop_row, rend.height)
             ridges.append(Ridge(target, rows, gain=false_gain))
         boxes = []
@@ -207,7 +210,7 @@ class Simulator:
         first_row = max(horizon, float(rend.crop_row))
         blobs = spurious_blobs(knobs, rng, rend.width, first_row, rend.height, rend.sigma_px)
         noise_row = max(int(np.floor(horizon)) - SKY_MARGIN_ROWS, rend.crop_row)
-        noise = noise_field(knobs, rng, rend.width, rend.height - noise_row)
+        noise = self._noise_window(rng, rend.width, rend.height - noise_row)
         effects = MapEffects(
             boxes=tuple(boxes),
             blobs=tuple(blobs),
@@ -217,30 +220,49 @@ class Simulator:
         )
         return rend.render(ridges, effects, dtype)
 
-    def _false_projected(
+    def _noise_window(
+        self, rng: np.random.Generator, width: int, rows: int
+    ) -> NDArray[np.float32] | None:
+        """This frame's additive noise: drawn fresh, or for fine cells a window of the drive's
+        noise bank (nuisances.uses_noise_bank); None when the knob is off."""
+        if self.nuisances.pixel_noise <= 0.0 or rows <= 0:
+            return None
+        if not uses_noise_bank(self.nuisances, width, rows):
+            return noise_field(self.nuisances, rng, width, rows)
+        bank = self._noise
+        if bank is None or (bank.width, bank.rows) != (width, rows):
+            bank = self._noise = NoiseBank(self.nuisances, self.seed, width, rows)
+        return bank.window(rng)
+
+    def _project_scene(
         self, state: VehicleState, lane: int
-    ) -> list[tuple[int, ProjectedMarking, float]]:
-        """False lines in view: (map they fall into, their projection, gain)."""
+    ) -> tuple[list[ProjectedMarking], list[tuple[int, ProjectedMarking, float]]]:
+        """The road's markings (as :meth:`project`) and the false lines in view (the map each
+        falls into, its projection, its gain), projected together in one call."""
+        markings = self.road.markings()
         active = [
             fl
             for fl in self._false
             if fl.marking.s_end >= state.s and fl.marking.s_start <= state.s + self.max_distance
         ]
-        if not active:
-            return []
-        markings = [fl.marking for fl in active]
-        proj = project_markings(self.road, state, self.camera, markings, self.max_distance)
+        every = list(markings) + [fl.marking for fl in active]
+        proj = project_markings(self.road, state, self.camera, every, self.max_distance)
         by_marking = {id(p.marking): p for p in proj}
-        out = []
+        projected = [by_marking[id(mk)] for mk in markings if id(mk) in by_marking]
+        false = []
         for fl in active:
             p = by_marking.get(id(fl.marking))
             target = false_line_map(self.road, state, lane, fl)
             if p is not None and target is not None:
-                out.append((target, p, fl.gain))
-        return out
+                false.append((target, p, fl.gain))
+        return projected, false
 
     def _rgb_image(
-        self, t: float, state: VehicleState, projected: list[ProjectedMarking]
+        self,
+        t: float,
+        state: VehicleState,
+        projected: list[ProjectedMarking],
+        false: list[tuple[int, ProjectedMarking, float]],
     ) -> NDArray[np.uint8]:
         if self._rgb is None:
             self._rgb = RgbRenderer(self.camera, night=self.night, seed=self.seed)
@@ -249,6 +271,5 @@ class Simulator:
             hit = occluder_box(occ, t, self.road, state, self._lane0, self.camera)
             if hit is not None:
                 corners.append(hit[1])
-        lane = self.road.lane_of(state.d)
-        faint = [(p, FALSE_LINE_OPACITY) for _, p, _ in self._false_projected(state, lane)]
+        faint = [(p, FALSE_LINE_OPACITY) for _, p, _ in false]
         return self._rgb.render(self.road, state, projected, occluders=corners, faint=faint)
