@@ -52,9 +52,9 @@ _SALT_WORN = 0x3011
 _SALT_ARROW = 0xA770
 _SALT_SEAM = 0x5EA3
 _SALT_NOISE = 0x4015E
-# Height and width of the noise bank relative to the noise region (NoiseBank): twice, so that a
-# frame's window is one of (rows + 1) x (width + 1).
-NOISE_BANK_SCALE = 2
+# Cells of a noise bank down and across relative to one frame's grid (NoiseBank): three times,
+# so that a frame's window is one of (2 grid rows + 1) x (2 grid columns + 1).
+NOISE_BANK_SCALE = 3
 # Most normal deviates drawn fresh for one frame's noise: 50 000 take numpy ~0.5 ms on this
 # machine (10 ns each, docs/SYNTH.md), an eighth of a frame at 230 frames/s. More (small cells)
 # come from a NoiseBank.
@@ -416,17 +416,17 @@ class NoiseBank:
 
     Fresh noise costs numpy about 10 ns per normal deviate on this machine: 1.6 ms a frame for
     ``noisy``'s 2 px cells (168 000 values), more than all its drawing. Above
-    FRESH_NOISE_MAX_VALUES per frame,
-    one bank per map, NOISE_BANK_SCALE times the noise region's height and width, is drawn once
-    from the drive's seed instead, as independent Gaussian values (standard deviation
-    ``pixel_noise``), one per ``noise_cell_px`` square cell, at pixel resolution; each frame
-    takes the window at an offset drawn from its own random stream (one offset for the four
-    maps, whose banks are independent). Every frame's noise has the distribution of fresh noise,
-    the maps' noise is independent of each other, a frame still depends only on (seed, frame),
-    and frames are shifted windows of one field: one of (rows + 1) x (width + 1) windows,
-    ~170 000 for the default maps, against at most a few thousand frames in a drive
-    (docs/SYNTH.md). The trackers see every frame on its own, and the field's values at a fixed
-    pixel differ from frame to frame.
+    FRESH_NOISE_MAX_VALUES per frame the drive draws, once and from its seed, one bank of
+    independent Gaussian cell values (standard deviation ``pixel_noise``) per map,
+    NOISE_BANK_SCALE times as many cells down and across as one frame's grid; each frame takes
+    the grid-sized window at an offset drawn from its own random stream (one offset for the four
+    maps, whose banks are independent), and the renderer stretches it over the map as it does
+    fresh noise. Every frame's noise has the distribution of fresh noise, with its cells in the
+    same places; the maps' noise is independent of each other; a frame still depends only on
+    (seed, frame). Frames are shifted windows of one field: one of (2 grid rows + 1) x (2 grid
+    columns + 1), 169 000 for ``noisy``'s maps, against at most a few thousand frames in a
+    drive. The trackers see every frame on its own, and the field's values at a fixed pixel
+    differ from frame to frame.
 
     The renderer adds the noise below the horizon only: networks do not fire in the sky (the
     sample's maps are zero down to the horizon, docs/SYNTH.md).
@@ -437,23 +437,22 @@ class NoiseBank:
             raise ValueError("a noise bank needs pixel_noise > 0")
         if width < 1 or rows < 1:
             raise ValueError(f"noise region must be at least 1 x 1 px, got {width}x{rows}")
-        self.width = int(width)
-        self.rows = int(rows)
+        self.width, self.rows = int(width), int(rows)
         c = knobs.noise_cell_px
-        bank_rows, bank_cols = NOISE_BANK_SCALE * self.rows, NOISE_BANK_SCALE * self.width
+        # One frame's grid, as noise_field draws it.
+        self.grid_rows, self.grid_cols = -(-rows // c), -(-width // c)
         rng = np.random.default_rng((seed & 0xFFFFFFFF, _SALT_NOISE))
-        cells = rng.standard_normal((4, -(-bank_rows // c), -(-bank_cols // c)), dtype=np.float32)
-        cells *= np.float32(knobs.pixel_noise)
-        if c > 1:
-            cells = np.repeat(np.repeat(cells, c, axis=1), c, axis=2)
-        self.bank = np.ascontiguousarray(cells[:, :bank_rows, :bank_cols])
+        shape = (4, NOISE_BANK_SCALE * self.grid_rows, NOISE_BANK_SCALE * self.grid_cols)
+        self.bank = rng.standard_normal(shape, dtype=np.float32)
+        self.bank *= np.float32(knobs.pixel_noise)
 
     def window(self, rng: np.random.Generator) -> NDArray[np.float32]:
-        """The noise of one frame: a (4, rows, width) view of the bank at a random offset."""
+        """The noise grid of one frame: a (4, grid rows, grid columns) view of the bank at a
+        random offset."""
         bank_rows, bank_cols = self.bank.shape[1:]
-        oy = int(rng.integers(0, bank_rows - self.rows + 1))
-        ox = int(rng.integers(0, bank_cols - self.width + 1))
-        return self.bank[:, oy : oy + self.rows, ox : ox + self.width]
+        oy = int(rng.integers(0, bank_rows - self.grid_rows + 1))
+        ox = int(rng.integers(0, bank_cols - self.grid_cols + 1))
+        return self.bank[:, oy : oy + self.grid_rows, ox : ox + self.grid_cols]
 
 
 def occluder_box(

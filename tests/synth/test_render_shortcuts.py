@@ -155,29 +155,23 @@ def test_the_folded_blur_is_the_blur_of_the_maps(monkeypatch: pytest.MonkeyPatch
     assert diff.mean() < 0.05
 
 
-def test_noise_bank_is_the_seeds_and_every_window_is_gaussian_cells() -> None:
+def test_noise_bank_is_the_seeds_and_every_window_is_a_grid_of_gaussian_cells() -> None:
     knobs = Nuisances(pixel_noise=0.05, noise_cell_px=2)
     width, rows = 976, 172
     a, b = NoiseBank(knobs, 3, width, rows), NoiseBank(knobs, 3, width, rows)
     assert np.array_equal(a.bank, b.bank)
     assert not np.array_equal(a.bank, NoiseBank(knobs, 4, width, rows).bank)
-    # Twice the region's height and width; 2 x 2 px cells aligned with the bank.
-    assert a.bank.shape == (4, 2 * rows, 2 * width)
-    cells = a.bank.reshape(4, rows, 2, width, 2)
-    assert np.array_equal(cells[:, :, :1, :, :1].repeat(2, 2).repeat(2, 4), cells)
-    values = cells[:, :, 0, :, 0]
-    assert abs(float(values.std()) - 0.05) < 0.001 and abs(float(values.mean())) < 0.001
+    # One frame's grid is 86 x 488 cells of 2 px (as noise_field draws it); the bank holds
+    # three times as many down and across.
+    assert a.bank.shape == (4, 3 * 86, 3 * 488)
+    assert abs(float(a.bank.std()) - 0.05) < 0.001 and abs(float(a.bank.mean())) < 0.001
     # The four maps' banks are independent.
-    flat = values.reshape(4, -1)
-    corr = np.corrcoef(flat)
+    corr = np.corrcoef(a.bank.reshape(4, -1))
     assert np.abs(corr - np.eye(4)).max() < 0.01
     # A frame's window depends on its own random stream only.
-    w0, w0_again, w1 = (
-        a.window(frame_rng(3, 0)),
-        b.window(frame_rng(3, 0)),
-        a.window(frame_rng(3, 1)),
-    )
-    assert w0.shape == (4, rows, width)
+    w0, w0_again = a.window(frame_rng(3, 0)), b.window(frame_rng(3, 0))
+    w1 = a.window(frame_rng(3, 1))
+    assert w0.shape == (4, 86, 488)
     assert np.array_equal(w0, w0_again) and not np.array_equal(w0, w1)
 
 
