@@ -10,10 +10,8 @@ Drawing is vectorised per ridge: for every image row the marking covers, a windo
 around the marking centre gets its Gaussian profile in one numpy expression, written through a
 strided view of the row windows (one block copy per row, not one index per pixel). Buffers are
 allocated once per renderer; only what the previous frame drew is cleared, and only the
-rectangle of a map that can be non-zero is filtered and converted. A Gaussian blur of the maps
-is folded into the ridges' and blobs' profiles (a Gaussian convolved with a Gaussian is a
-Gaussian: the variances add) instead of filtering the maps, unless occluding boxes cut the
-ridges (then the maps are blurred). A frame of four 976 x 351 maps costs 1.5-4 ms on this
+rectangle of a map that can be non-zero (what was drawn, widened by the filters' reach) is
+blurred, filtered and converted. A frame of four 976 x 351 maps costs 1.5-5 ms on this
 machine (docs/SYNTH.md, "Speed"; tests/synth/test_render_shortcuts.py checks each shortcut
 against the plain computation).
 """
@@ -175,8 +173,8 @@ class MapRenderer:
     # Drawing buffer: the network region of each map, MAX_HALF_WINDOW * 2 columns of margin on
     # either side so that row windows never leave it.
     _buf: NDArray[np.float32] = field(init=False, repr=False)
-    # The mean-filtered maps (8-bit output), the blurred maps (blur with occluders) and a map
-    # plus its noise (8-bit output).
+    # The mean-filtered maps (8-bit output), the blurred maps (when a blur is asked for) and a
+    # map plus its noise (8-bit output).
     _net: NDArray[np.float32] = field(init=False, repr=False)
     _blurred: NDArray[np.float32] = field(init=False, repr=False)
     _with_noise: NDArray[np.float32] = field(init=False, repr=False)
@@ -260,23 +258,18 @@ class MapRenderer:
                 raise ValueError(f"ridge map_index must be 0..{N_MAPS - 1}, got {ridge.map_index}")
         noise, noise_top = self._noise_rows(effects)
         self._clear()
-        # A Gaussian blur commutes with drawing Gaussian profiles (the variances add), so it is
-        # folded into them; occluding boxes cut the ridges after drawing, and then the maps
-        # themselves are blurred.
-        fold = 0.0 if effects.boxes else effects.blur_sigma
-        map_blur = effects.blur_sigma if effects.boxes else 0.0
         horizon = self._map_camera.horizon_row()
         for ridge in ridges:
-            self._draw_ridge(ridge, horizon, fold)
+            self._draw_ridge(ridge, horizon)
         for blob in effects.blobs:
-            self._draw_blob(blob, fold)
+            self._draw_blob(blob)
         pad = 2 * MAX_HALF_WINDOW
         view = self._buf[:, :, pad : pad + self.width]
         for box in effects.boxes:
             self._apply_box(view, box)
         out = np.zeros((N_MAPS, self.height, self.width), dt)
         for k in range(N_MAPS):
-            self._finish(k, view[k], out[k, self.crop_row :], noise, noise_top, map_blur)
+            self._finish(k, view[k], out[k, self.crop_row :], noise, noise_top, effects.blur_sigma)
         return out
 
     def _clear(self) -> None:
@@ -303,35 +296,40 @@ class MapRenderer:
         dst: NDArray[Any],
         noise: NDArray[np.float32] | None,
         noise_top: int,
-        map_blur: float,
+        blur_sigma: float,
     ) -> None:
         """Blur (if asked), mean-filter, add noise and scale map ``k`` from the drawing buffer
         ``src`` into the network rows ``dst`` of the output.
 
-        Only the rectangle that can be non-zero is filtered: what was drawn, widened by the mean
-        filter's reach (everything with the Gaussian blur of the maps). Outside it the filtered
-        map is exactly zero, as the zero padding makes it inside the rectangle's own filtering.
+        Only a rectangle that can be non-zero is processed: what was drawn, widened by the
+        filters' reach and one more pixel. Outside it the maps are exactly zero, and inside it
+        each filter gives what it gives on the whole map: the zero margin stands for the zeros
+        beyond, which the blur's mirroring at the rectangle's edges only reflects back, and at
+        the map's own edges the rectangle ends where the map does.
         """
         rows, width = self.net_rows, self.width
         b = self.response.box
-        reach = b // 2
+        ksize = _gaussian_ksize(blur_sigma) if blur_sigma > 0.0 else 1
+        margin = b // 2 + ksize // 2 + (1 if blur_sigma > 0.0 else 0)
         u8 = dst.dtype == np.uint8
         rect: tuple[int, int, int] | None = None  # first row, first and last + 1 column
         box = self._bbox[k]
         if box is not None:
             r0, c0, c1 = box[0], max(box[2], 0), min(box[3], width)
             if c1 > c0:
-                if map_blur > 0.0:
-                    rect = (0, 0, width)
-                else:
-                    rect = (max(r0 - reach, 0), max(c0 - reach, 0), min(c1 + reach, width))
+                rect = (max(r0 - margin, 0), max(c0 - margin, 0), min(c1 + margin, width))
         if rect is None and noise is None:
             return
         base = src  # zero outside what was drawn
         if rect is not None:
             y0, x0, x1 = rect
-            if map_blur > 0.0:
-                cv2.GaussianBlur(src, (0, 0), map_blur, dst=self._blurred)
+            if blur_sigma > 0.0:
+                cv2.GaussianBlur(
+                    src[y0:, x0:x1],
+                    (ksize, ksize),
+                    blur_sigma,
+                    dst=self._blurred[y0:, x0:x1],
+                )
                 base = self._blurred
             if b > 1:
                 target = self._net[k] if u8 else dst
@@ -376,7 +374,7 @@ class MapRenderer:
                 first = min(first, noise_top)
             np.clip(dst[first:], 0.0, 1.0, out=dst[first:])
 
-    def _draw_ridge(self, ridge: Ridge, horizon: float, blur_sigma: float) -> None:
+    def _draw_ridge(self, ridge: Ridge, horizon: float) -> None:
         mr = ridge.rows
         if mr.empty:
             return
@@ -400,28 +398,10 @@ class MapRenderer:
         # pre-compensate so that the peak after filtering is `peak`.
         var_box = (resp.box**2 - 1) / 12.0
         amp *= np.sqrt(1.0 + var_box / var_n)
-        sigma_along = sigma_n
-        if blur_sigma > 0.0:
-            # The blur adds its variance to the ridge's across the line (the peak falls by the
-            # ratio of the standard deviations) and mixes neighbouring rows: a row's response
-            # (dashes, worn paint, the far fade) is drawn constant along the row, and at the
-            # ridge centre the vertical blur averages the rows within blur_sigma * sh /
-            # sqrt(sh^2 + slope^2 blur_sigma^2) (sh: the ridge's horizontal sigma; the middle
-            # row stands for all: the slope of a straight line is the same in every row, and its
-            # width grows steadily down the rows, so the middle row is the median one). The far
-            # end fades over the combined sigma along the line.
-            blur_var = blur_sigma * blur_sigma
-            mid = mr.rows.size // 2
-            sh2 = float(var_h[mid])
-            slope2 = float(mr.slope[mid] ** 2)
-            amp *= np.sqrt(var_n / (var_n + blur_var))
-            var_h = var_h + blur_var * stretch2
-            amp = _smooth_rows(amp, blur_sigma * np.sqrt(sh2 / (sh2 + slope2 * blur_var)))
-            sigma_along = float(np.hypot(sigma_n, blur_sigma))
         sig_h = np.sqrt(var_h)
         rows, x = mr.rows, mr.x
         if rows[0] > crop:
-            rows, x, amp, sig_h = _end_cap(rows, x, amp, sig_h, mr.slope[0], sigma_along)
+            rows, x, amp, sig_h = _end_cap(rows, x, amp, sig_h, mr.slope[0], sigma_n)
         keep = (amp > 0.0) & (rows >= crop)
         if not keep.all():
             rows, x, amp, sig_h = rows[keep], x[keep], amp[keep], sig_h[keep]
@@ -519,14 +499,10 @@ class MapRenderer:
         else:
             cv2.resize(grid, (cols, rows), dst=dst, interpolation=cv2.INTER_NEAREST)
 
-    def _draw_blob(self, blob: Blob, blur_sigma: float) -> None:
+    def _draw_blob(self, blob: Blob) -> None:
         if not 0 <= blob.map_index < N_MAPS:
             raise ValueError(f"blob map_index must be 0..{N_MAPS - 1}, got {blob.map_index}")
         sx, sy, amplitude = blob.sx, blob.sy, blob.amplitude
-        if blur_sigma > 0.0:
-            # Blurring an elliptical Gaussian adds the variances and keeps the volume.
-            sx, sy = float(np.hypot(sx, blur_sigma)), float(np.hypot(sy, blur_sigma))
-            amplitude *= blob.sx * blob.sy / (sx * sy)
         hx = int(np.ceil(PROFILE_EXTENT_SIGMA * sx))
         hy = int(np.ceil(PROFILE_EXTENT_SIGMA * sy))
         cx, cy = int(np.rint(blob.x)), int(np.rint(blob.y - self.crop_row))
@@ -556,22 +532,14 @@ class MapRenderer:
             view[:, y0:y1, x0:x1] *= np.float32(box.keep)
 
 
+def _gaussian_ksize(sigma: float) -> int:
+    """The kernel size ``cv2.GaussianBlur`` picks for float maps when given none: 8 sigma + 1,
+    rounded, made odd."""
+    return int(round(sigma * 8.0 + 1.0)) | 1
+
+
 def _power_of_two(n: int) -> bool:
     return n > 0 and n & (n - 1) == 0
-
-
-def _smooth_rows(values: FloatArray, sigma_rows: float) -> FloatArray:
-    """``values`` (one per row) convolved with a Gaussian of ``sigma_rows`` rows; the first and
-    last values continue beyond the ends (a ridge runs on past the image's bottom edge, and its
-    far end is faded afterwards by the end cap)."""
-    radius = int(np.ceil(PROFILE_EXTENT_SIGMA * sigma_rows))
-    if radius < 1 or values.size < 2:
-        return values
-    k = np.arange(-radius, radius + 1, dtype=np.float64)
-    kernel = np.exp(-0.5 * (k / sigma_rows) ** 2)
-    kernel /= kernel.sum()
-    padded = np.concatenate([np.full(radius, values[0]), values, np.full(radius, values[-1])])
-    return np.convolve(padded, kernel, mode="valid")
 
 
 def _end_cap(

@@ -1,23 +1,21 @@
 """The renderer's shortcuts against the plain computations they stand for.
 
-The renderer filters only the rectangle of a map that can be non-zero, folds a Gaussian blur of
-the maps into the drawn profiles, and takes fine-celled noise from a per-drive bank
-(docs/SYNTH.md, "Speed"). The oracles here are the plain operations written out with OpenCV:
-the 9 x 9 zero-padded mean filter over the whole network region, a Gaussian blur of the maps,
-noise stretched over the map by ``cv2.resize``, clipping and 8-bit rounding.
+The renderer blurs and filters only the rectangle of a map that can be non-zero, stretches noise
+cells by a block copy, and takes fine-celled noise from a per-drive bank (docs/SYNTH.md,
+"Speed"). The oracles here are the plain operations written out with OpenCV: a Gaussian blur
+and the 9 x 9 zero-padded mean filter over the whole network region, noise stretched over the
+map by ``cv2.resize``, clipping and 8-bit rounding.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import Any
 
 import cv2
 import numpy as np
 import pytest
-from numpy.typing import DTypeLike, NDArray
+from numpy.typing import NDArray
 
-from pyroneld.synth import make_scenario
 from pyroneld.synth.camera import CameraModel
 from pyroneld.synth.nuisances import (
     FRESH_NOISE_MAX_VALUES,
@@ -27,7 +25,7 @@ from pyroneld.synth.nuisances import (
     noise_values,
     uses_noise_bank,
 )
-from pyroneld.synth.render import Blob, Box, MapEffects, MapRenderer, ResponseModel, Ridge
+from pyroneld.synth.render import Blob, Box, MapEffects, MapRenderer, ResponseModel
 from pyroneld.synth.road import Marking, MarkingStyle, lateral_offsets
 
 MAP_W, MAP_H = 976, 351
@@ -96,63 +94,17 @@ def test_noise_is_added_after_the_filter_then_clipped_and_rounded(cell: int, dty
     assert np.count_nonzero(got[2, :first_row]) == 0 and np.count_nonzero(got[2, first_row:]) > 0
 
 
-def test_blur_with_occluders_is_a_gaussian_blur_of_the_maps_then_the_filter() -> None:
+@pytest.mark.parametrize("boxes", [(), (Box(400.0, 250.0, 600.0, 351.0, keep=0.0),)])
+def test_blur_is_a_gaussian_blur_of_the_whole_maps_then_the_filter(boxes: tuple[Box, ...]) -> None:
     sigma = 1.5
-    car = Box(400.0, 250.0, 600.0, 351.0, keep=0.0)
-    drawn = _render(1, MapEffects(blobs=BLOBS, boxes=(car,)))
+    drawn = _render(1, MapEffects(blobs=BLOBS, boxes=boxes))
     blurred = np.zeros_like(drawn)
     for k in range(4):
         blurred[k, CROP_ROW:] = cv2.GaussianBlur(
             np.ascontiguousarray(drawn[k, CROP_ROW:]), (0, 0), sigma
         )
-    got = _render(BOX, MapEffects(blobs=BLOBS, boxes=(car,), blur_sigma=sigma))
+    got = _render(BOX, MapEffects(blobs=BLOBS, boxes=boxes, blur_sigma=sigma))
     assert np.abs(got - _mean_filter(blurred)).max() < 1e-6
-
-
-def test_the_folded_blur_is_the_blur_of_the_maps(monkeypatch: pytest.MonkeyPatch) -> None:
-    # A box that hides nothing makes the renderer blur the maps themselves; without it the blur
-    # is folded into the ridges' and blobs' profiles. Same drive, same ridges.
-    sc = make_scenario("lane_keeping")
-    sim = sc.simulator
-    nowhere = Box(-50.0, -50.0, -10.0, -10.0, keep=0.0)
-    rend = sim.renderer
-    orig = rend.render
-    captured: list[Sequence[Ridge]] = []
-
-    def capture(
-        ridges: Sequence[Ridge], effects: MapEffects | None = None, dtype: DTypeLike = np.uint8
-    ) -> NDArray[np.generic]:
-        captured.append(list(ridges))
-        return orig(ridges, effects, dtype)
-
-    monkeypatch.setattr(rend, "render", capture)
-    sim.maps(40, sc.time(40))
-    ridges = captured[0]
-    blobs = (Blob(1, 300.0, 300.0, 6.0, 9.0, 0.6), Blob(2, 700.0, 260.0, 5.0, 5.0, 0.5))
-
-    def maps(effects: MapEffects) -> NDArray[np.float32]:
-        return np.asarray(orig(ridges, effects, np.float32), dtype=np.float32)
-
-    folded = maps(MapEffects(blobs=blobs, blur_sigma=1.5))
-    blurred = maps(MapEffects(blobs=blobs, blur_sigma=1.5, boxes=(nowhere,)))
-    sharp = maps(MapEffects(blobs=blobs))
-    # The blur of the maps mirrors them at the bottom edge (OpenCV's default border), where a
-    # sloping ridge meets its mirror image; the folded profiles run on past the edge instead.
-    # Compare above the blur's reach of the edge.
-    above = MAP_H - 1 - int(np.ceil(4 * 1.5))
-    diff = np.abs(folded - blurred)[:, :above] * 255.0
-    # Peaks fall with the blur, by the same amount both ways.
-    for k in range(4):
-        assert abs(folded[k, :above].max() - blurred[k, :above].max()) < 0.002
-    assert folded[1:3].max() < sharp[1:3].max() - 0.02
-    # In 8-bit levels: the ridges' far ends, within 10 rows of the horizon, where the response
-    # changes from row to row, differ most (measured: 11.5 levels); below, a blob over a ridge
-    # (the maximum of two blurred profiles against the blur of their maximum; 6.2); on average
-    # a fiftieth of a level (0.018).
-    far_end = int(sim.map_camera.horizon_row()) + 10
-    assert diff[:, :far_end].max() < 16.0
-    assert diff[:, far_end:].max() < 8.0
-    assert diff.mean() < 0.05
 
 
 def test_noise_bank_is_the_seeds_and_every_window_is_a_grid_of_gaussian_cells() -> None:

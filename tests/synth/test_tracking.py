@@ -72,10 +72,11 @@ def test_both_trackers_beat_the_raw_network_output(
 
 # Where RONELDv2 is at least as accurate as RONELD at every reported threshold, for every seed
 # measured (docs/EVALUATION.md): the degraded network of an unfamiliar road (where the paper
-# finds tracking helps most, its cross-dataset test), night, and road works. On `noisy` and, at
-# IoU 0.5, on `occlusion`, RONELD is ahead; docs/EVALUATION.md reports those figures and, for
-# `occlusion`, the cause (lanes left at IoU 0.50 by a car hiding their far end, tipped below it by
-# the variance step's hill climb at the map's dimmed bottom rows).
+# finds tracking helps most, its cross-dataset test), night, and road works. On `noisy` the sign
+# changes from seed to seed and at IoU 0.5 on `occlusion` RONELD is ahead; docs/EVALUATION.md
+# reports those figures and, for `occlusion`, the cause (lanes left at IoU 0.50 by a car hiding
+# their far end, tipped below it by the variance step's hill climb at the map's dimmed bottom
+# rows).
 V2_AT_LEAST_AS_ACCURATE = ("unfamiliar_road", "night", "roadworks")
 
 
