@@ -9,8 +9,10 @@ tracker's ego-left and ego-right lanes are the new lane's markings is counted.
 When the network misses the crossed marking (``*_missed`` scenarios), the frames are also
 counted from the marking's return to the maps.
 
-``python -m pyroneld.synth.evaluate [--seeds N] [--lane-change-speeds V,...] [NAME ...]`` prints
-the tables that docs/EVALUATION.md ("Synthetic scenarios") quotes.
+``python -m pyroneld.synth.evaluate [--seeds N] [--lane-change-speeds V,...] [--ablate KNOB=V,...]
+[--per-seed] [NAME ...]`` prints the tables that docs/EVALUATION.md ("Synthetic scenarios")
+quotes. ``--ablate`` adds RONELDv2 variants, spelled as for ``pyroneld eval``
+(:func:`pyroneld.methods.parse_ablation`), e.g. ``--ablate weighting=linear``.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from numpy.typing import NDArray
 from pyroneld import Tracker
 from pyroneld.baseline import original_ego_lanes
 from pyroneld.culane import ImageSize
+from pyroneld.methods import MethodError, MethodSpec, parse_ablation
 from pyroneld.metrics import REPORT_THRESHOLDS, LaneMetric, iou_matrix, truth_to_map
 from pyroneld.synth.culane_writer import exist_flags
 from pyroneld.synth.scenario import Scenario
@@ -114,14 +117,24 @@ def _side_iou(
     return out[0], out[1]
 
 
-def run(scenario: Scenario, methods: Sequence[str] = METHODS) -> ScenarioResult:
-    """Feed every frame of ``scenario`` to each method and score it."""
+def run(
+    scenario: Scenario,
+    methods: Sequence[str] = METHODS,
+    variants: Sequence[MethodSpec] = (),
+) -> ScenarioResult:
+    """Feed every frame of ``scenario`` to each method and to each tracker variant (scored
+    under the variant's label) and score it."""
     unknown = sorted(set(methods) - set(METHODS))
     if unknown:
         raise ValueError(f"unknown methods {unknown}; known: {list(METHODS)}")
     camera = ImageSize(scenario.camera.width, scenario.camera.height)
     size = ImageSize(*scenario.map_size)
     trackers = {m: Tracker(preset=m) for m in methods if m in PRESETS}
+    for v in variants:
+        if v.preset is None or v.label in trackers:
+            raise ValueError(f"variant {v.label!r}: not a tracker, or a duplicate label")
+        trackers[v.label] = Tracker(preset=v.preset, **dict(v.knobs))
+    methods = [*methods, *(v.label for v in variants)]
     res = ScenarioResult(scenario.name, scenario.seed, scenario.fps)
     res.metrics = {m: LaneMetric() for m in methods}
     sides: dict[str, list[tuple[float, float]]] = {m: [] for m in methods}
@@ -153,9 +166,11 @@ def run(scenario: Scenario, methods: Sequence[str] = METHODS) -> ScenarioResult:
     return res
 
 
-def evaluate(names: Sequence[str], seeds: Sequence[int]) -> list[ScenarioResult]:
-    """Run every named scenario for every seed."""
-    return [run(make_scenario(n, seed=s)) for n in names for s in seeds]
+def evaluate(
+    names: Sequence[str], seeds: Sequence[int], variants: Sequence[MethodSpec] = ()
+) -> list[ScenarioResult]:
+    """Run every named scenario for every seed (the three methods and any ``variants``)."""
+    return [run(make_scenario(n, seed=s), variants=variants) for n in names for s in seeds]
 
 
 def pooled(results: Sequence[ScenarioResult], name: str, method: str) -> LaneMetric:
@@ -198,6 +213,22 @@ def _print_sweep(sweep: Sequence[tuple[float, ScenarioResult]]) -> None:
         print(f"  {v:g} m/s ({', '.join(f'{r.name} {r.seed}' for r in runs)}): {'; '.join(cells)}")
 
 
+def _print_rows(
+    results: Sequence[ScenarioResult], names: Sequence[str], methods: Sequence[str], per_seed: bool
+) -> None:
+    """One row per scenario and method (pooled over the seeds, then each seed if asked)."""
+    thresholds = "".join(f"@{t:g}".rjust(8) for t in REPORT_THRESHOLDS)
+    print(f"\n{'scenario':26s} {'method':34s} {'seed':>6s}{thresholds}")
+    for n in names:
+        for m in methods:
+            runs = [("all", pooled(results, n, m))]
+            if per_seed:
+                runs += [(str(r.seed), r.metrics[m]) for r in results if r.name == n]
+            for seed, met in runs:
+                cells = "".join(f"{met.accuracy(t):8.3f}" for t in REPORT_THRESHOLDS)
+                print(f"{n:26s} {m:34s} {seed:>6s}{cells}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
@@ -212,7 +243,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         help="also sweep lane changes with the crossed marking missed over these lateral "
         "speeds (m/s, comma-separated, e.g. 0.5,0.7,0.9)",
     )
+    ap.add_argument(
+        "--ablate",
+        action="append",
+        default=[],
+        metavar="KNOB=V1,V2",
+        help="also run RONELDv2 with KNOB set to each value (repeatable; e.g. use_variance=off, "
+        "weighting=linear, alpha=0.25,1)",
+    )
+    ap.add_argument("--per-seed", action="store_true", help="also print the accuracy of every seed")
     args = ap.parse_args(argv)
+    try:
+        variants = [v for text in args.ablate for v in parse_ablation(text)]
+    except MethodError as error:
+        ap.error(str(error))
     try:
         speeds = [float(v) for v in args.lane_change_speeds.split(",") if v.strip()]
     except ValueError:
@@ -227,7 +271,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         *MISSED_LANE_CHANGE_SCENARIOS,
     ]
     seeds = list(range(args.seeds))
-    results = evaluate(names, seeds)
+    results = evaluate(names, seeds, variants)
     head = " ".join(f"{m}@{t:g}".rjust(14) for m in METHODS for t in REPORT_THRESHOLDS)
     print(f"{'scenario':26s} {head}")
     for n in names:
@@ -236,6 +280,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             met = pooled(results, n, m)
             cells += [f"{met.accuracy(t):14.3f}" for t in REPORT_THRESHOLDS]
         print(f"{n:26s} {' '.join(cells)}")
+    if variants or args.per_seed:
+        _print_rows(results, names, [*METHODS, *(v.label for v in variants)], args.per_seed)
     changes = [r for r in results if r.lane_change_frame is not None]
     if changes:
         print(
