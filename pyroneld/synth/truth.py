@@ -13,7 +13,7 @@ markings; ``departure_rate_left == -d(dlc_left)/dt`` up to the tyre's turn about
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
@@ -189,15 +189,9 @@ def frame_truth(
         ego_left=lanes[pos.lane_index],
         ego_right=lanes[pos.lane_index + 1],
         map_markings=map_markings,
-        lane_index=pos.lane_index,
         n_lanes=road.n_lanes,
-        lateral_offset=pos.lateral_offset,
-        lane_width=pos.lane_width,
-        lane_width_inner=pos.lane_width_inner,
-        dlc_left=pos.dlc_left,
-        dlc_right=pos.dlc_right,
-        departure_rate_left=pos.departure_rate_left,
-        departure_rate_right=pos.departure_rate_right,
+        # lane_index, lateral_offset, lane widths, DLCs and rates of departure: as computed.
+        **asdict(pos),
         lateral_velocity=state.lateral_velocity,
         heading=state.heading,
         speed=state.speed,
