@@ -13,7 +13,7 @@ VPIP := $(VENV)/bin/pip
 LIB_SRCS := $(sort $(wildcard libroneld/src/*.c))
 LIB_HDRS := $(wildcard libroneld/include/*.h) $(wildcard libroneld/src/*.h)
 
-# Strict flags: the library must build warning-free with gcc and clang (issue 2).
+# Strict flags: the library must build warning-free with gcc and clang.
 STRICT_CFLAGS := -std=c99 -Wall -Wextra -pedantic -Wconversion -Wdouble-promotion -Wshadow \
                  -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wvla -Werror
 HOST_CFLAGS ?= -O2 -g

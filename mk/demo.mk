@@ -1,4 +1,4 @@
-# mk/demo.mk - the lane departure warning demo (issue 5; docs/LDW.md).
+# mk/demo.mk - the lane departure warning demo (docs/LDW.md).
 #   make demo          the default drive (~1 minute through pyroneld.synth's named scenarios)
 #                      into $(DEMO_OUT)/: ldw_demo.mp4, ldw_report.png, ldw_can.log, summary.json
 #                      and camera.json, with the summary table in the terminal. CAN frames go to

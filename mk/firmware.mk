@@ -1,4 +1,4 @@
-# mk/firmware.mk - the embedded proof of libroneld (issue 7; docs/EMBEDDED.md).
+# mk/firmware.mk - the embedded proof of libroneld (docs/EMBEDDED.md).
 #   make firmware         cross-build build/cortex-m4f/libroneld.a and build/cortex-m7/libroneld.a
 #                         and fail on heap use, double precision, .text > 16 KiB,
 #                         sizeof(roneld_tracker_t) > 8 KiB or stack > 1 KiB; prints a footprint table
@@ -32,7 +32,7 @@ FW_INC := $(LIB_CPPFLAGS) -Ifirmware -Itools/embedded -Ibuild/golden
 FW_HARNESS := firmware/startup.c firmware/semihost.c
 FW_TEST_SRCS := $(FW_HARNESS) firmware/stack_meter.c firmware/golden_run.c firmware/test_main.c
 FW_HARNESS_HDRS := $(wildcard firmware/*.h)
-# Budgets of issue 7; docs/EMBEDDED.md keeps the table.
+# Budgets of an ECU integration; docs/EMBEDDED.md keeps the table.
 FW_BUDGET_TEXT := 16384
 FW_BUDGET_TRACKER := 8192
 FW_BUDGET_STACK := 1024

@@ -1,5 +1,5 @@
-# mk/vcan.mk - python-can's socketcan path on a real kernel's vcan0, in QEMU (issue 6;
-# tools/vcan_vm/README.md). This machine's kernel has no CAN, so Debian's stock kernel boots
+# mk/vcan.mk - python-can's socketcan path on a real kernel's vcan0, in QEMU
+# (tools/vcan_vm/README.md). This machine's kernel has no CAN, so Debian's stock kernel boots
 # under QEMU on this machine's own root (read-only over virtio-9p).
 #   make test-vcan            the VM tests (tests/vcan): frames sent on vcan0 by a stand-in
 #                             python-can sender and by ldw-demo (socketcan)

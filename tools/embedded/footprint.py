@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Footprint, stack and call-graph checks of a cross-built libroneld (issue 7).
+"""Footprint, stack and call-graph checks of a cross-built libroneld against its budgets.
 
 Run by ``make firmware`` once per target. Reads the archive, the compiler's
 ``-fstack-usage`` (.su) and ``-fcallgraph-info=su`` (.ci) files next to its
@@ -296,7 +296,7 @@ def main(argv: list[str] | None = None) -> int:
     externals = sorted(n for n in reached if not graph[n].exact)
 
     lines = [
-        f"footprint of libroneld for {args.arch} (budgets of issue 7)",
+        f"footprint of libroneld for {args.arch} (budgets of docs/EMBEDDED.md)",
         f"  {'item':<34}{'bytes':>8}{'budget':>9}",
         f"  {'code (.text)':<34}{sizes['text']:>8}",
         f"  {'constants (.rodata)':<34}{sizes['rodata']:>8}",

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Worst-case cost of roneld_process() per frame, in instructions (issue 7).
+"""Worst-case cost of roneld_process() per frame, in instructions, against its bound.
 
 Runs ``tools/embedded/worst_case.c`` under ``valgrind --tool=callgrind`` on
 typical frames (synthetic drives, and the CULane sample when present) and on
@@ -38,7 +38,7 @@ C_PIX = 8  # per map element (threshold pass + point extraction)
 C_WALK = 60  # per bilinear sample the variance walk may take
 C_FIXED = 100_000  # fits, curve test, weights, output: per frame
 C_TRACK = 50  # per (detection or track) x track pair: matching, cache, selection
-MAX_RATIO = 3.0  # issue 7: adversarial frames within 3x of a typical frame
+MAX_RATIO = 3.0  # adversarial frames within 3x of a typical frame
 MAX_POINTS = 20  # RONELD_MAX_POINTS default (roneld_limits.h)
 CACHE = 32  # RONELD_MAX_TRACKS default = cache capacity of the default config
 LIMIT_DIVISOR = 32  # search limit W / 32 (spec 2.5, roneld_config_t.search_limit_ratio)

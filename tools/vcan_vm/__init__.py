@@ -1,5 +1,5 @@
 """vcan_vm: boot Debian's stock kernel in QEMU on this machine's own root and run a command
-against a real kernel's vcan0 (issue 6).
+against a real kernel's vcan0.
 
 Host side: kernel (fetch + unpack + depmod + vmlinux), initramfs (busybox + virtio/9p modules),
 qemu (command line and accelerator choice), vm (one run, end to end), run_vm (the CLI).

@@ -4,7 +4,7 @@ Sends a deterministic sequence of frames through can.Bus (by default socketcan o
 covering standard and extended ids and every classic payload length 0-8, logs each frame that
 was sent with can.Logger (candump -L format), and prints a one-line JSON report
 {"sent": N, "failed": M, "log": PATH} on stdout. A send that raises can.CanError is counted as a
-failure and the run goes on, like the LDW demo must do (issue 5).
+failure and the run goes on, like the LDW demo must do.
 
 Usage: can_sender.py --interface socketcan --channel vcan0 --count 50 --log OUT.log
 """

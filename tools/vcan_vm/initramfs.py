@@ -1,6 +1,6 @@
 """Build the vcan VM's tiny initramfs: a static busybox, the modules, and init.sh as /init.
 
-Debian's kernel has virtio and 9p as modules (issue 6), so they must be loaded before the host
+Debian's kernel has virtio and 9p as modules, so they must be loaded before the host
 root can be mounted. The archive is an uncompressed newc cpio (the kernel's initramfs format,
 Documentation/driver-api/early-userspace/buffer-format.rst), written by GNU cpio, and is cached
 by a digest of everything that goes into it.
@@ -18,7 +18,7 @@ from pathlib import Path
 from vcan_vm.kernel import Kernel, find_tool, module_load_order
 
 #: Modules /init loads, in this order after dependency expansion: the virtio PCI transport,
-#: the 9p transport over virtio, and the 9p file system (issue 6, "Facts established"); and
+#: the 9p transport over virtio, and the 9p file system; and
 #: overlayfs, for a writable /tmp over the host's read-only one.
 BOOT_MODULES = ["virtio_pci", "9pnet_virtio", "9p", "overlay"]
 

@@ -26,7 +26,7 @@ CAPTURE_FILES = {CANDUMP: "candump.log", PYTHON_CAN: "python-can-receiver.log"}
 class Timeouts:
     """Guest-side limits in seconds; each one, when hit, is reported in result.json.
 
-    Under TCG `import can` alone takes about 4 s (issue 6), so the limits are tens of seconds.
+    Under TCG `import can` alone takes about 4 s, so the limits are tens of seconds.
     """
 
     setup_s: float = 30.0  # each modprobe / ip step

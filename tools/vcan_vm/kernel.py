@@ -1,6 +1,6 @@
 """Fetch and prepare Debian's stock kernel for the vcan VM, in a cache folder, never in /boot.
 
-Steps (issue 6, "Facts established"): resolve the linux-image-amd64 metapackage to its real
+Steps: resolve the linux-image-amd64 metapackage to its real
 package with apt-cache, `apt-get download` it, `dpkg -x` it into the cache, `depmod -b` the
 unpacked tree (the .deb ships no modules.dep), and extract the uncompressed ELF vmlinux from the
 bzImage (QEMU boots an ELF with a PVH note directly, skipping the real-mode decompressor).

@@ -2,7 +2,7 @@
 
 /proc/net/can/rcvlist_all lists, per device, the raw sockets whose filter passes every frame
 (can_id 0 / mask 0: candump's and python-can's default). A receiver appears there once its
-socket is bound, which is the moment it can no longer miss a frame (issue 6: wait for it, or the
+socket is bound, which is the moment it can no longer miss a frame (wait for it, or the
 first frames are lost). Format (net/can/proc.c, can_rcvlist_proc_show): a header line per
 receive list, then per entry "  device can_id can_mask function userdata matches ident".
 """

@@ -1,7 +1,7 @@
 """The QEMU command line of the vcan VM, and the choice of accelerator.
 
 KVM only where the CPU has hardware virtualisation (vmx or svm among /proc/cpuinfo's flags):
-issue 6 found a /dev/kvm without it that cannot run a stock kernel. Otherwise TCG with QEMU's
+A machine can have a /dev/kvm without it that cannot run a stock kernel. Otherwise TCG with QEMU's
 "max" CPU model and one vCPU (two were slower under TCG): the guest runs this machine's own
 Python stack, and numpy 2.x needs x86-64-v2 instructions that the plain qemu64 model lacks
 (`import numpy` dies on an illegal instruction there). Firmware: QEMU's small qboot, which
@@ -17,7 +17,7 @@ from pathlib import Path
 
 QEMU = "qemu-system-x86_64"
 QBOOT_ROM = Path("/usr/share/qemu/qboot.rom")
-#: Guest memory (MiB): the host's Python with python-can under a 1 GiB guest (issue 6).
+#: Guest memory (MiB): the host's Python with python-can under a 1 GiB guest.
 MEMORY_MIB = 1024
 #: 9p mount tags, the names /init (init.sh) mounts.
 ROOT_TAG = "hostroot"
