@@ -3,6 +3,12 @@
  * reads every map element once (a maximum), written and compiled like
  * libroneld's own scanning kernels (-O3, AVX2 chosen at load time on x86-64),
  * so that "core / floor" measures the design, not the compiler flags.
+ *
+ * Its two loops are the same as libroneld's row-maximum loops
+ * (libroneld/src/roneld_rowmax.h) on purpose, not by copy-and-forget: the
+ * floor is the yardstick the library is measured against, so it must not
+ * change when the library's kernels do, and pyroneld uses only libroneld's
+ * public headers, never its private ones.
  */
 #include <stddef.h>
 #include <stdint.h>

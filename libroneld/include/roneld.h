@@ -23,10 +23,14 @@
  *
  * Conventions: pixel coordinates with the origin at the centre of the top-left
  * map pixel, x to the right (columns), y downwards (rows). Confidences are
- * normalised to [0, 1] whatever the input type. Every function returns a
- * roneld_status_t; on an error nothing that the caller passed in has been
- * changed: not the output structs, not the tracker's state (only its
- * per-frame scratch, which holds nothing between frames).
+ * normalised to [0, 1] whatever the input type. Every function that can fail
+ * returns a roneld_status_t, and its comment lists the codes; on an error
+ * nothing that the caller passed in has been changed: not the output structs,
+ * not the tracker's state (only its per-frame scratch, which holds nothing
+ * between frames). The functions that cannot fail return their value:
+ * roneld_status_str(), roneld_tracker_track_count() (0 for a bad tracker) and,
+ * in roneld_stages.h, the Hesse conversions, the lane distance and the merge
+ * share.
  *
  * Thread-safety: no global mutable state. Distinct trackers may be used from
  * distinct threads; one tracker must not be used by two threads at once.
@@ -189,11 +193,13 @@ typedef struct roneld_point_s {
 /* A lane as reported to the caller. */
 typedef struct roneld_lane_s {
     float r;           /* Hesse normal form x*cos(theta) + y*sin(theta) = r: r in px (signed) */
-    float theta;       /* rad, in (-pi/2, pi/2] */
+    float theta;       /* rad, in (-pi/2, pi/2) */
     float a;           /* the same line as x = a*y + b: px per row */
     float b;           /* px */
     float top_y;       /* drawn extent: top row (px, fractional), <= bottom_y */
-    float bottom_y;    /* drawn extent: bottom row, H - 1 */
+    float bottom_y;    /* drawn extent: bottom row (px): H - 1 for a straight lane of a */
+                       /* result; else (drawn_as_curve, roneld_lane_build(), */
+                       /* roneld_tracker_track()) the row of the lane's bottom point */
     float sigma;       /* lane standard deviation (RMS of point sigmas), px */
     float confidence;  /* RMS of point confidences, [0, 1] */
     float weight;      /* tracking weight (spec 2.7), >= 0 */

@@ -2,9 +2,10 @@
  * roneld_stages.h - the steps of the RONELD/RONELDv2 pipeline as functions of
  * their own, for tests with known answers, research and ablations.
  *
- * roneld_process() is built from exactly these functions; calling them one by
- * one on a frame gives the same intermediate values it uses. None of them
- * keeps state. Section numbers refer to docs/ALGORITHM.md.
+ * roneld_process() runs the same steps: each function here checks its
+ * arguments and then runs the code roneld_process() runs (or is that code),
+ * so calling them one by one on a frame gives the intermediate values it
+ * uses. None of them keeps state. Section numbers refer to docs/ALGORITHM.md.
  */
 #ifndef RONELD_STAGES_H
 #define RONELD_STAGES_H

@@ -8,32 +8,22 @@
 #include <string.h>
 
 #include "roneld_internal.h"
+#include "roneld_rowmax.h"
 
 /* Sign bit of a float: cleared so that -0.0 compares as 0 in the bit patterns. */
-#define EXTRACT_ABS_MASK 0x7FFFFFFFUL
+#define EXTRACT_ABS_MASK 0x7FFFFFFFU
 
-/* Largest value of a contiguous 8-bit segment. */
+/* Largest value of a contiguous 8-bit segment (the dispatched copy of the loop). */
 RONELD_KERNEL static uint8_t extract_max_u8(const uint8_t *p, uint32_t n)
 {
-    uint8_t m = 0U;
-    for (uint32_t i = 0U; i < n; ++i) {
-        m = p[i] > m ? p[i] : m;
-    }
-    return m;
+    return roneld_rowmax_u8(p, n);
 }
 
-/* Largest bit pattern of a contiguous segment of valid probabilities (>= 0):
- * the order of non-negative floats' bits is their numeric order. */
+/* Largest bit pattern of a contiguous segment of valid probabilities (>= 0),
+ * the sign cleared so that -0.0 counts as 0. */
 RONELD_KERNEL static uint32_t extract_max_f32(const float *p, uint32_t n)
 {
-    uint32_t m = 0U;
-    for (uint32_t i = 0U; i < n; ++i) {
-        uint32_t u;
-        (void)memcpy(&u, &p[i], sizeof(u));
-        u &= EXTRACT_ABS_MASK;
-        m = u > m ? u : m;
-    }
-    return m;
+    return roneld_rowmax_f32_bits(p, n, EXTRACT_ABS_MASK);
 }
 
 /* Elements of a contiguous float segment tested together by extract_find_f32. */
@@ -81,11 +71,7 @@ static float extract_seg_max(const roneld_maps_t *maps, uint32_t k, uint32_t r, 
         if (cs == 1U) {
             return (float)extract_max_u8(p, n);
         }
-        uint8_t m = 0U;
-        for (uint32_t i = 0U; i < n; ++i) {
-            m = p[(size_t)i * cs] > m ? p[(size_t)i * cs] : m;
-        }
-        return (float)m;
+        return (float)roneld_rowmax_u8_strided(p, n, cs);
     }
     const float *p = (const float *)maps->data + off;
     if (cs == 1U) {
@@ -94,6 +80,9 @@ static float extract_seg_max(const roneld_maps_t *maps, uint32_t k, uint32_t r, 
         (void)memcpy(&v, &bits, sizeof(v));
         return v;
     }
+    /* compared as floats, not as bit patterns: the stage function
+     * roneld_extract_points() takes maps whose values were not checked, and a
+     * NaN must lose every comparison here as it always has */
     float m = 0.0f;
     for (uint32_t i = 0U; i < n; ++i) {
         m = p[(size_t)i * cs] > m ? p[(size_t)i * cs] : m;
@@ -221,8 +210,8 @@ static uint32_t extract_scan(const roneld_maps_t *maps, uint32_t map, const rone
     return n;
 }
 
-uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,
-                             roneld_work_t *work)
+uint32_t roneld_extract_points_unchecked(const roneld_maps_t *maps, uint32_t map,
+                                         const roneld_scan_t *scan, roneld_work_t *work)
 {
     uint32_t n = extract_scan(maps, map, scan, work->x, work->y, work->c, 1U, RONELD_MAX_POINTS);
     /* a block of H/20 rows plus one skipped row per point: at most 20 points */
@@ -231,26 +220,6 @@ uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, const rone
         work->s[i] = 0.0f;
     }
     return n;
-}
-
-roneld_status_t roneld_stage_scan(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
-                                  roneld_scan_t *scan)
-{
-    roneld_status_t st = roneld_maps_check(maps);
-    if (st != RONELD_OK) {
-        return st;
-    }
-    if (map >= maps->count) {
-        return RONELD_ERR_MAP_COUNT;
-    }
-    if (!(threshold_raw > 0.0f) || !(threshold_raw <= FLT_MAX)) {
-        return RONELD_ERR_ARG;
-    }
-    scan->threshold_raw = threshold_raw;
-    scan->threshold = 0.0f;
-    scan->row_skip = 0U;
-    scan->rowmax = NULL; /* no row bounds: every row is read */
-    return RONELD_OK;
 }
 
 roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map, float threshold_raw,

@@ -1,7 +1,22 @@
 /*
- * roneld_internal.h - helpers shared by the library's source files: map
- * element access, bilinear sampling, point quantisation, math constants and
- * the internal assertion macro. Not installed; not part of the API.
+ * roneld_internal.h - what the library's source files share: map element
+ * access, point quantisation, constants, the internal assertion macro, and
+ * the prototypes of the functions one file defines for another (each listed
+ * with the file that owns it). Not installed; not part of the API.
+ *
+ * Naming rule:
+ * - roneld_<step>_<verb>: a public function checks every argument and
+ *   returns a roneld_status_t (unless it cannot fail: then it returns its
+ *   value). Its twin that does the same work on arguments the caller has
+ *   already checked, and that roneld_process() calls, has the same name with
+ *   `_unchecked` appended (roneld_threshold -> roneld_threshold_unchecked);
+ *   a twin may take working buffers the public function keeps to itself.
+ * - Every other function declared here trusts its arguments too (it is only
+ *   called from inside the library) and has no suffix.
+ * - `_f32`: the function's inputs and outputs are plain single-precision
+ *   values or arrays of them (CMSIS-DSP's convention), not library structs;
+ *   a twin keeps it (roneld_weight_next_f32_unchecked).
+ * - static helpers are <file>_<noun>[_<verb>] (lane_remove, cache_victim).
  */
 #ifndef RONELD_INTERNAL_H
 #define RONELD_INTERNAL_H
@@ -74,6 +89,8 @@ static inline int roneld_map_inside(const roneld_maps_t *maps, float x, float y)
            y <= (float)(maps->height - 1U);
 }
 
+/* ---- roneld_maps.c ---- */
+
 /* Bilinear sample at (x, y), which must be inside (roneld_map_inside). */
 float roneld_map_bilinear(const roneld_maps_t *maps, uint32_t map, float x, float y);
 
@@ -95,6 +112,11 @@ static inline float roneld_unq16(uint16_t q, float scale)
     return (float)q / scale;
 }
 
+/* ---- roneld_math.c: small numerical helpers ---- */
+
+/* sin and cos of x (rad), about 1 ulp for |x| <= 1e5; (0, 1) beyond or for NaN. */
+void roneld_sincos_f32(float x, float *s_out, float *c_out);
+
 /* Root mean square of n values (0 for n == 0). */
 float roneld_rms_f32(const float *v, uint32_t n);
 
@@ -110,11 +132,16 @@ typedef struct roneld_scan_s {
     const uint8_t *rowmax; /* bounds per pair of rows, RONELD_ROWMAX_LEN per map, or NULL */
 } roneld_scan_t;
 
-/* Spec 2.1 over trusted maps: threshold, float check, and (when rowmax is
- * not NULL) the 8-bit bound of every pair of rows of every map.
+/* ---- roneld_threshold.c (spec 2.1) ---- */
+
+/* roneld_threshold() over maps that passed roneld_maps_check(): threshold,
+ * float check, and (when rowmax is not NULL) the 8-bit bound of every pair of
+ * rows of every map, into rowmax (RONELD_ROWMAX_LEN per map) and scan.
  * Returns RONELD_OK or RONELD_ERR_MAP_VALUE. */
-roneld_status_t roneld_threshold_scan(const roneld_maps_t *maps, roneld_scan_t *scan,
-                                      uint8_t *rowmax);
+roneld_status_t roneld_threshold_unchecked(const roneld_maps_t *maps, roneld_scan_t *scan,
+                                           uint8_t *rowmax);
+
+/* ---- roneld_stages.c ---- */
 
 /* The argument checks of the stage functions that scan one map at a given
  * threshold (maps, map index, threshold > 0), and a scan without row bounds.
@@ -122,12 +149,14 @@ roneld_status_t roneld_threshold_scan(const roneld_maps_t *maps, roneld_scan_t *
 roneld_status_t roneld_stage_scan(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
                                   roneld_scan_t *scan);
 
-/* Points of one map into work->x/y/c (spec 2.2); returns their number
- * (<= RONELD_MAX_POINTS, the extraction's own bound). */
-uint32_t roneld_extract_work(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,
-                             roneld_work_t *work);
+/* ---- roneld_extract.c (spec 2.2) ---- */
 
-/* What roneld_lane_build_work() found besides the points in `work`. */
+/* Points of one map into work->x/y/c, work->s zeroed; returns their number
+ * (<= RONELD_MAX_POINTS, the extraction's own bound). */
+uint32_t roneld_extract_points_unchecked(const roneld_maps_t *maps, uint32_t map,
+                                         const roneld_scan_t *scan, roneld_work_t *work);
+
+/* What roneld_lane_build_unchecked() found besides the points in `work`. */
 typedef struct roneld_lane_info_s {
     float a, b;         /* final line x = a*y + b */
     float sigma;        /* lane sigma, px */
@@ -138,15 +167,21 @@ typedef struct roneld_lane_info_s {
     uint8_t curve;
 } roneld_lane_info_t;
 
-/* Build the lane of one map (spec 2.2-2.5) into `work` and `info`; the
- * arguments are trusted (checked by the caller). Returns info->n. */
-uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,
-                                const roneld_config_t *cfg, roneld_work_t *work,
-                                roneld_lane_info_t *info);
+/* ---- roneld_lane.c (spec 2.3) ---- */
 
-/* Variance walk of one point with trusted arguments (spec 2.5). */
-void roneld_point_sigma_work(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
-                             float limit, uint8_t flags, roneld_point_t *point);
+/* Build the lane of one map (spec 2.2-2.5) into `work` and `info`.
+ * Returns info->n. */
+uint32_t roneld_lane_build_unchecked(const roneld_maps_t *maps, uint32_t map,
+                                     const roneld_scan_t *scan, const roneld_config_t *cfg,
+                                     roneld_work_t *work, roneld_lane_info_t *info);
+
+/* ---- roneld_variance.c (spec 2.5) ---- */
+
+/* roneld_point_sigma() with checked arguments. */
+void roneld_point_sigma_unchecked(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
+                                  float limit, uint8_t flags, roneld_point_t *point);
+
+/* ---- roneld_track.c: the cache's compact lane ---- */
 
 /* Store a built lane (work + info) as a detection in compact form. */
 void roneld_track_store(roneld_track_t *det, const roneld_work_t *work,
@@ -158,22 +193,38 @@ void roneld_track_export(const roneld_track_t *track, roneld_lane_t *lane);
 /* Line x = a*y + b of a track. */
 void roneld_track_line(const roneld_track_t *track, float *a, float *b);
 
-/* Matching of the frame's detections to the cache (spec 2.6), in
- * roneld_match.c: fills det_match / det_dist. */
+/* ---- roneld_match.c (spec 2.6) ---- */
+
+/* Match the frame's detections to the cache: fills det_match / det_dist. */
 void roneld_match_detections(roneld_tracker_t *t, float height, float width);
 
-/* Weight rule (spec 2.7) with trusted arguments, in roneld_weight.c. */
-float roneld_weight_next_internal(const roneld_config_t *cfg, roneld_weight_event_t event,
-                                  float prev, float frame_weight);
+/* ---- roneld_weight.c (spec 2.7) ---- */
 
-/* Lane-cache update of one frame (spec 2.6-2.9), in roneld_cache.c. */
+/* roneld_weight_next_f32() with checked arguments; returns the next weight. */
+float roneld_weight_next_f32_unchecked(const roneld_config_t *cfg, roneld_weight_event_t event,
+                                       float prev, float frame_weight);
+
+/* ---- roneld_merge.c (spec 2.8) ---- */
+
+/* Merged line (Hesse form) and sigma of `track` and its matched detection
+ * `det` (det->weight is the frame weight w_f), each weighted by its share. */
+void roneld_merge_line(const roneld_track_t *track, const roneld_track_t *det, float *r,
+                       float *theta, float *sigma);
+
+/* ---- roneld_cache.c (spec 2.9, with 2.7 and 2.8 per matched track) ---- */
+
+/* Lane-cache update of one frame. */
 void roneld_cache_update(roneld_tracker_t *tracker);
 
-/* Ego selection and curve mode (spec 2.10-2.11), in roneld_select.c:
- * writes the selected cache slots (-1 for none) and updates the curve mode. */
+/* ---- roneld_select.c (spec 2.10, 2.11) ---- */
+
+/* Ego selection and curve mode: writes the selected cache slots (-1 for
+ * none) and updates the curve mode. */
 void roneld_select_ego(roneld_tracker_t *tracker, float height, float width, int *left, int *right);
 
-/* Output geometry (spec 2.12), in roneld_output.c. */
+/* ---- roneld_output.c (spec 2.12) ---- */
+
+/* Output geometry of the selected lanes into result->lanes. */
 void roneld_output_lanes(const roneld_tracker_t *tracker, float height, int left, int right,
                          roneld_result_t *result);
 

@@ -5,6 +5,8 @@
  * confidence-weighted refit -> point variance along that line's normal
  * (2.5) -> final refit with the RONELDv2 weights c_i / s_i^2.
  */
+#include <string.h>
+
 #include "roneld_internal.h"
 
 /* Remove point i of the lane, keeping the order. */
@@ -102,19 +104,25 @@ static void lane_sort_rows(roneld_work_t *w, uint32_t n)
     }
 }
 
-/* Point variance (2.5) of every point, then the sigma-weighted refit. */
-static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_config_t *cfg,
-                          roneld_work_t *w, uint32_t n, uint8_t curve, float *a, float *b,
-                          float *sigma)
+/* Walk flags of roneld_point_sigma() from the configuration. */
+static uint8_t lane_walk_flags(const roneld_config_t *cfg)
 {
-    float limit = cfg->search_limit_ratio * (float)maps->width;
     uint8_t flags = 0U;
     flags |= cfg->use_variance ? RONELD_WALK_MOVE : 0U;
     flags |= (cfg->use_variance && cfg->use_subpixel) ? RONELD_WALK_SUBPIXEL : 0U;
     flags |= cfg->use_row_walk ? RONELD_WALK_ROWS : 0U;
+    return flags;
+}
+
+/* The variance walk (2.5) of every point of the lane x = a*y + b. */
+static void lane_walk_points(const roneld_maps_t *maps, uint32_t map, const roneld_config_t *cfg,
+                             roneld_work_t *w, uint32_t n, uint8_t curve, float a)
+{
+    float limit = cfg->search_limit_ratio * (float)maps->width;
+    uint8_t flags = lane_walk_flags(cfg);
     float nx;
     float ny;
-    lane_normal(*a, 1.0f, &nx, &ny); /* straight lanes: the line's normal */
+    lane_normal(a, 1.0f, &nx, &ny); /* straight lanes: the line's normal */
     /* curves: the normal of p[i+1] - p[i-1] from the points as extracted, before
      * any of them moved; (px, py) keeps point i-1's original position */
     float px = w->x[0];
@@ -133,12 +141,20 @@ static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_
         p.y = w->y[i];
         p.confidence = w->c[i];
         p.sigma = 0.0f;
-        roneld_point_sigma_work(maps, map, nx, ny, limit, flags, &p);
+        roneld_point_sigma_unchecked(maps, map, nx, ny, limit, flags, &p);
         w->x[i] = p.x;
         w->y[i] = p.y;
         w->c[i] = p.confidence;
         w->s[i] = p.sigma;
     }
+}
+
+/* Point variance (2.5) of every point, then the sigma-weighted refit. */
+static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_config_t *cfg,
+                          roneld_work_t *w, uint32_t n, uint8_t curve, float *a, float *b,
+                          float *sigma)
+{
+    lane_walk_points(maps, map, cfg, w, n, curve, *a);
     *sigma = roneld_rms_f32(w->s, n);
     if (!cfg->use_variance) {
         return;
@@ -157,11 +173,11 @@ static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_
     (void)roneld_fit_line_f32(w->x, w->y, wt, n, a, b);
 }
 
-uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,
-                                const roneld_config_t *cfg, roneld_work_t *work,
-                                roneld_lane_info_t *info)
+uint32_t roneld_lane_build_unchecked(const roneld_maps_t *maps, uint32_t map,
+                                     const roneld_scan_t *scan, const roneld_config_t *cfg,
+                                     roneld_work_t *work, roneld_lane_info_t *info)
 {
-    uint32_t n = roneld_extract_work(maps, map, scan, work);
+    uint32_t n = roneld_extract_points_unchecked(maps, map, scan, work);
     info->n_extracted = n;
     info->n = 0U;
     if (n <= RONELD_MIN_STRAIGHT) {
@@ -190,6 +206,37 @@ uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, const r
     return n;
 }
 
+/* A lane just built (work + info) as a caller-facing lane, its extent its
+ * own points; every byte 0 when info->n is 0 (no lane). */
+static void lane_export(const roneld_work_t *work, const roneld_lane_info_t *info, uint32_t map,
+                        roneld_lane_t *lane)
+{
+    uint32_t n = info->n;
+    (void)memset(lane, 0, sizeof(*lane)); /* padding too: results compare bytewise */
+    if (n == 0U) {
+        return;
+    }
+    lane->present = 1U;
+    lane->a = info->a;
+    lane->b = info->b;
+    roneld_line_to_hesse_f32(info->a, info->b, &lane->r, &lane->theta);
+    lane->sigma = info->sigma;
+    lane->confidence = info->confidence;
+    lane->weight = info->frame_weight;
+    lane->is_curve = info->curve;
+    lane->seen = 1U;
+    lane->map_index = (uint8_t)map;
+    lane->n_points = (uint8_t)n;
+    for (uint32_t i = 0U; i < n; ++i) {
+        lane->points[i].x = work->x[i];
+        lane->points[i].y = work->y[i];
+        lane->points[i].confidence = work->c[i];
+        lane->points[i].sigma = work->s[i];
+    }
+    lane->top_y = work->y[0];
+    lane->bottom_y = work->y[n - 1U];
+}
+
 roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float threshold_raw,
                                   const roneld_config_t *cfg, roneld_work_t *work,
                                   roneld_lane_t *lane)
@@ -207,32 +254,7 @@ roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float
         return RONELD_ERR_NULL;
     }
     roneld_lane_info_t info;
-    uint32_t n = roneld_lane_build_work(maps, map, &scan, cfg, work, &info);
-    /* zero every byte, padding included, so results compare bytewise */
-    unsigned char *raw = (unsigned char *)lane;
-    for (size_t i = 0U; i < sizeof(*lane); ++i) {
-        raw[i] = 0U;
-    }
-    if (n > 0U) {
-        lane->present = 1U;
-        lane->a = info.a;
-        lane->b = info.b;
-        roneld_line_to_hesse_f32(info.a, info.b, &lane->r, &lane->theta);
-        lane->sigma = info.sigma;
-        lane->confidence = info.confidence;
-        lane->weight = info.frame_weight;
-        lane->is_curve = info.curve;
-        lane->seen = 1U;
-        lane->map_index = (uint8_t)map;
-        lane->n_points = (uint8_t)n;
-        for (uint32_t i = 0U; i < n; ++i) {
-            lane->points[i].x = work->x[i];
-            lane->points[i].y = work->y[i];
-            lane->points[i].confidence = work->c[i];
-            lane->points[i].sigma = work->s[i];
-        }
-        lane->top_y = work->y[0];
-        lane->bottom_y = work->y[n - 1U];
-    }
+    (void)roneld_lane_build_unchecked(maps, map, &scan, cfg, work, &info);
+    lane_export(work, &info, map, lane);
     return RONELD_OK;
 }

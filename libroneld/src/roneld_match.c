@@ -17,12 +17,9 @@ float roneld_lane_distance_f32(float a1, float b1, float a2, float b2, float hei
     return m > 0.0f ? sqrtf(m) : 0.0f;
 }
 
-void roneld_track_line(const roneld_track_t *track, float *a, float *b)
-{
-    roneld_hesse_to_line_f32(track->r, track->theta, a, b);
-}
-
-void roneld_match_detections(roneld_tracker_t *t, float height, float width)
+/* Each detection's closest tracked lane within the match distance (ties: the
+ * lower, older cache index) into det_match / det_dist; -1 for none. */
+static void match_closest(roneld_tracker_t *t, float height, float width)
 {
     const roneld_config_t *cfg = &t->cfg;
     float ta[RONELD_MAX_TRACKS];
@@ -50,8 +47,12 @@ void roneld_match_detections(roneld_tracker_t *t, float height, float width)
         t->det_match[i] = (int8_t)best;
         t->det_dist[i] = best_d;
     }
-    /* a tracked lane takes at most one detection: the closest (ties: lower
-     * detection index); the others start new tracks */
+}
+
+/* A tracked lane takes at most one detection: the closest (ties: lower
+ * detection index); the others are unmatched and start new tracks. */
+static void match_unique(roneld_tracker_t *t)
+{
     for (uint32_t i = 0U; i < t->n_dets; ++i) {
         if (t->det_match[i] < 0) {
             continue;
@@ -68,4 +69,10 @@ void roneld_match_detections(roneld_tracker_t *t, float height, float width)
             }
         }
     }
+}
+
+void roneld_match_detections(roneld_tracker_t *t, float height, float width)
+{
+    match_closest(t, height, width);
+    match_unique(t);
 }

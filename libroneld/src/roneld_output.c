@@ -5,6 +5,8 @@
  * caller (a straight line, or the monotone cubic PCHIP curve through its
  * points, as scipy.interpolate.PchipInterpolator defines it).
  */
+#include <string.h>
+
 #include "roneld_internal.h"
 
 void roneld_output_lanes(const roneld_tracker_t *t, float height, int left, int right,
@@ -23,10 +25,7 @@ void roneld_output_lanes(const roneld_tracker_t *t, float height, int left, int 
     for (uint32_t s = 0U; s < 2U; ++s) {
         roneld_lane_t *lane = &result->lanes[s];
         if (sel[s] < 0) {
-            unsigned char *raw = (unsigned char *)lane;
-            for (size_t i = 0U; i < sizeof(*lane); ++i) {
-                raw[i] = 0U;
-            }
+            (void)memset(lane, 0, sizeof(*lane)); /* absent: every byte 0 */
             continue;
         }
         const roneld_track_t *tr = &t->tracks[sel[s]];

@@ -9,20 +9,19 @@
 #include <string.h>
 
 #include "roneld_internal.h"
+#include "roneld_rowmax.h"
 
 /* Bits of 1.0f: for non-negative floats, the order of the bit patterns as
  * unsigned integers is the numeric order, and every NaN, infinity or negative
  * value (sign bit set) has bits above this. */
 #define THRESHOLD_ONE_BITS 0x3F800000UL
+/* Mask of roneld_rowmax_f32_bits() that keeps every bit, the sign included. */
+#define THRESHOLD_ALL_BITS 0xFFFFFFFFU
 
-/* Largest element of a contiguous 8-bit row. */
+/* Largest element of a contiguous 8-bit row (the dispatched copy of the loop). */
 RONELD_KERNEL static uint8_t threshold_row_u8(const uint8_t *row, uint32_t width)
 {
-    uint8_t m = 0U;
-    for (uint32_t c = 0U; c < width; ++c) {
-        m = row[c] > m ? row[c] : m;
-    }
-    return m;
+    return roneld_rowmax_u8(row, width);
 }
 
 /* Maxima of `n` consecutive segments of `len` bytes (pairs of contiguous rows)
@@ -32,40 +31,21 @@ RONELD_KERNEL static uint8_t threshold_segments_u8(const uint8_t *p, uint32_t n,
 {
     uint8_t best = 0U;
     for (uint32_t j = 0U; j < n; ++j) {
-        const uint8_t *q = p + (size_t)j * len;
-        uint8_t m = 0U;
-        for (uint32_t c = 0U; c < len; ++c) {
-            m = q[c] > m ? q[c] : m;
-        }
+        uint8_t m = roneld_rowmax_u8(p + (size_t)j * len, len);
         out[j] = m;
         best = m > best ? m : best;
     }
     return best;
 }
 
-/* Largest bit pattern of a contiguous float row, read as unsigned integers. */
+/* Largest bit pattern of a contiguous float row, read as unsigned integers
+ * with the sign bit kept (so that a negative value is above 1.0f). */
 RONELD_KERNEL static uint32_t threshold_row_f32(const float *row, uint32_t width)
 {
-    uint32_t m = 0U;
-    for (uint32_t c = 0U; c < width; ++c) {
-        uint32_t u;
-        (void)memcpy(&u, &row[c], sizeof(u));
-        m = u > m ? u : m;
-    }
-    return m;
+    return roneld_rowmax_f32_bits(row, width, THRESHOLD_ALL_BITS);
 }
 
-/* Largest 8-bit element of a strided row. */
-static uint8_t threshold_row_u8_strided(const uint8_t *row, uint32_t width, size_t stride)
-{
-    uint8_t m = 0U;
-    for (uint32_t c = 0U; c < width; ++c) {
-        uint8_t v = row[(size_t)c * stride];
-        m = v > m ? v : m;
-    }
-    return m;
-}
-
+/* The same for a strided float row. */
 static uint32_t threshold_row_f32_strided(const float *row, uint32_t width, size_t stride)
 {
     uint32_t m = 0U;
@@ -125,7 +105,7 @@ static uint8_t threshold_row(const roneld_maps_t *maps, uint32_t k, uint32_t r, 
         const uint8_t *row = (const uint8_t *)maps->data + off;
         uint8_t m = maps->col_stride == 1U
                         ? threshold_row_u8(row, maps->width)
-                        : threshold_row_u8_strided(row, maps->width, maps->col_stride);
+                        : roneld_rowmax_u8_strided(row, maps->width, maps->col_stride);
         *max_u8 = m > *max_u8 ? m : *max_u8;
         return m;
     }
@@ -178,37 +158,45 @@ static uint8_t threshold_pair(const roneld_maps_t *maps, uint32_t k, uint32_t r,
     return m;
 }
 
-roneld_status_t roneld_threshold_scan(const roneld_maps_t *maps, roneld_scan_t *scan,
-                                      uint8_t *rowmax)
+/* The one pass over every element of every map: the largest value (*max_u8
+ * for U8, *max_f for F32), *bad for an invalid float, and (when rowmax is not
+ * NULL) the 8-bit bound of every pair of rows. */
+static void threshold_pass(const roneld_maps_t *maps, uint8_t *rowmax, uint32_t *max_u8,
+                           float *max_f, int *bad)
 {
-    uint32_t max_u8 = 0U;
-    float max_f = 0.0f;
-    int bad = 0;
     /* maps in reverse order: the extraction then starts with the maps read
      * last, which are still in cache */
     int contiguous = maps->col_stride == 1U && maps->row_stride == maps->width && rowmax != NULL;
     for (uint32_t kk = maps->count; kk > 0U; --kk) {
         uint32_t k = kk - 1U;
         uint32_t r0 = 0U;
-        uint8_t *out = rowmax != NULL ? rowmax + (size_t)k * RONELD_ROWMAX_LEN : NULL;
-        size_t off = roneld_map_offset(maps, k, 0U, 0U);
-        uint32_t pairs = maps->height / RONELD_ROWMAX_ROWS;
-        uint32_t len = RONELD_ROWMAX_ROWS * maps->width;
         if (contiguous && maps->dtype == RONELD_DTYPE_U8) {
             /* whole pairs of rows of a CHW map in one vectorised call */
-            uint8_t m = threshold_segments_u8((const uint8_t *)maps->data + off, pairs, len, out);
-            max_u8 = m > max_u8 ? m : max_u8;
+            const uint8_t *p = (const uint8_t *)maps->data + roneld_map_offset(maps, k, 0U, 0U);
+            uint32_t pairs = maps->height / RONELD_ROWMAX_ROWS;
+            uint8_t m = threshold_segments_u8(p, pairs, RONELD_ROWMAX_ROWS * maps->width,
+                                              rowmax + (size_t)k * RONELD_ROWMAX_LEN);
+            *max_u8 = m > *max_u8 ? m : *max_u8;
             r0 = pairs * RONELD_ROWMAX_ROWS;
         } else {
             /* float or strided maps: pair by pair below */
         }
         for (uint32_t r = r0; r < maps->height; r += RONELD_ROWMAX_ROWS) {
-            uint8_t m = threshold_pair(maps, k, r, &max_u8, &max_f, &bad);
+            uint8_t m = threshold_pair(maps, k, r, max_u8, max_f, bad);
             if (rowmax != NULL) {
                 rowmax[(size_t)k * RONELD_ROWMAX_LEN + r / RONELD_ROWMAX_ROWS] = m;
             }
         }
     }
+}
+
+roneld_status_t roneld_threshold_unchecked(const roneld_maps_t *maps, roneld_scan_t *scan,
+                                           uint8_t *rowmax)
+{
+    uint32_t max_u8 = 0U;
+    float max_f = 0.0f;
+    int bad = 0;
+    threshold_pass(maps, rowmax, &max_u8, &max_f, &bad);
     if (bad) {
         return RONELD_ERR_MAP_VALUE;
     }
@@ -248,7 +236,7 @@ roneld_status_t roneld_threshold(const roneld_maps_t *maps, float *threshold, fl
         return RONELD_ERR_NULL;
     }
     roneld_scan_t scan;
-    st = roneld_threshold_scan(maps, &scan, NULL);
+    st = roneld_threshold_unchecked(maps, &scan, NULL);
     if (st != RONELD_OK) {
         return st;
     }

@@ -4,6 +4,8 @@
  * lane cache. All checks that can fail happen before any state changes, so
  * an error leaves the tracker and the result as they were.
  */
+#include <string.h>
+
 #include "roneld_internal.h"
 
 static void tracker_clear(roneld_tracker_t *t)
@@ -33,6 +35,38 @@ static roneld_status_t tracker_check(const roneld_tracker_t *t)
     return RONELD_OK;
 }
 
+/* 2.2 - 2.5: the lane of every map, as this frame's detections; n_points
+ * receives the points extracted per map. */
+static void tracker_detect(roneld_tracker_t *t, const roneld_maps_t *maps,
+                           const roneld_scan_t *scan, uint8_t *n_points)
+{
+    t->n_dets = 0U;
+    for (uint32_t k = 0U; k < maps->count; ++k) {
+        roneld_lane_info_t info;
+        uint32_t n = roneld_lane_build_unchecked(maps, k, scan, &t->cfg, &t->work, &info);
+        n_points[k] = (uint8_t)info.n_extracted;
+        if (n > 0U) {
+            roneld_track_store(&t->dets[t->n_dets], &t->work, &info, k);
+            t->n_dets = (uint8_t)(t->n_dets + 1U);
+        }
+    }
+}
+
+/* The frame's counters in `result` (its lanes are written by 2.12). */
+static void tracker_summary(const roneld_tracker_t *t, uint32_t count, float threshold,
+                            const uint8_t *n_points, roneld_result_t *result)
+{
+    result->frame = t->frame;
+    result->threshold = threshold;
+    result->curve_mode = t->curve_mode;
+    result->n_detected = t->n_dets;
+    result->n_tracked = t->n_tracks;
+    result->reserved_ = 0U;
+    for (uint32_t k = 0U; k < RONELD_MAX_MAPS; ++k) {
+        result->n_points[k] = k < count ? n_points[k] : 0U;
+    }
+}
+
 roneld_status_t roneld_init(roneld_tracker_t *tracker, const roneld_config_t *cfg)
 {
     if (tracker == NULL || cfg == NULL) {
@@ -42,11 +76,8 @@ roneld_status_t roneld_init(roneld_tracker_t *tracker, const roneld_config_t *cf
     if (st != RONELD_OK) {
         return st;
     }
-    /* zero every byte so that the state is reproducible bit for bit */
-    unsigned char *raw = (unsigned char *)tracker;
-    for (size_t i = 0U; i < sizeof(*tracker); ++i) {
-        raw[i] = 0U;
-    }
+    /* every byte, padding included, so that the state is reproducible bit for bit */
+    (void)memset(tracker, 0, sizeof(*tracker));
     tracker->cfg = *cfg;
     tracker_clear(tracker);
     tracker->magic_ = RONELD_MAGIC;
@@ -84,7 +115,7 @@ roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *m
     }
     /* 2.1: the threshold and the row bounds (scratch: not tracker state) */
     roneld_scan_t scan;
-    st = roneld_threshold_scan(maps, &scan, &tracker->rowmax[0][0]);
+    st = roneld_threshold_unchecked(maps, &scan, &tracker->rowmax[0][0]);
     if (st != RONELD_OK) {
         return st;
     }
@@ -95,34 +126,15 @@ roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *m
     t->frame += 1U;
     float height = (float)maps->height;
     float width = (float)maps->width;
-
     uint8_t n_points[RONELD_MAX_MAPS] = {0};
-    t->n_dets = 0U;
-    for (uint32_t k = 0U; k < maps->count; ++k) {
-        roneld_lane_info_t info;
-        uint32_t n = roneld_lane_build_work(maps, k, &scan, &t->cfg, &t->work, &info);
-        n_points[k] = (uint8_t)info.n_extracted;
-        if (n > 0U) {
-            roneld_track_store(&t->dets[t->n_dets], &t->work, &info, k);
-            t->n_dets = (uint8_t)(t->n_dets + 1U);
-        }
-    }
+    tracker_detect(t, maps, &scan, n_points);  /* 2.2 - 2.5 */
     roneld_match_detections(t, height, width); /* 2.6 */
     roneld_cache_update(t);                    /* 2.7 - 2.9 */
     int left;
     int right;
     roneld_select_ego(t, height, width, &left, &right);  /* 2.10, 2.11 */
     roneld_output_lanes(t, height, left, right, result); /* 2.12 */
-
-    result->frame = t->frame;
-    result->threshold = scan.threshold;
-    result->curve_mode = t->curve_mode;
-    result->n_detected = t->n_dets;
-    result->n_tracked = t->n_tracks;
-    result->reserved_ = 0U;
-    for (uint32_t k = 0U; k < RONELD_MAX_MAPS; ++k) {
-        result->n_points[k] = k < maps->count ? n_points[k] : 0U;
-    }
+    tracker_summary(t, maps->count, scan.threshold, n_points, result);
     return RONELD_OK;
 }
 

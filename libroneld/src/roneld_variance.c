@@ -112,12 +112,12 @@ roneld_status_t roneld_point_sigma(const roneld_maps_t *maps, uint32_t map, floa
         !(limit <= (float)RONELD_MAX_WIDTH) || (flags & (uint8_t)~known) != 0U) {
         return RONELD_ERR_ARG;
     }
-    roneld_point_sigma_work(maps, map, nx, ny, limit, flags, point);
+    roneld_point_sigma_unchecked(maps, map, nx, ny, limit, flags, point);
     return RONELD_OK;
 }
 
-void roneld_point_sigma_work(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
-                             float limit, uint8_t flags, roneld_point_t *point)
+void roneld_point_sigma_unchecked(const roneld_maps_t *maps, uint32_t map, float nx, float ny,
+                                  float limit, uint8_t flags, roneld_point_t *point)
 {
     int move = (flags & RONELD_WALK_MOVE) != 0U;
     int subpixel = move && (flags & RONELD_WALK_SUBPIXEL) != 0U;

@@ -1,13 +1,12 @@
 /*
- * roneld_weight.c - spec 2.7 and 2.8: the tracking weight of a lane from
- * frame to frame (RONELD's linear increments or RONELDv2's EWMA without bias
- * correction) and the share zeta of a detection when a matched pair is
- * merged.
+ * roneld_weight.c - spec 2.7: the tracking weight of a lane from frame to
+ * frame (RONELD's linear increments or RONELDv2's EWMA without bias
+ * correction).
  */
 #include "roneld_internal.h"
 
-static float weight_next(const roneld_config_t *cfg, roneld_weight_event_t event, float prev,
-                         float frame_weight)
+float roneld_weight_next_f32_unchecked(const roneld_config_t *cfg, roneld_weight_event_t event,
+                                       float prev, float frame_weight)
 {
     if (cfg->weighting == (uint8_t)RONELD_WEIGHTING_LINEAR) {
         switch (event) {
@@ -29,12 +28,6 @@ static float weight_next(const roneld_config_t *cfg, roneld_weight_event_t event
     }
 }
 
-float roneld_weight_next_internal(const roneld_config_t *cfg, roneld_weight_event_t event,
-                                  float prev, float frame_weight)
-{
-    return weight_next(cfg, event, prev, frame_weight);
-}
-
 roneld_status_t roneld_weight_next_f32(const roneld_config_t *cfg, roneld_weight_event_t event,
                                        float prev, float frame_weight, float *next)
 {
@@ -53,17 +46,6 @@ roneld_status_t roneld_weight_next_f32(const roneld_config_t *cfg, roneld_weight
         !(frame_weight <= FLT_MAX)) {
         return RONELD_ERR_ARG;
     }
-    *next = weight_next(cfg, event, prev, frame_weight);
+    *next = roneld_weight_next_f32_unchecked(cfg, event, prev, frame_weight);
     return RONELD_OK;
-}
-
-float roneld_merge_zeta_f32(float frame_weight, float sigma, float prev_weight, float prev_sigma)
-{
-    float num = frame_weight * prev_sigma;
-    float den = num + prev_weight * sigma;
-    if (!(den > 0.0f)) {
-        return 1.0f;
-    }
-    float z = num / den;
-    return z < 0.0f ? 0.0f : (z > 1.0f ? 1.0f : z);
 }

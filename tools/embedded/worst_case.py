@@ -7,9 +7,10 @@ adversarial ones (synth_maps.h), for two map geometries. For every measured
 frame it splits the instruction count into three stages and checks each
 against its term of the bound stated in docs/EMBEDDED.md:
 
-    scan      (roneld_threshold_scan + roneld_extract_work)  <= C_PIX * K*H*W
-    variance  (roneld_point_sigma_work)                 <= C_WALK * K*P*S(L)
-    other     (the rest of roneld_process)              <= C_FIXED + C_TRACK * (K+T)*T
+    scan      (roneld_threshold_unchecked, roneld_extract_points_unchecked)
+                                                   <= C_PIX * K*H*W
+    variance  (roneld_point_sigma_unchecked)       <= C_WALK * K*P*S(L)
+    other     (the rest of roneld_process)         <= C_FIXED + C_TRACK * (K+T)*T
 
 with P = RONELD_MAX_POINTS, T = the cache capacity, L = floor(W / 32) the
 variance search limit (spec 2.5) and S(L) = 4L^2 + 4L + 2 the most bilinear
@@ -50,8 +51,8 @@ WARMUP = {"scattered": 40}  # frames before measuring: 40 fill the 32-lane cache
 DEFAULT_WARMUP = 3
 MEASURED = 4
 SAMPLE_FRAMES = 12
-SCAN_FUNCS = ("roneld_threshold_scan", "roneld_extract_work")
-WALK_FUNCS = ("roneld_point_sigma_work",)
+SCAN_FUNCS = ("roneld_threshold_unchecked", "roneld_extract_points_unchecked")
+WALK_FUNCS = ("roneld_point_sigma_unchecked",)
 ANNOTATE_RE = re.compile(r"^\s*([\d,]+)\s+\([\s\d.]+%\)\s+\S*:(\w+)(\s|$)")
 
 
