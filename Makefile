@@ -12,6 +12,9 @@ VPIP := $(VENV)/bin/pip
 
 LIB_SRCS := $(sort $(wildcard libroneld/src/*.c))
 LIB_HDRS := $(wildcard libroneld/include/*.h) $(wildcard libroneld/src/*.h)
+# C test support shared by firmware/ and tools/embedded/ (it includes only libroneld/include).
+TESTSUPPORT := tools/testsupport
+TESTSUPPORT_HDRS := $(wildcard $(TESTSUPPORT)/*.h)
 
 # Strict flags: the library must build warning-free with gcc and clang.
 STRICT_CFLAGS := -std=c99 -Wall -Wextra -pedantic -Wconversion -Wdouble-promotion -Wshadow \
@@ -105,12 +108,16 @@ bench: venv
 	build/bench/roneld_bench build/bench/sample.raw 20
 	build/bench/roneld_bench build/bench/sample.raw 20 f32
 
+# Every C file of the repository, in one style (.clang-format).
+C_FORMAT_FILES = $(wildcard libroneld/include/*.h libroneld/src/*.[ch] firmware/*.[ch] fuzz/*.c \
+	tools/*.c tools/embedded/*.c tools/testsupport/*.[ch] tools/bench/*.c pyroneld/_floor.[ch])
+
 format:
-	clang-format -i libroneld/include/*.h libroneld/src/*.c libroneld/src/*.h tools/*.c
+	clang-format -i $(C_FORMAT_FILES)
 	$(VENV)/bin/ruff format pyroneld ldw_demo tests tools setup.py
 
 lint:
-	clang-format --dry-run --Werror libroneld/include/*.h libroneld/src/*.c libroneld/src/*.h
+	clang-format --dry-run --Werror $(C_FORMAT_FILES)
 	$(VENV)/bin/ruff check pyroneld ldw_demo tests tools setup.py
 
 clean:

@@ -6,7 +6,7 @@
  * per executed instruction, and SysTick counts that clock; a loop of known
  * length calibrates instructions per SysTick tick, so the count does not
  * depend on the board's clock. The frames are the synthetic ones of the host
- * worst-case check (tools/embedded/synth_maps.c), made on the target at the
+ * worst-case check (tools/testsupport/synth_maps.c), made on the target at the
  * CULane sample's map size. Without -icount the numbers are meaningless.
  */
 #include <stdint.h>

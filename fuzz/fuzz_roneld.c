@@ -1,6 +1,6 @@
 /*
- * fuzz_roneld.c - libFuzzer harness over libroneld's public API: no input crashes it, and a rejected
- * frame leaves tracker and result unchanged.
+ * fuzz_roneld.c - libFuzzer harness over libroneld's public API: no input crashes it, and a
+ * rejected frame leaves tracker and result unchanged.
  *
  * The first FUZZ_HEADER bytes of an input choose the map geometry (K, H, W,
  * some at or just past the compile-time limits), the element type, the

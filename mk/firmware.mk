@@ -1,14 +1,13 @@
-# mk/firmware.mk - the embedded proof of libroneld (docs/EMBEDDED.md).
+# mk/firmware.mk - the Cortex-M builds of libroneld and their runs (docs/EMBEDDED.md).
 #   make firmware         cross-build build/cortex-m4f/libroneld.a and build/cortex-m7/libroneld.a
 #                         and fail on heap use, double precision, .text > 16 KiB,
 #                         sizeof(roneld_tracker_t) > 8 KiB or stack > 1 KiB; prints a footprint table
 #   make test-m7          golden frames on QEMU mps2-an500 (Cortex-M7) and mps2-an386 (Cortex-M4F);
 #                         skips with a message when arm-none-eabi-gcc or qemu-system-arm is missing
-#   make fuzz             libFuzzer run of FUZZ_SECONDS (default 60) and the regression inputs
-#   make fuzz-regress     replay fuzz/regressions/ (ASan + UBSan build, no libFuzzer needed)
-#   make static-analysis  cppcheck with the MISRA C 2012 addon, and clang-tidy
-#   make worst-case       callgrind instructions per frame, typical vs adversarial, against the bound
 #   make m7-cost          instructions per frame counted by QEMU (-icount) on the Cortex-M7 image
+# The host side of the golden data (tools/embedded/golden_gen.c) is built here too. Fuzzing,
+# static analysis and the worst-case check have their own fragments (fuzz.mk, analysis.mk,
+# worst_case.mk).
 
 ARM_PREFIX ?= arm-none-eabi-
 ARM_CC := $(ARM_PREFIX)gcc
@@ -28,11 +27,11 @@ FW_BOARD_cortex-m7 := mps2-an500
 FW_OPT := -Os -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su
 FW_LDFLAGS := -T firmware/mps2.ld -nostartfiles -nostdlib -Wl,--gc-sections
 FW_LDLIBS := -lm -lc -lgcc
-FW_INC := $(LIB_CPPFLAGS) -Ifirmware -Itools/embedded -Ibuild/golden
+FW_INC := $(LIB_CPPFLAGS) -Ifirmware -I$(TESTSUPPORT) -Ibuild/golden
 FW_HARNESS := firmware/startup.c firmware/semihost.c
-FW_TEST_SRCS := $(FW_HARNESS) firmware/stack_meter.c firmware/golden_run.c firmware/test_main.c
-FW_HARNESS_HDRS := $(wildcard firmware/*.h)
-# Budgets of an ECU integration; docs/EMBEDDED.md keeps the table.
+FW_TEST_SRCS := $(FW_HARNESS) firmware/stack_meter.c firmware/test_main.c
+FW_HARNESS_HDRS := $(wildcard firmware/*.h) $(TESTSUPPORT_HDRS)
+# Budgets of an ECU integration (docs/EMBEDDED.md keeps the table).
 FW_BUDGET_TEXT := 16384
 FW_BUDGET_TRACKER := 8192
 FW_BUDGET_STACK := 1024
@@ -43,7 +42,7 @@ GOLDEN_FRAMES := 8
 GOLDEN_SEED := 1
 GOLDEN_DIR := build/golden
 
-.PHONY: firmware test-m7 fw-require-arm m7-cost fuzz fuzz-regress static-analysis worst-case
+.PHONY: firmware test-m7 fw-require-arm m7-cost
 
 fw-require-arm:
 	@if [ "$(FW_HAVE_ARM)" != yes ]; then \
@@ -67,7 +66,11 @@ build/$(1)/harness/%.o: tools/embedded/%.c $$(LIB_HDRS) | fw-require-arm
 	@mkdir -p $$(@D)
 	$$(ARM_CC) $$(FW_CPU_$(1)) $$(STRICT_CFLAGS) -Os -ffunction-sections -fdata-sections $$(FW_INC) -c $$< -o $$@
 
-build/$(1)/harness/golden_data.o: $$(GOLDEN_DIR)/golden_data.c firmware/golden.h | fw-require-arm
+build/$(1)/harness/%.o: $$(TESTSUPPORT)/%.c $$(TESTSUPPORT_HDRS) $$(LIB_HDRS) | fw-require-arm
+	@mkdir -p $$(@D)
+	$$(ARM_CC) $$(FW_CPU_$(1)) $$(STRICT_CFLAGS) -Os -ffunction-sections -fdata-sections $$(FW_INC) -c $$< -o $$@
+
+build/$(1)/harness/golden_data.o: $$(GOLDEN_DIR)/golden_data.c $$(TESTSUPPORT)/golden.h | fw-require-arm
 	@mkdir -p $$(@D)
 	$$(ARM_CC) $$(FW_CPU_$(1)) -std=c99 -Os -fdata-sections $$(FW_INC) -c $$< -o $$@
 
@@ -90,7 +93,8 @@ build/$(1)/cost.elf: build/$(1)/harness/cost_main.o build/$(1)/harness/synth_map
 	$$(ARM_CC) $$(FW_CPU_$(1)) $$(FW_LDFLAGS) $$(filter %.o %.a,$$^) $$(FW_LDLIBS) -o $$@
 
 build/$(1)/test.elf: $$(patsubst firmware/%.c,build/$(1)/harness/%.o,$$(FW_TEST_SRCS)) \
-		build/$(1)/harness/golden_data.o build/$(1)/libroneld.a firmware/mps2.ld
+		build/$(1)/harness/golden_run.o build/$(1)/harness/golden_data.o build/$(1)/libroneld.a \
+		firmware/mps2.ld
 	$$(ARM_CC) $$(FW_CPU_$(1)) $$(FW_LDFLAGS) -Wl,-Map=$$@.map $$(filter %.o %.a,$$^) $$(FW_LDLIBS) -o $$@
 endef
 $(foreach a,$(FW_ARCHS),$(eval $(call FW_ARCH_RULES,$(a))))
@@ -99,12 +103,11 @@ firmware: $(foreach a,$(FW_ARCHS),build/$(a)/footprint.txt)
 	@for a in $(FW_ARCHS); do cat build/$$a/footprint.txt; echo; done
 
 # ---------------------------------------------------------------- golden data (host build)
-$(GOLDEN_DIR)/golden_gen: tools/embedded/golden_gen.c tools/embedded/synth_maps.c \
-		tools/embedded/synth_maps.h firmware/golden_run.c firmware/golden_run.h firmware/golden.h \
-		build/host/libroneld.a
+$(GOLDEN_DIR)/golden_gen: tools/embedded/golden_gen.c $(TESTSUPPORT)/synth_maps.c \
+		$(TESTSUPPORT)/golden_run.c $(TESTSUPPORT_HDRS) build/host/libroneld.a
 	@mkdir -p $(@D)
-	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(LIB_CPPFLAGS) -Ifirmware -Itools/embedded \
-	  tools/embedded/golden_gen.c tools/embedded/synth_maps.c firmware/golden_run.c \
+	$(CC) -std=c99 -O2 -Wall -Wextra -Werror $(LIB_CPPFLAGS) -I$(TESTSUPPORT) \
+	  tools/embedded/golden_gen.c $(TESTSUPPORT)/synth_maps.c $(TESTSUPPORT)/golden_run.c \
 	  build/host/libroneld.a -lm -o $@
 
 $(GOLDEN_DIR)/golden_data.c: $(GOLDEN_DIR)/golden_gen
@@ -136,58 +139,3 @@ m7-cost: fw-require-arm build/cortex-m7/cost.elf
 	@command -v $(QEMU_ARM) >/dev/null || { echo "m7-cost: $(QEMU_ARM) not found"; exit 1; }
 	timeout 600 $(QEMU_ARM) -M $(FW_BOARD_cortex-m7) $(QEMU_ARGS) -icount shift=0 \
 	  -kernel build/cortex-m7/cost.elf </dev/null
-
-# ---------------------------------------------------------------- worst-case cost (host, callgrind)
-WC_PY := $(if $(wildcard $(VPY)),$(VPY),$(PYTHON))
-
-build/worst/worst_case: tools/embedded/worst_case.c tools/embedded/synth_maps.c \
-		tools/embedded/synth_maps.h build/host/libroneld.a
-	@mkdir -p $(@D)
-	$(CC) -std=c99 -O2 -g -Wall -Wextra -Werror $(LIB_CPPFLAGS) -Itools/embedded \
-	  tools/embedded/worst_case.c tools/embedded/synth_maps.c build/host/libroneld.a -lm -o $@
-
-worst-case: build/worst/worst_case
-	@command -v valgrind >/dev/null || { echo "worst-case: valgrind not found (Debian: valgrind)"; exit 1; }
-	$(WC_PY) tools/embedded/worst_case.py --driver $< --outdir build/worst
-
-# ---------------------------------------------------------------- fuzzing (clang libFuzzer)
-FUZZ_SECONDS ?= 60
-FUZZ_CC ?= clang
-FUZZ_MAX_LEN := 16384
-# float-cast-overflow: part of clang's "undefined" but not of gcc's, so named explicitly
-FUZZ_SAN := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
-FUZZ_INPUTS = $(shell find fuzz/regressions fuzz/corpus -type f ! -name '*.md' | sort)
-
-build/fuzz/fuzz_roneld: fuzz/fuzz_roneld.c $(LIB_SRCS) $(LIB_HDRS)
-	@mkdir -p $(@D)
-	$(FUZZ_CC) -std=c99 -g -O1 -fsanitize=fuzzer $(FUZZ_SAN) $(LIB_CPPFLAGS) \
-	  fuzz/fuzz_roneld.c $(LIB_SRCS) -lm -o $@
-
-build/fuzz/replay: fuzz/fuzz_roneld.c fuzz/replay_main.c $(LIB_SRCS) $(LIB_HDRS)
-	@mkdir -p $(@D)
-	$(CC) -std=c99 -g -O1 $(FUZZ_SAN) $(LIB_CPPFLAGS) fuzz/replay_main.c fuzz/fuzz_roneld.c \
-	  $(LIB_SRCS) -lm -o $@
-
-fuzz-regress: build/fuzz/replay
-	$< $(FUZZ_INPUTS)
-
-fuzz: build/fuzz/fuzz_roneld
-	@mkdir -p build/fuzz/corpus build/fuzz/artifacts
-	$< $(FUZZ_INPUTS) 2>&1 | tail -3; test $${PIPESTATUS[0]} -eq 0 \
-	  || { echo "fuzz: FAILED: a regression or seed input fails (see above)"; exit 1; }
-	$< -max_total_time=$(FUZZ_SECONDS) -max_len=$(FUZZ_MAX_LEN) -timeout=10 -rss_limit_mb=2048 \
-	  -artifact_prefix=build/fuzz/artifacts/ -print_final_stats=1 build/fuzz/corpus fuzz/corpus \
-	  || { echo "fuzz: FAILED: crash input in build/fuzz/artifacts/; copy it to fuzz/regressions/"; exit 1; }
-
-# ---------------------------------------------------------------- static analysis
-CPPCHECK_FLAGS := --addon=misra --std=c99 --enable=warning,style,performance,portability \
-  --error-exitcode=1 --inline-suppr --quiet --platform=arm32-wchar_t4 -URONELD_USER_CONFIG_FILE \
-  --suppressions-list=tools/embedded/cppcheck-suppressions.txt
-
-static-analysis:
-	@command -v cppcheck >/dev/null || { echo "static-analysis: cppcheck not found (Debian: cppcheck)"; exit 1; }
-	@command -v clang-tidy >/dev/null || { echo "static-analysis: clang-tidy not found (Debian: clang-tidy)"; exit 1; }
-	cppcheck $(CPPCHECK_FLAGS) $(LIB_CPPFLAGS) -Ilibroneld/src $(LIB_SRCS)
-	clang-tidy --config-file=tools/embedded/clang-tidy.yaml --quiet $(LIB_SRCS) -- -std=c99 $(LIB_CPPFLAGS) 2>&1 \
-	  | grep -v -E '^[0-9]+ warnings? generated\.$$'; test $${PIPESTATUS[0]} -eq 0
-	@echo "static-analysis: cppcheck (MISRA C:2012 addon) and clang-tidy clean on $(words $(LIB_SRCS)) files"

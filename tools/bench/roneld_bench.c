@@ -77,9 +77,10 @@ int main(int argc, char **argv)
         roneld_reset(&bench_tracker);
         for (uint32_t i = 0U; i < hdr[0]; ++i, ++k) {
             roneld_maps_t maps;
-            const void *data = use_f32 ? (const void *)(f32 + i * frame) : (const void *)(u8 + i * frame);
-            roneld_maps_chw(&maps, use_f32 ? RONELD_DTYPE_F32 : RONELD_DTYPE_U8, data, hdr[1], hdr[2],
-                            hdr[3]);
+            const void *data =
+                use_f32 ? (const void *)(f32 + i * frame) : (const void *)(u8 + i * frame);
+            roneld_maps_chw(&maps, use_f32 ? RONELD_DTYPE_F32 : RONELD_DTYPE_U8, data, hdr[1],
+                            hdr[2], hdr[3]);
             roneld_result_t res;
             /* both timings with the frame in cache (as when the network has just
              * written it): one untimed pass first */
@@ -101,8 +102,8 @@ int main(int argc, char **argv)
     printf("%s frames=%u K=%u H=%u W=%u: core median %.1f us p95 %.1f us, stream median %.1f us, "
            "ratio %.2f\n",
            use_f32 ? "f32" : "u8", (unsigned)hdr[0], (unsigned)hdr[1], (unsigned)hdr[2],
-           (unsigned)hdr[3], 1e6 * tc[runs / 2U], 1e6 * tc[(runs * 95U) / 100U], 1e6 * ts[runs / 2U],
-           tc[runs / 2U] / ts[runs / 2U]);
+           (unsigned)hdr[3], 1e6 * tc[runs / 2U], 1e6 * tc[(runs * 95U) / 100U],
+           1e6 * ts[runs / 2U], tc[runs / 2U] / ts[runs / 2U]);
     (void)sink;
     free(tc);
     free(ts);

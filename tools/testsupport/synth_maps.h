@@ -1,7 +1,7 @@
 /*
  * synth_maps.h - deterministic synthetic probability maps for the embedded
  * checks (golden data for the Cortex-M run, typical and adversarial frames
- * for the worst-case cost, fuzz seeds). Host-only code (uses libm's expf).
+ * for the worst-case cost, on the host and on the target).
  *
  * A "drive" frame imitates a CULane-trained network's output (docs/ALGORITHM.md
  * section 1): K maps ordered left to right, each a Gaussian ridge along a

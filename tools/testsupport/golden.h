@@ -4,8 +4,8 @@
  * build of libroneld returned for them. firmware/test_main.c replays the
  * frames on the Cortex-M target and compares.
  */
-#ifndef FIRMWARE_GOLDEN_H
-#define FIRMWARE_GOLDEN_H
+#ifndef TESTSUPPORT_GOLDEN_H
+#define TESTSUPPORT_GOLDEN_H
 
 #include <stdint.h>
 
@@ -43,7 +43,7 @@ typedef struct golden_frame_s {
 
 /* A call with a bad argument and the status the host returned for it. */
 typedef struct golden_probe_s {
-    uint8_t kind; /* enum golden_probe_kind in test_main.c and golden_gen.c */
+    uint8_t kind; /* enum golden_probe_kind of golden_run.h */
     int32_t status;
 } golden_probe_t;
 
@@ -55,4 +55,4 @@ extern const golden_frame_t golden_expect[]; /* golden_run_count x golden_frames
 extern const golden_probe_t golden_probes[]; /* golden_probe_count */
 extern float golden_scratch[];               /* count x height x width, for F32 / HWC runs */
 
-#endif /* FIRMWARE_GOLDEN_H */
+#endif /* TESTSUPPORT_GOLDEN_H */

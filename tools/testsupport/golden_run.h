@@ -5,8 +5,8 @@
  * and makes the bad-argument calls, so that host and target differ only in
  * the compiler, the FPU and libm.
  */
-#ifndef FIRMWARE_GOLDEN_RUN_H
-#define FIRMWARE_GOLDEN_RUN_H
+#ifndef TESTSUPPORT_GOLDEN_RUN_H
+#define TESTSUPPORT_GOLDEN_RUN_H
 
 #include <stddef.h>
 #include <stdint.h>
@@ -49,4 +49,4 @@ void golden_capture(roneld_status_t status, const roneld_result_t *res, golden_f
 int32_t golden_probe(uint32_t kind, roneld_tracker_t *tracker, const uint8_t *chw, uint32_t count,
                      uint32_t height, uint32_t width, float *scratch);
 
-#endif /* FIRMWARE_GOLDEN_RUN_H */
+#endif /* TESTSUPPORT_GOLDEN_RUN_H */
