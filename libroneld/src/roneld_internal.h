@@ -5,7 +5,7 @@
  * with the file that owns it). Not installed; not part of the API.
  *
  * Naming rule:
- * - roneld_<step>_<verb>: a public function checks every argument and
+ * - roneld_<module>_<what>: a public function checks every argument and
  *   returns a roneld_status_t (unless it cannot fail: then it returns its
  *   value). Its twin that does the same work on arguments the caller has
  *   already checked, and that roneld_process() calls, has the same name with
@@ -13,9 +13,10 @@
  *   a twin may take working buffers the public function keeps to itself.
  * - Every other function declared here trusts its arguments too (it is only
  *   called from inside the library) and has no suffix.
- * - `_f32`: the function's inputs and outputs are plain single-precision
- *   values or arrays of them (CMSIS-DSP's convention), not library structs;
- *   a twin keeps it (roneld_weight_next_f32_unchecked).
+ * - `_f32`: the function computes on plain single-precision values or
+ *   arrays of them (CMSIS-DSP's convention; a config may come along for its
+ *   parameters), not on maps, lanes or tracks; a twin keeps the suffix
+ *   (roneld_weight_next_f32_unchecked).
  * - static helpers are <file>_<noun>[_<verb>] (lane_remove, cache_victim).
  */
 #ifndef RONELD_INTERNAL_H
