@@ -1,7 +1,7 @@
 """ldw_demo: lane departure warning from RONELDv2's tracked ego lanes, sent as CAN frames.
 
 Per frame: the tracker's ego lanes (pyroneld) are back-projected onto the road with the
-project's one camera model (pyroneld.synth.camera), filtered into the vehicle's position in its
+project's one camera model (pyroneld.camera), filtered into the vehicle's position in its
 lane (offset, lane width, distance and time to line crossing per side, rate of departure),
 judged by the warning rules (speed gate, turn signal, availability, the ISO 17361 warning zone)
 and sent with python-can as LDW_Status and lane geometry frames packed by cantools from

@@ -1,6 +1,6 @@
 """The camera the LDW measures with: from a calibration file, or auto-calibrated from the lanes.
 
-A calibration is the project's one camera model (:class:`pyroneld.synth.camera.CameraModel`,
+A calibration is the project's one camera model (:class:`pyroneld.camera.CameraModel`,
 at the camera image's resolution) plus the vehicle's front track width and the markings' paint
 width. Two sources:
 
@@ -45,8 +45,8 @@ from numpy.typing import NDArray
 
 from ldw_demo.geometry import DEFAULT_MARKING_WIDTH_M, fit_lane
 from pyroneld import Tracker
-from pyroneld.synth.camera import CULANE_FOCAL_PX, CULANE_IMAGE_WIDTH, CameraModel
-from pyroneld.synth.vehicle import DEFAULT_TRACK_WIDTH_M
+from pyroneld.camera import CULANE_FOCAL_PX, CULANE_IMAGE_WIDTH, CameraModel
+from pyroneld.vehicle import DEFAULT_TRACK_WIDTH_M
 
 # Assumed lane width of the auto-calibration (issue 5): 3.6 m, the synthetic road's default
 # (EU motorways 3.5-3.75 m, US Interstates 12 ft).
@@ -57,7 +57,7 @@ MIN_CALIBRATION_FRAMES = 5
 HEIGHT_ITERATIONS = 2
 # Height the first back-projection assumes (m); any positive value works (linear scaling).
 UNIT_HEIGHT_M = 1.0
-# Accepted vehicle and paint widths (m): pyroneld.synth.vehicle.VehicleParams' track range, and
+# Accepted vehicle and paint widths (m): pyroneld.vehicle.VehicleParams' track range, and
 # up to 0.5 m of paint (MUTCD 3A.05 wide lines are 8 in.; road-works lines wider still).
 TRACK_WIDTH_RANGE_M = (0.5, 3.0)
 MARKING_WIDTH_RANGE_M = (0.0, 0.5)

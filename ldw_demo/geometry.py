@@ -1,7 +1,7 @@
 """Tracked lanes in map pixels -> lane markings on the road, in metres (one frame, no state).
 
 Each ego lane from the tracker is back-projected onto flat ground with the one camera model of
-the project (:class:`pyroneld.synth.camera.CameraModel`, at map resolution) and fitted with the
+the project (:class:`pyroneld.camera.CameraModel`, at map resolution) and fitted with the
 common camera convention of lane-marking sensors::
 
     y(x) = c0 + c1 * x + c2 * x**2 / 2
@@ -25,7 +25,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 
 FloatArray = NDArray[np.float64]
 

@@ -21,7 +21,7 @@ from ldw_demo.motion import LaneFilter, LaneState
 from ldw_demo.rules import SIDES, RuleConfig, RuleOutput, SideInput, WarningRules
 from ldw_demo.sources import FrameInput
 from pyroneld import Lane, RoneldError, Tracker
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 
 # Quality levels of ldw.dbc (QualityLeft/QualityRight, Quality).
 QUALITY_UNAVAILABLE, QUALITY_LOW, QUALITY_MEDIUM, QUALITY_HIGH = 0, 1, 2, 3

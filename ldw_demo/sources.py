@@ -32,10 +32,8 @@ from ldw_demo.calibration import (
     load_calibration,
 )
 from pyroneld.culane import ClipFormatError, Frame, load_maps, read_clip
-from pyroneld.synth.culane_writer import SIDECAR_NAME, read_truth_sidecar
-from pyroneld.synth.scenario import LineCrossing, Scenario
-from pyroneld.synth.truth import FrameTruth
-from pyroneld.synth.vehicle import TurnSignal
+from pyroneld.synth import SIDECAR_NAME, FrameTruth, LineCrossing, Scenario, read_truth_sidecar
+from pyroneld.vehicle import TurnSignal
 
 KMH = 1.0 / 3.6  # m/s per km/h
 # CULane frames are numbered by their index in the 30 frames/s source video (the sample's

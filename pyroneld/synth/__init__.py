@@ -16,8 +16,8 @@ Typical use::
     cam = sc.map_camera              # pixel <-> metre geometry at map resolution
 """
 
-from pyroneld.synth.camera import CameraModel
-from pyroneld.synth.culane_writer import read_truth_sidecar, write_culane_clip
+from pyroneld.camera import CameraModel
+from pyroneld.synth.culane_writer import SIDECAR_NAME, read_truth_sidecar, write_culane_clip
 from pyroneld.synth.nuisances import Nuisances, Occluder, night_response, unfamiliar_response
 from pyroneld.synth.render import MapRenderer, ResponseModel
 from pyroneld.synth.road import MarkingKind, MarkingStyle, Road, Segment
@@ -33,10 +33,11 @@ from pyroneld.synth.scenarios import (
 )
 from pyroneld.synth.simulator import Simulator, SynthFrame
 from pyroneld.synth.truth import FrameTruth
-from pyroneld.synth.vehicle import TurnSignal, VehicleParams
+from pyroneld.vehicle import TurnSignal, VehicleParams
 
 __all__ = [
     "SCENARIOS",
+    "SIDECAR_NAME",
     "CameraModel",
     "FrameTruth",
     "LaneChange",

@@ -26,7 +26,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from pyroneld.synth.nuisances import MarkingMiss
-from pyroneld.synth.vehicle import Trajectory, VehicleParams
+from pyroneld.synth.vehicle import Trajectory
+from pyroneld.vehicle import VehicleParams
 
 # How far past the trailing tyre the crossed marking must be before the network sees it again
 # (m). Not measured (no real lane change with maps is on this machine): a modelling choice that

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 from pyroneld.synth.render import PROFILE_EXTENT_SIGMA, Blob, Box, ResponseModel
 from pyroneld.synth.road import Marking, MarkingKind, MarkingStyle, Road
 from pyroneld.synth.scene import MarkingRows, world_to_vehicle

@@ -14,7 +14,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 from pyroneld.synth.road import MarkingKind, Road
 from pyroneld.synth.scene import ProjectedMarking, world_to_vehicle
 from pyroneld.synth.vehicle import VehicleState

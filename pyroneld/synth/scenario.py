@@ -17,11 +17,12 @@ import numpy as np
 from numpy.typing import DTypeLike, NDArray
 from scipy.optimize import brentq
 
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 from pyroneld.synth.nuisances import MarkingMiss
 from pyroneld.synth.simulator import Simulator, SynthFrame
 from pyroneld.synth.truth import FrameTruth, lane_position
-from pyroneld.synth.vehicle import Trajectory, TurnSignal
+from pyroneld.synth.vehicle import Trajectory
+from pyroneld.vehicle import TurnSignal
 
 # Default frame rate (Hz): one frame per cycle of the LDW status message (issue 5: 50 ms).
 DEFAULT_FPS = 20.0

@@ -33,7 +33,7 @@ from functools import partial
 
 import numpy as np
 
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 from pyroneld.synth.crossing_miss import crossing_miss
 from pyroneld.synth.nuisances import (
     Nuisances,
@@ -46,15 +46,8 @@ from pyroneld.synth.render import MapRenderer, ResponseModel
 from pyroneld.synth.road import DASHED, SOLID, MarkingStyle, Road, curve, straight
 from pyroneld.synth.scenario import DEFAULT_FPS, Scenario
 from pyroneld.synth.simulator import Simulator
-from pyroneld.synth.vehicle import (
-    LateralProfile,
-    SignalInterval,
-    Trajectory,
-    TurnSignal,
-    VehicleParams,
-    VelocityStep,
-    Weave,
-)
+from pyroneld.synth.vehicle import LateralProfile, SignalInterval, Trajectory, VelocityStep, Weave
+from pyroneld.vehicle import TurnSignal, VehicleParams
 
 KMH = 1.0 / 3.6  # m/s per km/h
 # Issue 4: departures at 0.1-0.8 m/s at 72 and 100 km/h; the LDW speed gate test at 50 km/h.

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 from pyroneld.synth.road import Marking, MarkingStyle, Road, lateral_offsets
 from pyroneld.synth.vehicle import VehicleState
 

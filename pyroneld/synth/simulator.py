@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import DTypeLike, NDArray
 
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 from pyroneld.synth.nuisances import (
     FalseLine,
     NoiseBank,
@@ -38,7 +38,8 @@ from pyroneld.synth.scene import (
     project_markings,
 )
 from pyroneld.synth.truth import FrameTruth, frame_truth
-from pyroneld.synth.vehicle import Trajectory, VehicleParams, VehicleState
+from pyroneld.synth.vehicle import Trajectory, VehicleState
+from pyroneld.vehicle import VehicleParams
 
 # Opacity of false lines (old markings, arrows, seams) in the RGB image.
 FALSE_LINE_OPACITY = 0.35

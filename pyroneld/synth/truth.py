@@ -21,7 +21,8 @@ from numpy.typing import NDArray
 
 from pyroneld.synth.road import Road
 from pyroneld.synth.scene import ProjectedMarking
-from pyroneld.synth.vehicle import TurnSignal, VehicleParams, VehicleState
+from pyroneld.synth.vehicle import VehicleState
+from pyroneld.vehicle import TurnSignal, VehicleParams
 
 FloatArray = NDArray[np.float64]
 

@@ -207,7 +207,7 @@ def _ground_truth_vanishing_point(frames: list) -> tuple[float, float]:
 # (the network's ridges are not the annotators' lines; measured: (752, 294) vs (749, 305)).
 SAMPLE_VP_TOL_PX = 15.0
 # pyroneld.synth fitted the CULane camera height to the sample's ground truth: 1.15 m for a
-# 3.6 m lane (pyroneld.synth.camera.CULANE_MOUNT_HEIGHT_M).
+# 3.6 m lane (pyroneld.camera.CULANE_MOUNT_HEIGHT_M).
 SAMPLE_HEIGHT_M = 1.15
 SAMPLE_HEIGHT_TOL = 0.1
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from ldw_demo.geometry import dlc, fit_marking, lane_position
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 
 TRACK = 1.755
 MARKING = 0.15

@@ -1,4 +1,5 @@
-"""Shared helpers of the pyroneld.synth tests: ridge-centre measurement on rendered maps.
+"""Shared helpers of the pyroneld.synth tests: ridge-centre measurement on rendered maps, and
+the import path of the simulator's research drivers (tools/synth, not an installed package).
 
 ``ridge_centre`` finds a ridge's centre in one map row independently of the renderer: the
 sub-pixel peak of a parabola through the logarithms of the three samples around the arg-max
@@ -7,8 +8,16 @@ sub-pixel peak of a parabola through the logarithms of the three samples around 
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import numpy.typing as npt
+
+# tools/synth is imported as the package ``synth`` (tests/vcan does the same for vcan_vm).
+TOOLS = Path(__file__).resolve().parents[2] / "tools"
+if str(TOOLS) not in sys.path:
+    sys.path.insert(0, str(TOOLS))
 
 
 def ridge_centre(row: npt.NDArray[np.floating], near: float, window: int = 25) -> float:

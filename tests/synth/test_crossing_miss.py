@@ -21,7 +21,7 @@ from pyroneld.synth.scenarios import (
     MISSED_LANE_CHANGE_SPEED_MPS,
     lane_change,
 )
-from pyroneld.synth.vehicle import VehicleParams
+from pyroneld.vehicle import VehicleParams
 
 # Root-finding tolerance of the interval's ends, seen as a distance (m): 1e-6 s at 0.5 m/s.
 DISTANCE_TOL_M = 1e-5

@@ -1,4 +1,4 @@
-"""``python -m pyroneld.synth.evaluate --ablate``: RONELDv2 variants scored beside the methods.
+"""``python tools/synth/evaluate.py --ablate``: RONELDv2 variants scored beside the methods.
 
 The oracle for a variant that changes nothing is the plain RONELDv2 run of the same drive; a
 variant that changes the weighting must change what is scored; bad ablations are refused with
@@ -12,10 +12,11 @@ import pytest
 
 pytest.importorskip("pyroneld._core", reason="the compiled tracker extension is not built")
 
+from synth.evaluate import main, run  # noqa: E402
+
 from pyroneld.methods import parse_ablation  # noqa: E402
 from pyroneld.metrics import REPORT_THRESHOLDS  # noqa: E402
 from pyroneld.synth import make_scenario  # noqa: E402
-from pyroneld.synth.evaluate import main, run  # noqa: E402
 
 pytestmark = pytest.mark.slow
 

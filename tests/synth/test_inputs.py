@@ -12,7 +12,7 @@ from pyroneld.synth.nuisances import MarkingMiss, Nuisances
 from pyroneld.synth.render import ResponseModel
 from pyroneld.synth.road import MarkingStyle, Road, Segment, straight
 from pyroneld.synth.scenarios import drift, lane_change
-from pyroneld.synth.vehicle import VehicleParams
+from pyroneld.vehicle import VehicleParams
 
 
 @pytest.mark.parametrize(

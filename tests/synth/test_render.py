@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from pyroneld.camera import CameraModel
 from pyroneld.synth import make_scenario
-from pyroneld.synth.camera import CameraModel
 from pyroneld.synth.nuisances import Nuisances
 from pyroneld.synth.render import MapRenderer, Ridge
 from pyroneld.synth.road import Road, straight

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from numpy.typing import NDArray
 
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 from pyroneld.synth.nuisances import (
     FRESH_NOISE_MAX_VALUES,
     NoiseBank,

@@ -2,7 +2,7 @@
 RONELDv2 against RONELD, and lane changes, also with the crossed marking missed.
 
 The numbers these tests see are the ones docs/EVALUATION.md ("Synthetic scenarios") reports,
-from ``python -m pyroneld.synth.evaluate``. The oracle is the ground truth the simulator knows.
+from ``python tools/synth/evaluate.py``. The oracle is the ground truth the simulator knows.
 """
 
 from __future__ import annotations
@@ -12,15 +12,16 @@ import pytest
 
 pytest.importorskip("pyroneld._core", reason="the compiled tracker extension is not built")
 
-from pyroneld.metrics import REPORT_THRESHOLDS  # noqa: E402
-from pyroneld.synth import make_scenario  # noqa: E402
-from pyroneld.synth.evaluate import (  # noqa: E402
+from synth.evaluate import (  # noqa: E402
     HARD_SCENARIOS,
     MISSED_LANE_CHANGE_SCENARIOS,
     PRESETS,
     ScenarioResult,
     run,
 )
+
+from pyroneld.metrics import REPORT_THRESHOLDS  # noqa: E402
+from pyroneld.synth import make_scenario  # noqa: E402
 from pyroneld.synth.scenarios import lane_change  # noqa: E402
 
 pytestmark = pytest.mark.slow

@@ -1,6 +1,6 @@
 """Measure the real CULane sample's maps and the synthetic ones the same way, side by side.
 
-``python -m pyroneld.synth.compare_sample [--sample DIR] [--scenario NAME]`` prints, for the
+``python tools/synth/compare_sample.py [--sample DIR] [--scenario NAME]`` prints, for the
 ego-lane maps: the first row with any response (the network's crop), ridge peaks, the peak near
 the horizon, the ridge width normal to the ridge (full width at half maximum) in three bands of
 rows, where the ridges end relative to the horizon and how much background there is. The

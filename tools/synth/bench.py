@@ -1,6 +1,6 @@
 """Benchmark: synthetic frames per second at 976 x 351 x 4 (issue 4 asks for >= 200).
 
-``python -m pyroneld.synth.bench [--scenario NAME ...] [--frames N] [--dtype uint8|float32]``
+``python tools/synth/bench.py [--scenario NAME ...] [--frames N] [--dtype uint8|float32]``
 renders N frames of each scenario (maps only, and maps with ground truth) and prints the rate.
 Timing lives here, not in the tests (house rule: no timing thresholds in tests).
 """

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 
 CAMERAS = [
     CameraModel(),

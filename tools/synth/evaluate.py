@@ -9,7 +9,7 @@ tracker's ego-left and ego-right lanes are the new lane's markings is counted.
 When the network misses the crossed marking (``*_missed`` scenarios), the frames are also
 counted from the marking's return to the maps.
 
-``python -m pyroneld.synth.evaluate [--seeds N] [--lane-change-speeds V,...] [--ablate KNOB=V,...]
+``python tools/synth/evaluate.py [--seeds N] [--lane-change-speeds V,...] [--ablate KNOB=V,...]
 [--per-seed] [NAME ...]`` prints the tables that docs/EVALUATION.md ("Synthetic scenarios")
 quotes. ``--ablate`` adds RONELDv2 variants, spelled as for ``pyroneld eval``
 (:func:`pyroneld.methods.parse_ablation`), e.g. ``--ablate weighting=linear``.
