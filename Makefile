@@ -19,7 +19,7 @@ STRICT_CFLAGS := -std=c99 -Wall -Wextra -pedantic -Wconversion -Wdouble-promotio
 HOST_CFLAGS ?= -O2 -g
 LIB_CPPFLAGS := -Ilibroneld/include
 
-.PHONY: all lib lib-clang test demo clean venv check-heap sizeof format lint bench
+.PHONY: all lib lib-clang test demo clean venv check-heap sizeof format lint bench py-checks
 all: lib
 
 # ---------------------------------------------------------------- host library
@@ -89,6 +89,7 @@ HAVE_VALGRIND := command -v valgrind >/dev/null
 test: lib check-heap sizeof venv
 	$(call optional_step,clang build,$(HAVE_CLANG),lib-clang,clang)
 	$(VENV)/bin/pytest
+	$(MAKE) --no-print-directory py-checks
 	$(call optional_step,test-m7,$(HAVE_ARM),test-m7,arm-none-eabi-gcc qemu-system-arm)
 	$(call optional_step,static-analysis,$(HAVE_ANALYZERS),static-analysis,cppcheck clang-tidy)
 	$(MAKE) --no-print-directory fuzz-regress
@@ -112,6 +113,15 @@ format:
 lint:
 	clang-format --dry-run --Werror libroneld/include/*.h libroneld/src/*.c libroneld/src/*.h
 	$(VENV)/bin/ruff check pyroneld ldw_demo tests tools setup.py
+	$(MAKE) --no-print-directory py-checks
+
+# The Python layers' dependency rule (import-linter, pyproject.toml), mypy, and stubtest so that
+# pyroneld/_core.pyi cannot drift from the built extension (docs/ARCHITECTURE.md). The stubtest
+# script (not `python -m`, which would put the source tree first) imports the installed extension.
+py-checks:
+	$(VENV)/bin/lint-imports
+	$(VENV)/bin/mypy pyroneld ldw_demo
+	$(VENV)/bin/stubtest pyroneld._core --allowlist tools/stubtest_allowlist.txt
 
 clean:
 	rm -rf build out pyroneld/_core.c pyroneld/*.so *.egg-info

@@ -46,9 +46,10 @@ from numpy.typing import NDArray
 from ldw_demo.geometry import DEFAULT_MARKING_WIDTH_M, fit_lane
 from pyroneld import Tracker
 from pyroneld.camera import CULANE_FOCAL_PX, CULANE_IMAGE_WIDTH, CameraModel
+from pyroneld.config import Preset
 from pyroneld.vehicle import DEFAULT_TRACK_WIDTH_M
 
-# Assumed lane width of the auto-calibration (issue 5): 3.6 m, the synthetic road's default
+# Assumed lane width of the auto-calibration: 3.6 m, the synthetic road's default
 # (EU motorways 3.5-3.75 m, US Interstates 12 ft).
 DEFAULT_ASSUMED_LANE_WIDTH_M = 3.6
 # Frames with both ego lanes detected that an auto-calibration needs at least.
@@ -319,7 +320,7 @@ def auto_calibrate(
     focal_px: float | None = None,
     track_width: float = DEFAULT_TRACK_WIDTH_M,
     marking_width: float = DEFAULT_MARKING_WIDTH_M,
-    preset: str = "roneldv2",
+    preset: Preset = "roneldv2",
 ) -> Calibration:
     """Calibrate from the ego lanes the tracker finds in ``maps`` (a clip's (K, H, W) maps).
 

@@ -7,7 +7,7 @@ every rule: lane keeping with weaving (no warning), a drift out to the left at 0
 signal (no warning), a fast drift out to the right at 0.8 m/s and 72 km/h, and drifts below the
 speed gate at 50 km/h (no warning). Each entry is cut once its manoeuvre is over.
 
-``smoke`` is a few seconds of one departure, for quick checks (the VM test of issue 6).
+``smoke`` is a few seconds of one departure, for quick checks (the vcan VM test).
 """
 
 from __future__ import annotations

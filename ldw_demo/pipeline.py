@@ -22,6 +22,7 @@ from ldw_demo.rules import SIDES, RuleConfig, RuleOutput, SideInput, WarningRule
 from ldw_demo.sources import FrameInput
 from pyroneld import Lane, RoneldError, Tracker
 from pyroneld.camera import CameraModel
+from pyroneld.config import Preset
 
 # Quality levels of ldw.dbc (QualityLeft/QualityRight, Quality).
 QUALITY_UNAVAILABLE, QUALITY_LOW, QUALITY_MEDIUM, QUALITY_HIGH = 0, 1, 2, 3
@@ -64,7 +65,7 @@ class LdwPipeline:
         calibration: Calibration,
         rules: RuleConfig | None = None,
         *,
-        preset: str = "roneldv2",
+        preset: Preset = "roneldv2",
         codec: LdwCodec | None = None,
     ) -> None:
         self.calibration = calibration

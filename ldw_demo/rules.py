@@ -40,7 +40,7 @@ LATEST_WARNING_LINE_M = -0.3
 # The tyre reaching the line triggers a warning whatever the TLC (DLC <= this, m).
 LINE_REACHED_DLC_M = 0.0
 
-# Defaults (issue 5): speed gate 60 km/h, TLC threshold 1 s.
+# Defaults, as the LDW requirements set them: speed gate 60 km/h, TLC threshold 1 s.
 DEFAULT_SPEED_GATE_KMH = 60.0
 DEFAULT_TLC_THRESHOLD_S = 1.0
 # The gate opens at the speed gate and closes this much below it (km/h): no flicker at a

@@ -11,12 +11,13 @@ drawing the video are outside it.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import can
 import numpy as np
@@ -31,6 +32,10 @@ from ldw_demo.records import FrameRecord, WarningRecord, record_cycle, warning_r
 from ldw_demo.rules import RuleConfig
 from ldw_demo.sources import Segment
 from ldw_demo.summary import SegmentSummary, evaluate_segment
+from pyroneld.config import Preset
+
+if TYPE_CHECKING:
+    from ldw_demo.video import VideoWriter
 
 VIDEO_NAME = "ldw_demo.mp4"
 REPORT_NAME = "ldw_report.png"
@@ -53,7 +58,7 @@ class RunOptions:
     realtime: bool = False
     progress: bool = True
     rules: RuleConfig = field(default_factory=RuleConfig)
-    preset: str = "roneldv2"
+    preset: Preset = "roneldv2"
 
 
 @dataclass
@@ -73,6 +78,23 @@ def _latency(values: Sequence[float]) -> dict[str, float | None]:
     arr = np.asarray(values, dtype=np.float64)
     p50, p95, p99 = (float(np.percentile(arr, q)) for q in LATENCY_PERCENTILES)
     return {"median": p50, "p95": p95, "p99": p99, "max": float(arr.max())}
+
+
+@dataclass
+class _Outputs:
+    """What the frame loop writes to while it runs: the bus and, optionally, the video."""
+
+    can_out: CanOutput
+    video: VideoWriter | None
+
+
+@dataclass
+class _Collected:
+    """What the frame loop gathers for the summary."""
+
+    records: list[FrameRecord] = field(default_factory=list)
+    warnings: list[WarningRecord] = field(default_factory=list)
+    latencies: list[float] = field(default_factory=list)
 
 
 def run(
@@ -96,78 +118,124 @@ def run(
         segments[0].calibration, options.rules, preset=options.preset, codec=codec
     )
     cycle_s = codec.cycle_time_s
-    records: list[FrameRecord] = []
-    warnings: list[WarningRecord] = []
-    latencies: list[float] = []
-    video = None
-    if options.video:
-        from ldw_demo.video import VideoWriter
+    collected = _Collected()
+    # The bus, the video and the progress bar are closed however the loop ends.
+    with contextlib.ExitStack() as stack:
+        can_out = stack.enter_context(
+            CanOutput(options.interface, options.channel, out / CAN_LOG_NAME, bus=bus)
+        )
+        video = None
+        if options.video:
+            from ldw_demo.video import VideoWriter
 
-        video = VideoWriter(out / VIDEO_NAME, 1.0 / cycle_s, segments[0].calibration.track_width)
-    total = sum(s.n_frames for s in segments)
-    t_offset = 0.0
-    with (
-        CanOutput(options.interface, options.channel, out / CAN_LOG_NAME, bus=bus) as can_out,
-        tqdm(total=total, unit="frame", disable=not options.progress, desc="ldw-demo") as bar,
-    ):
-        t_wall0 = time.monotonic()
-        n_cycle = 0
-        for k, seg in enumerate(segments):
-            pipeline.reset(seg.calibration)
-            if video is not None:
-                video.track_width = seg.calibration.track_width
-            bar.set_postfix_str(seg.name)
-            for fr in seg.frames(options.video):
-                if options.realtime:
-                    delay = t_wall0 + n_cycle * cycle_s - time.monotonic()
-                    if delay > 0.0:
-                        time.sleep(delay)
-                t0 = time.perf_counter()
-                cycle = pipeline.step(fr)
-                sent = failed = 0
-                for msg in cycle.messages:
-                    if can_out.send(msg):
-                        sent += 1
-                    else:
-                        failed += 1
-                latency_ms = (time.perf_counter() - t0) * 1000.0
-                latencies.append(latency_ms)
-                records.append(record_cycle(cycle, k, t_offset + fr.t, sent, failed, latency_ms))
-                warnings.extend(warning_records(cycle, k))
-                if video is not None:
-                    video.write(cycle, fr.image(), seg.name)
-                n_cycle += 1
-                bar.update(1)
-            t_offset += seg.n_frames / seg.fps
-        counts = can_out.counts
-        can_info = {
-            "interface_requested": options.interface,
-            "channel_requested": options.channel,
-            "interface": can_out.interface_used,
-            "channel": can_out.channel_used,
-            "fell_back_to_virtual": can_out.fell_back,
-            "fallback_reason": can_out.fallback_reason,
-            "frames_sent": counts.sent,
-            "frames_failed": counts.failed,
-            "first_failure": counts.first_error,
-            "last_failure": counts.last_error,
-            "log": str(out / CAN_LOG_NAME),
-            "dbc": "ldw_demo/ldw.dbc",
-            "cycle_time_ms": cycle_s * 1000.0,
-        }
-    if video is not None:
-        video.close()
-    summaries = []
-    for k, seg in enumerate(segments):
-        seg_records = [r for r in records if r.segment == k]
-        seg_warnings = [w for w in warnings if w.segment == k]
-        summaries.append(evaluate_segment(seg, seg_records, seg_warnings, options.rules))
+            video = stack.enter_context(
+                VideoWriter(out / VIDEO_NAME, 1.0 / cycle_s, segments[0].calibration.track_width)
+            )
+        bar = stack.enter_context(
+            tqdm(
+                total=sum(s.n_frames for s in segments),
+                unit="frame",
+                disable=not options.progress,
+                desc="ldw-demo",
+            )
+        )
+        _drive(segments, pipeline, _Outputs(can_out, video), options, cycle_s, bar, collected)
+        can_info = _can_info(can_out, options, out, cycle_s)
+    summaries = [
+        evaluate_segment(
+            seg,
+            [r for r in collected.records if r.segment == k],
+            [w for w in collected.warnings if w.segment == k],
+            options.rules,
+        )
+        for k, seg in enumerate(segments)
+    ]
     if options.plot:
         from ldw_demo.report import plot_report
 
-        plot_report(records, [s.name for s in segments], out / REPORT_NAME)
+        plot_report(collected.records, [s.name for s in segments], out / REPORT_NAME)
     write_calibration(segments[-1].calibration, out / CAMERA_NAME)
-    summary = {
+    summary = _summary(segments, options, input_info, can_info, collected, summaries, out)
+    (out / SUMMARY_NAME).write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
+    return RunResult(collected.records, collected.warnings, summaries, summary, out)
+
+
+def _drive(
+    segments: Sequence[Segment],
+    pipeline: LdwPipeline,
+    outputs: _Outputs,
+    options: RunOptions,
+    cycle_s: float,
+    bar: tqdm,
+    collected: _Collected,
+) -> None:
+    """The frame loop: every segment's frames through the pipeline, onto the bus and the video,
+    paced in real time if asked."""
+    t_offset = 0.0
+    t_wall0 = time.monotonic()
+    n_cycle = 0
+    for k, seg in enumerate(segments):
+        pipeline.reset(seg.calibration)
+        if outputs.video is not None:
+            outputs.video.track_width = seg.calibration.track_width
+        bar.set_postfix_str(seg.name)
+        for fr in seg.frames(options.video):
+            if options.realtime:
+                delay = t_wall0 + n_cycle * cycle_s - time.monotonic()
+                if delay > 0.0:
+                    time.sleep(delay)
+            t0 = time.perf_counter()
+            cycle = pipeline.step(fr)
+            sent = failed = 0
+            for msg in cycle.messages:
+                if outputs.can_out.send(msg):
+                    sent += 1
+                else:
+                    failed += 1
+            latency_ms = (time.perf_counter() - t0) * 1000.0
+            collected.latencies.append(latency_ms)
+            collected.records.append(
+                record_cycle(cycle, k, t_offset + fr.t, sent, failed, latency_ms)
+            )
+            collected.warnings.extend(warning_records(cycle, k))
+            if outputs.video is not None:
+                outputs.video.write(cycle, fr.image(), seg.name)
+            n_cycle += 1
+            bar.update(1)
+        t_offset += seg.n_frames / seg.fps
+
+
+def _can_info(can_out: CanOutput, options: RunOptions, out: Path, cycle_s: float) -> dict[str, Any]:
+    """summary.json "can": which bus was used and what went over it."""
+    counts = can_out.counts
+    return {
+        "interface_requested": options.interface,
+        "channel_requested": options.channel,
+        "interface": can_out.interface_used,
+        "channel": can_out.channel_used,
+        "fell_back_to_virtual": can_out.fell_back,
+        "fallback_reason": can_out.fallback_reason,
+        "frames_sent": counts.sent,
+        "frames_failed": counts.failed,
+        "first_failure": counts.first_error,
+        "last_failure": counts.last_error,
+        "log": str(out / CAN_LOG_NAME),
+        "dbc": "ldw_demo/ldw.dbc",
+        "cycle_time_ms": cycle_s * 1000.0,
+    }
+
+
+def _summary(
+    segments: Sequence[Segment],
+    options: RunOptions,
+    input_info: dict[str, Any] | None,
+    can_info: dict[str, Any],
+    collected: _Collected,
+    summaries: Sequence[SegmentSummary],
+    out: Path,
+) -> dict[str, Any]:
+    """What summary.json holds."""
+    return {
         "ldw_demo": __version__,
         "input": input_info or {},
         "calibration": [{"segment": s.name, **s.calibration.to_dict()} for s in segments],
@@ -177,17 +245,17 @@ def run(
         "latency_ms": {
             "what": "maps into the tracker to the cycle's last frame out of bus.send, "
             "excluding map rendering and video",
-            **_latency(latencies),
+            **_latency(collected.latencies),
         },
         "totals": {
-            "frames": len(records),
+            "frames": len(collected.records),
             "departures_expected": sum(s.departures_expected for s in summaries),
             "departures_warned": sum(s.departures_warned for s in summaries),
             "missed_departures": sum(s.missed_departures for s in summaries),
             "warnings_issued": sum(s.warnings_issued for s in summaries),
             "false_warnings": sum(s.false_warnings for s in summaries),
-            "frames_sent": counts.sent,
-            "frames_failed": counts.failed,
+            "frames_sent": can_info["frames_sent"],
+            "frames_failed": can_info["frames_failed"],
         },
         "scenarios": [s.to_dict() for s in summaries],
         "outputs": {
@@ -198,5 +266,3 @@ def run(
             "summary": str(out / SUMMARY_NAME),
         },
     }
-    (out / SUMMARY_NAME).write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
-    return RunResult(records, warnings, summaries, summary, out)

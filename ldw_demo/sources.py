@@ -31,6 +31,7 @@ from ldw_demo.calibration import (
     auto_calibrate,
     load_calibration,
 )
+from pyroneld.config import Preset
 from pyroneld.culane import ClipFormatError, Frame, load_maps, read_clip
 from pyroneld.synth import SIDECAR_NAME, FrameTruth, LineCrossing, Scenario, read_truth_sidecar
 from pyroneld.vehicle import TurnSignal
@@ -153,7 +154,7 @@ def clip_segment(
     lane_width: float = DEFAULT_ASSUMED_LANE_WIDTH_M,
     speed_kmh: float = DEFAULT_CLIP_SPEED_KMH,
     fps: float = CULANE_VIDEO_FPS,
-    preset: str = "roneldv2",
+    preset: Preset = "roneldv2",
 ) -> Segment:
     """A segment over a CULane-layout clip; auto-calibrated unless ``camera_file`` is given."""
     folder = Path(clip_dir)

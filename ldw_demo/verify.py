@@ -4,7 +4,7 @@
 ldw_can.log with ``can.LogReader``, or captured from the bus) and raises AssertionError, naming
 the frame, for one that is not an LDW message, does not decode with ldw.dbc or fails the E2E
 check (wrong CRC, repeated or skipped counter). It is the frame validator of the vcan VM test
-(tools/vcan_vm, issue 6): ``check_bus_capture(log, captures, FrameChecker())``.
+(tools/vcan_vm): ``check_bus_capture(log, captures, FrameChecker())``.
 """
 
 from __future__ import annotations

@@ -17,10 +17,10 @@ from numpy.typing import NDArray
 
 from ldw_demo.pipeline import Cycle
 from ldw_demo.rules import SideStatus, SystemState
+from pyroneld.video import Mp4Writer
 
 Image = NDArray[np.uint8]
 
-FOURCC = "mp4v"
 PANEL_HEIGHT = 121
 # Colours (BGR).
 GREEN = (80, 200, 60)
@@ -49,40 +49,15 @@ def _fmt(value: float | None, unit: str, fmt: str = "+.2f") -> str:
     return "--" if value is None else f"{value:{fmt}} {unit}"
 
 
-class VideoWriter:
+class VideoWriter(Mp4Writer):
     """Writes the overlay frames to ``path`` at ``fps`` (opened with the first frame)."""
 
     def __init__(self, path: str | Path, fps: float, track_width: float) -> None:
-        self.path = Path(path)
-        self.fps = fps
+        super().__init__(path, fps)
         self.track_width = track_width
-        self._writer: cv2.VideoWriter | None = None
-        self.frames = 0
-
-    def __enter__(self) -> VideoWriter:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    def close(self) -> None:
-        if self._writer is not None:
-            self._writer.release()
-            self._writer = None
 
     def write(self, cycle: Cycle, image: Image | None, title: str) -> None:
-        frame = render_frame(cycle, image, title, self.track_width)
-        if self._writer is None:
-            h, w = frame.shape[:2]
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            writer = cv2.VideoWriter(
-                str(self.path), cv2.VideoWriter.fourcc(*FOURCC), self.fps, (w, h)
-            )
-            if not writer.isOpened():
-                raise OSError(f"cannot open {self.path} for writing ({FOURCC} video)")
-            self._writer = writer
-        self._writer.write(frame)
-        self.frames += 1
+        self.write_image(render_frame(cycle, image, title, self.track_width))
 
 
 def render_frame(cycle: Cycle, image: Image | None, title: str, track_width: float) -> Image:

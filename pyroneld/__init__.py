@@ -14,9 +14,19 @@ the pipeline stages one by one (:mod:`pyroneld.stages`) and a synthetic drive
 True
 """
 
-from pyroneld._core import MAX_HEIGHT, MAX_MAPS, MAX_POINTS, MAX_TRACKS, MAX_WIDTH, Lane, Result
+from pyroneld._core import (
+    MAX_HEIGHT,
+    MAX_MAPS,
+    MAX_POINTS,
+    MAX_TRACKS,
+    MAX_WIDTH,
+    Lane,
+    Result,
+    Status,
+)
 from pyroneld.config import TrackerConfig
 from pyroneld.errors import (
+    ArgumentError,
     ConfigError,
     GeometryError,
     InvalidInputError,
@@ -32,6 +42,7 @@ from pyroneld.tracker import Tracker
 __version__ = "0.1.0"
 
 __all__ = [
+    "ArgumentError",
     "MAX_HEIGHT",
     "MAX_MAPS",
     "MAX_POINTS",
@@ -47,6 +58,7 @@ __all__ = [
     "Result",
     "RoneldError",
     "StateError",
+    "Status",
     "StrideError",
     "Tracker",
     "TrackerConfig",

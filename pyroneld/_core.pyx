@@ -8,9 +8,10 @@
 
 from libc.stdint cimport uint8_t, uint32_t
 from libc.string cimport memset
-from posix.time cimport clock_gettime, timespec, CLOCK_MONOTONIC
 
 from pyroneld._roneld cimport *
+
+import enum
 
 import numpy as np
 
@@ -26,20 +27,28 @@ PRESET_RONELDV2 = RONELD_PRESET_RONELDV2
 PRESET_RONELD = RONELD_PRESET_RONELD
 POLYLINE_ROW_STEP = RONELD_POLYLINE_ROW_STEP
 
-STATUS_CODES = {
-    "OK": RONELD_OK,
-    "ERR_NULL": RONELD_ERR_NULL,
-    "ERR_CONFIG": RONELD_ERR_CONFIG,
-    "ERR_MAP_COUNT": RONELD_ERR_MAP_COUNT,
-    "ERR_MAP_SIZE": RONELD_ERR_MAP_SIZE,
-    "ERR_STRIDE": RONELD_ERR_STRIDE,
-    "ERR_DTYPE": RONELD_ERR_DTYPE,
-    "ERR_MAP_VALUE": RONELD_ERR_MAP_VALUE,
-    "ERR_GEOMETRY": RONELD_ERR_GEOMETRY,
-    "ERR_STATE": RONELD_ERR_STATE,
-    "ERR_BUFFER": RONELD_ERR_BUFFER,
-    "ERR_ARG": RONELD_ERR_ARG,
-}
+class Status(enum.IntEnum):
+    """roneld_status_t of libroneld/include/roneld.h: 0 for success, negative for errors.
+
+    The values are the header's own constants, so the two cannot drift.
+    """
+
+    OK = RONELD_OK
+    ERR_NULL = RONELD_ERR_NULL
+    ERR_CONFIG = RONELD_ERR_CONFIG
+    ERR_MAP_COUNT = RONELD_ERR_MAP_COUNT
+    ERR_MAP_SIZE = RONELD_ERR_MAP_SIZE
+    ERR_STRIDE = RONELD_ERR_STRIDE
+    ERR_DTYPE = RONELD_ERR_DTYPE
+    ERR_MAP_VALUE = RONELD_ERR_MAP_VALUE
+    ERR_GEOMETRY = RONELD_ERR_GEOMETRY
+    ERR_STATE = RONELD_ERR_STATE
+    ERR_BUFFER = RONELD_ERR_BUFFER
+    ERR_ARG = RONELD_ERR_ARG
+
+
+#: {name: value} of :class:`Status` (for code that wants plain ints).
+STATUS_CODES = {member.name: int(member) for member in Status}
 
 WEIGHT_EVENTS = {"new": RONELD_WEIGHT_NEW, "matched": RONELD_WEIGHT_MATCHED,
                  "unseen": RONELD_WEIGHT_UNSEEN}
@@ -58,7 +67,7 @@ cdef int _check(roneld_status_t st, str context) except -1:
     if st == RONELD_OK:
         return 0
     msg = roneld_status_str(st).decode("ascii")
-    raise errors.error_for(<int>st, f"{msg}: {context}" if context else msg)
+    raise errors.error_for(Status(<int>st), f"{msg}: {context}" if context else msg)
 
 
 # ---------------------------------------------------------------- configuration
@@ -114,7 +123,8 @@ cdef int _config_from_dict(dict d, roneld_config_t *c) except -1:
     c.use_row_walk = _u8_field(d["use_row_walk"])
     ego = tuple(d["ego_maps"])
     if len(ego) != 2:
-        raise errors.ConfigError(f"ego_maps must be a pair (left, right); got {ego!r}", -2)
+        raise errors.ConfigError(f"ego_maps must be a pair (left, right); got {ego!r}",
+                                 Status.ERR_CONFIG)
     c.ego_left_map = _u8_field(ego[0])
     c.ego_right_map = _u8_field(ego[1])
     cap = int(d["cache_capacity"])
@@ -173,16 +183,16 @@ cdef object _as_maps_array(object maps, str layout):
     cdef object arr = maps if isinstance(maps, np.ndarray) else np.asarray(maps)
     if layout != "chw" and layout != "hwc":
         raise errors.ArgumentError(f"layout must be 'chw' (K, H, W) or 'hwc' (H, W, K); got {layout!r}",
-                                   -11)
+                                   Status.ERR_ARG)
     if arr.ndim != 3:
         raise errors.MapShapeError(
             f"maps must be a 3-D array, (K, H, W) for layout 'chw' or (H, W, K) for 'hwc'; "
-            f"got a {arr.ndim}-D array of shape {arr.shape}", -3)
+            f"got a {arr.ndim}-D array of shape {arr.shape}", Status.ERR_MAP_COUNT)
     dt = arr.dtype
     if dt != _U8 and dt != _F32:
         raise errors.MapDtypeError(
             f"maps must be uint8 (0..255) or float32 (probabilities in [0, 1]); got {dt}. "
-            f"Convert with maps.astype(np.float32) for probabilities", -6)
+            f"Convert with maps.astype(np.float32) for probabilities", Status.ERR_DTYPE)
     cdef Py_ssize_t item = dt.itemsize
     cdef bint usable = arr.flags.aligned
     for s in arr.strides:
@@ -397,7 +407,7 @@ cdef class Lane:
         """
         if not (row_step > 0):
             raise errors.ArgumentError(f"row_step must be a positive number of rows; got {row_step}",
-                                       -11)
+                                       Status.ERR_ARG)
         cdef float[:, ::1] buf
         cdef size_t count = 0
         cdef size_t cap = <size_t>((self._l.bottom_y - self._l.top_y) / row_step) + 3
@@ -531,13 +541,10 @@ cdef class _TrackerCore:
         if st != RONELD_OK:
             if st == RONELD_ERR_GEOMETRY:
                 _check(st, f"maps of {mp.m.height}x{mp.m.width} (rows x columns) but this clip's "
-                           f"are {self._geometry()}; call reset() to start a new clip")
+                           f"are {self._t.height}x{self._t.width}; call reset() to start a new "
+                           f"clip")
             _check(st, _maps_context(&mp.m, mp.array, layout, st))
         return res
-
-    cdef str _geometry(self):
-        # the tracker keeps the clip geometry; read it through a cache-free path
-        return "different"
 
     def update_raw(self, buffer, str dtype, uint32_t count, uint32_t height, uint32_t width,
                    size_t map_stride, size_t row_stride, size_t col_stride):
@@ -592,244 +599,6 @@ cdef class _TrackerCore:
         return out
 
 
-# ---------------------------------------------------------------- pipeline stages
-
-def threshold(maps, str layout="chw"):
-    """Spec 2.1: (threshold in [0, 1], threshold in the maps' own units)."""
-    cdef _Maps mp = _make_maps(maps, layout)
-    cdef float t = 0, raw = 0
-    cdef roneld_status_t st
-    with nogil:
-        st = roneld_threshold(&mp.m, &t, &raw)
-    _check(st, _maps_context(&mp.m, mp.array, layout, st))
-    return t, raw
-
-
-def extract_points(maps, uint32_t map, float threshold_raw, str layout="chw",
-                   uint32_t capacity=RONELD_MAX_POINTS):
-    """Spec 2.2: lane points of one map, an (N, 3) float32 array of x, y, confidence.
-
-    ``capacity`` (at most MAX_POINTS) bounds the points returned; more raise
-    OutputBufferError, as the C function reports RONELD_ERR_BUFFER.
-    """
-    cdef _Maps mp = _make_maps(maps, layout)
-    cdef roneld_point_t pts[RONELD_MAX_POINTS]
-    cdef uint32_t n = 0
-    cdef roneld_status_t st
-    if capacity > RONELD_MAX_POINTS:
-        capacity = RONELD_MAX_POINTS
-    with nogil:
-        st = roneld_extract_points(&mp.m, map, threshold_raw, pts, capacity, &n)
-    _check(st, f"map {map}, threshold {threshold_raw}, capacity {capacity}")
-    out = np.empty((n, 3), dtype=np.float32)
-    for i in range(n):
-        out[i, 0] = pts[i].x
-        out[i, 1] = pts[i].y
-        out[i, 2] = pts[i].confidence
-    return out
-
-
-def fit_line(x, y, w):
-    """Spec 2.4: weighted least squares x = a*y + b; returns (a, b)."""
-    cdef const float[::1] xv = np.ascontiguousarray(x, dtype=np.float32)
-    cdef const float[::1] yv = np.ascontiguousarray(y, dtype=np.float32)
-    cdef const float[::1] wv = np.ascontiguousarray(w, dtype=np.float32)
-    if not (xv.shape[0] == yv.shape[0] == wv.shape[0]):
-        raise errors.ArgumentError("x, y and w must have the same length", -11)
-    cdef float a = 0, b = 0
-    cdef uint32_t n = xv.shape[0]
-    if n == 0:
-        _check(RONELD_ERR_ARG, "fit of 0 points")
-    _check(roneld_fit_line_f32(&xv[0], &yv[0], &wv[0], n, &a, &b), f"fit of {n} points")
-    return a, b
-
-
-def r2(x, y):
-    """Spec 2.3: coefficient of determination of points (population moments)."""
-    cdef const float[::1] xv = np.ascontiguousarray(x, dtype=np.float32)
-    cdef const float[::1] yv = np.ascontiguousarray(y, dtype=np.float32)
-    if xv.shape[0] != yv.shape[0]:
-        raise errors.ArgumentError("x and y must have the same length", -11)
-    cdef float out = 0
-    if xv.shape[0] == 0:
-        _check(RONELD_ERR_ARG, "r2 of 0 points")
-    _check(roneld_r2_f32(&xv[0], &yv[0], xv.shape[0], &out), "r2")
-    return out
-
-
-def line_to_hesse(float a, float b):
-    """(r, theta) of the line x = a*y + b."""
-    cdef float r = 0, th = 0
-    roneld_line_to_hesse_f32(a, b, &r, &th)
-    return r, th
-
-
-def hesse_to_line(float r, float theta):
-    """(a, b) of the Hesse line x cos(theta) + y sin(theta) = r."""
-    cdef float a = 0, b = 0
-    roneld_hesse_to_line_f32(r, theta, &a, &b)
-    return a, b
-
-
-def point_sigma(maps, uint32_t map, float x, float y, float nx, float ny, float limit,
-                bint move=True, bint subpixel=True, bint rows=False, str layout="chw"):
-    """Spec 2.5: variance walk of one point; returns (x, y, confidence, sigma).
-
-    ``rows``: walk along the point's row (the library's default inside the
-    tracker, TrackerConfig.use_row_walk) instead of along the normal (nx, ny).
-    """
-    cdef _Maps mp = _make_maps(maps, layout)
-    cdef roneld_point_t p
-    p.x = x
-    p.y = y
-    p.confidence = 0
-    p.sigma = 0
-    cdef roneld_status_t st
-    cdef uint8_t flags = ((RONELD_WALK_MOVE if move else 0) | (RONELD_WALK_SUBPIXEL if subpixel else 0)
-                          | (RONELD_WALK_ROWS if rows else 0))
-    with nogil:
-        st = roneld_point_sigma(&mp.m, map, nx, ny, limit, flags, &p)
-    _check(st, f"point ({x}, {y}), normal ({nx}, {ny}), limit {limit}")
-    return p.x, p.y, p.confidence, p.sigma
-
-
-def lane_build(maps, uint32_t map, float threshold_raw, config, str layout="chw"):
-    """Spec 2.2-2.5: the lane of one map (a Lane, weight = frame weight w_f), or None."""
-    cdef _Maps mp = _make_maps(maps, layout)
-    cdef roneld_config_t c
-    _config_from(config, &c)
-    cdef roneld_lane_t l
-    cdef roneld_work_t work
-    cdef roneld_status_t st
-    with nogil:
-        st = roneld_lane_build(&mp.m, map, threshold_raw, &c, &work, &l)
-    _check(st, f"map {map}, threshold {threshold_raw}")
-    return _lane_from(&l) if l.present else None
-
-
-def lane_distance(float a1, float b1, float a2, float b2, float height):
-    """Spec 2.6: RMS horizontal distance of two lines over rows [0, height]."""
-    return roneld_lane_distance_f32(a1, b1, a2, b2, height)
-
-
-def weight_next(config, str event, float prev, float frame_weight):
-    """Spec 2.7: next weight of a lane; event is "new", "matched" or "unseen"."""
-    cdef roneld_config_t c
-    _config_from(config, &c)
-    if event not in WEIGHT_EVENTS:
-        raise errors.ArgumentError(f"event must be one of {sorted(WEIGHT_EVENTS)}; got {event!r}",
-                                   -11)
-    cdef float out = 0
-    _check(roneld_weight_next_f32(&c, <roneld_weight_event_t>WEIGHT_EVENTS[event], prev,
-                                  frame_weight, &out), f"weight_next({event}, {prev}, {frame_weight})")
-    return out
-
-
-def merge_zeta(float frame_weight, float sigma, float prev_weight, float prev_sigma):
-    """Spec 2.8: share of the detection in a merged line."""
-    return roneld_merge_zeta_f32(frame_weight, sigma, prev_weight, prev_sigma)
-
-
-cdef extern from "_floor.h" nogil:
-    float pyroneld_floor_pass(const roneld_maps_t *maps)
-
-
-def stream_max(maps, str layout="chw"):
-    """One streaming pass over every map element (the benchmark floor): the maximum."""
-    cdef _Maps mp = _make_maps(maps, layout)
-    cdef float out
-    with nogil:
-        out = pyroneld_floor_pass(&mp.m)
-    return out
-
-
-cdef inline double _now() noexcept nogil:
-    cdef timespec ts
-    clock_gettime(CLOCK_MONOTONIC, &ts)
-    return ts.tv_sec + 1e-9 * ts.tv_nsec
-
-
-def time_core(_TrackerCore tracker, maps, str layout="chw", int repeats=1):
-    """Benchmark helper: seconds per roneld_process call on `maps`, timed in C.
-
-    Calls the C core `repeats` times on the same frame (the tracker keeps
-    tracking it) and returns a float64 array of the wall time of each call,
-    without any Python in the timed region.
-    """
-    cdef _Maps mp = _make_maps(maps, layout)
-    cdef roneld_result_t res
-    cdef double[::1] out = np.empty(max(repeats, 0), dtype=np.float64)
-    cdef int i
-    cdef double t0
-    cdef roneld_status_t st = RONELD_OK
-    with nogil:
-        for i in range(repeats):
-            t0 = _now()
-            st = roneld_process(&tracker._t, &mp.m, &res)
-            out[i] = _now() - t0
-            if st != RONELD_OK:
-                break
-    _check(st, "time_core")
-    return np.asarray(out)
-
-
-def time_stream(maps, str layout="chw", int repeats=1):
-    """Benchmark helper: seconds per streaming pass (stream_max) over `maps`, timed in C.
-
-    One pass that reads every element once through the same strides: the
-    least any method that looks at every pixel can cost.
-    """
-    cdef _Maps mp = _make_maps(maps, layout)
-    cdef double[::1] out = np.empty(max(repeats, 0), dtype=np.float64)
-    cdef int i
-    cdef double t0
-    cdef volatile float sink = 0
-    with nogil:
-        for i in range(repeats):
-            t0 = _now()
-            sink = pyroneld_floor_pass(&mp.m)
-            out[i] = _now() - t0
-    return np.asarray(out)
-
-
-def _null_pointer_statuses():
-    """Test hook: the status of every public entry point called with NULL pointers.
-
-    Python code can never pass NULL, so this is how the test suite reaches
-    RONELD_ERR_NULL; returns {function name: status}.
-    """
-    cdef roneld_config_t c
-    cdef roneld_tracker_t t
-    cdef roneld_maps_t m
-    cdef roneld_result_t r
-    cdef roneld_lane_t l
-    cdef roneld_work_t work
-    cdef float f = 0
-    cdef size_t n = 0
-    cdef uint32_t u = 0
-    roneld_config_default(&c, RONELD_PRESET_RONELDV2)
-    roneld_init(&t, &c)
-    roneld_maps_chw(&m, RONELD_DTYPE_U8, NULL, 1, 1, 1)
-    return {
-        "roneld_config_default": roneld_config_default(NULL, RONELD_PRESET_RONELDV2),
-        "roneld_config_check": roneld_config_check(NULL),
-        "roneld_init(tracker)": roneld_init(NULL, &c),
-        "roneld_init(cfg)": roneld_init(&t, NULL),
-        "roneld_reset": roneld_reset(NULL),
-        "roneld_process(tracker)": roneld_process(NULL, &m, &r),
-        "roneld_process(maps)": roneld_process(&t, NULL, &r),
-        "roneld_process(result)": roneld_process(&t, &m, NULL),
-        "roneld_process(maps.data)": roneld_process(&t, &m, &r),
-        "roneld_maps_chw": roneld_maps_chw(NULL, RONELD_DTYPE_U8, NULL, 1, 1, 1),
-        "roneld_maps_hwc": roneld_maps_hwc(NULL, RONELD_DTYPE_U8, NULL, 1, 1, 1),
-        "roneld_maps_check": roneld_maps_check(NULL),
-        "roneld_tracker_track": roneld_tracker_track(&t, 0, NULL),
-        "roneld_lane_polyline": roneld_lane_polyline(NULL, 0, NULL, 0, &n),
-        "roneld_threshold": roneld_threshold(NULL, &f, NULL),
-        "roneld_fit_line_f32": roneld_fit_line_f32(NULL, NULL, NULL, 1, &f, &f),
-        "roneld_r2_f32": roneld_r2_f32(NULL, NULL, 1, &f),
-        "roneld_weight_next_f32": roneld_weight_next_f32(NULL, RONELD_WEIGHT_NEW, 0, 0, &f),
-        "roneld_extract_points": roneld_extract_points(&m, 0, 1, NULL, 0, &u),
-        "roneld_lane_build(lane)": roneld_lane_build(&m, 0, 1, &c, &work, NULL),
-        "roneld_lane_build(work)": roneld_lane_build(&m, 0, 1, &c, NULL, &l),
-    }
+include "_stages.pxi"
+include "_bench.pxi"
+include "_hooks.pxi"

@@ -125,6 +125,8 @@ cdef extern from "roneld.h" nogil:
     ctypedef struct roneld_tracker_t:
         roneld_config_t cfg
         uint32_t frame
+        uint16_t width   # geometry of the current clip (read for the geometry error's message)
+        uint16_t height
 
     roneld_status_t roneld_init(roneld_tracker_t *tracker, const roneld_config_t *cfg)
     roneld_status_t roneld_reset(roneld_tracker_t *tracker)

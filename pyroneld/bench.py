@@ -33,6 +33,7 @@ import numpy.typing as npt
 from tqdm import tqdm
 
 from pyroneld import _core, culane
+from pyroneld.config import Preset
 from pyroneld.tracker import Tracker
 from pyroneld.tracking import ClipReader
 
@@ -110,7 +111,7 @@ class BenchResult:
     maps_shape: tuple[int, ...]
     repeats: int
     decode_repeats: int
-    preset: str
+    preset: Preset
     stats: dict[str, dict[str, Stat]] = field(default_factory=dict)
     floor: dict[str, str] = field(default_factory=dict)
     issues: list[str] = field(default_factory=list)
@@ -165,7 +166,7 @@ def run_bench(
     repeats: int = DEFAULT_REPEATS,
     decode_repeats: int = DEFAULT_DECODE_REPEATS,
     max_frames: int | None = None,
-    preset: str = "roneldv2",
+    preset: Preset = "roneldv2",
     dtypes: Sequence[str] = DTYPES,
     progress: bool = True,
 ) -> BenchResult:

@@ -15,6 +15,14 @@ from pyroneld import _core
 from pyroneld.errors import ConfigError
 
 Weighting = Literal["ewma", "linear"]
+#: Memory order of a maps array: (K, H, W) or (H, W, K).
+Layout = Literal["chw", "hwc"]
+#: Element type of a raw maps buffer (``Tracker.update_raw``).
+DType = Literal["uint8", "float32"]
+#: What happened to a lane in a frame (spec 2.7, ``stages.weight_next``).
+WeightEvent = Literal["new", "matched", "unseen"]
+#: The tracker presets: the papers' defaults of RONELDv2 and of RONELD.
+Preset = Literal["roneldv2", "roneld"]
 
 PRESETS: dict[str, int] = {"roneldv2": _core.PRESET_RONELDV2, "roneld": _core.PRESET_RONELD}
 
@@ -77,7 +85,7 @@ class TrackerConfig:
     cache_capacity: int
 
     @classmethod
-    def preset(cls, name: str = "roneldv2") -> TrackerConfig:
+    def preset(cls, name: Preset = "roneldv2") -> TrackerConfig:
         """The documented defaults of a preset: ``"roneldv2"`` or ``"roneld"``."""
         key = name.lower() if isinstance(name, str) else name
         if key not in PRESETS:
@@ -101,7 +109,7 @@ class TrackerConfig:
             details = "; ".join(
                 f"{name}={getattr(self, name)!r} (valid: {_RANGES.get(name, '?')})" for name in bad
             )
-            raise ConfigError(f"invalid tracker setting: {details}", -2)
+            raise ConfigError(f"invalid tracker setting: {details}", _core.Status.ERR_CONFIG)
 
     def as_dict(self) -> dict[str, Any]:
         """The settings as a plain dict (JSON-friendly)."""

@@ -3,24 +3,15 @@
 Every error that bad input can cause is a :class:`ValueError` (through
 :class:`InvalidInputError`), so ``except ValueError`` catches them all; the
 subclasses say which part of the input was wrong. The C status code is kept
-in :attr:`RoneldError.status`.
+in :attr:`RoneldError.status` (a :class:`pyroneld.Status`, the enum of libroneld's header).
+
+This module holds no status values of its own: the extension passes the status to
+:func:`error_for`, which picks the class by the status's name.
 """
 
 from __future__ import annotations
 
-# Mirror of roneld_status_t in libroneld/include/roneld.h (a test checks they agree).
-OK = 0
-ERR_NULL = -1
-ERR_CONFIG = -2
-ERR_MAP_COUNT = -3
-ERR_MAP_SIZE = -4
-ERR_STRIDE = -5
-ERR_DTYPE = -6
-ERR_MAP_VALUE = -7
-ERR_GEOMETRY = -8
-ERR_STATE = -9
-ERR_BUFFER = -10
-ERR_ARG = -11
+from enum import IntEnum
 
 
 class RoneldError(Exception):
@@ -75,22 +66,23 @@ class OutputBufferError(RoneldError):
     """An output buffer was too small (a bug in the wrapper, never user input)."""
 
 
-STATUS_EXCEPTIONS: dict[int, type[RoneldError]] = {
-    ERR_NULL: NullPointerError,
-    ERR_CONFIG: ConfigError,
-    ERR_MAP_COUNT: MapShapeError,
-    ERR_MAP_SIZE: MapShapeError,
-    ERR_STRIDE: StrideError,
-    ERR_DTYPE: MapDtypeError,
-    ERR_MAP_VALUE: MapValueError,
-    ERR_GEOMETRY: GeometryError,
-    ERR_STATE: StateError,
-    ERR_BUFFER: OutputBufferError,
-    ERR_ARG: ArgumentError,
+#: The exception class of each error status, by its name in :class:`pyroneld.Status`.
+STATUS_EXCEPTIONS: dict[str, type[RoneldError]] = {
+    "ERR_NULL": NullPointerError,
+    "ERR_CONFIG": ConfigError,
+    "ERR_MAP_COUNT": MapShapeError,
+    "ERR_MAP_SIZE": MapShapeError,
+    "ERR_STRIDE": StrideError,
+    "ERR_DTYPE": MapDtypeError,
+    "ERR_MAP_VALUE": MapValueError,
+    "ERR_GEOMETRY": GeometryError,
+    "ERR_STATE": StateError,
+    "ERR_BUFFER": OutputBufferError,
+    "ERR_ARG": ArgumentError,
 }
 
 
-def error_for(status: int, message: str) -> RoneldError:
-    """The exception for a C status code, carrying ``message``."""
-    cls = STATUS_EXCEPTIONS.get(status, RoneldError)
+def error_for(status: IntEnum, message: str) -> RoneldError:
+    """The exception for a status (a member of :class:`pyroneld.Status`), carrying ``message``."""
+    cls = STATUS_EXCEPTIONS.get(status.name, RoneldError)
     return cls(message, status)

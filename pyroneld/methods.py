@@ -14,13 +14,13 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
 
 from pyroneld import baseline
-from pyroneld.config import PRESETS, TrackerConfig
+from pyroneld.config import PRESETS, Preset, TrackerConfig
 from pyroneld.errors import ConfigError
 from pyroneld.tracker import Tracker
 from pyroneld.tracking import ClipFrame, tracked_lanes
@@ -40,7 +40,7 @@ __all__ = [
 #: The raw network output, post-processed as SCNN's prob2lines does (spec section 4).
 ORIGINAL = "original"
 #: The preset that ablations vary (the paper's ablation studies are of RONELDv2).
-ABLATION_PRESET = "roneldv2"
+ABLATION_PRESET: Preset = "roneldv2"
 #: Short names accepted by ``--ablate`` (the issue's spelling) for TrackerConfig fields.
 KNOB_ALIASES: dict[str, str] = {"merge": "use_merge"}
 #: Spellings of booleans accepted in ablation values.
@@ -71,7 +71,7 @@ class MethodSpec:
     """
 
     label: str
-    preset: str | None
+    preset: Preset | None
     knobs: tuple[tuple[str, Any], ...] = ()
     ablation: str | None = None
 
@@ -132,7 +132,9 @@ def parse_methods(text: str) -> list[MethodSpec]:
         if name not in valid:
             raise MethodError(f"unknown method {name!r} in --methods {text!r}; choose from {valid}")
         if all(spec.label != name for spec in specs):
-            specs.append(MethodSpec(label=name, preset=None if name == ORIGINAL else name))
+            specs.append(
+                MethodSpec(label=name, preset=None if name == ORIGINAL else cast(Preset, name))
+            )
     return specs
 
 

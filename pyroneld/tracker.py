@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from pyroneld._core import _TrackerCore
-from pyroneld.config import TrackerConfig
+from pyroneld.config import Preset, TrackerConfig
 
 
 class Tracker(_TrackerCore):
@@ -34,7 +34,7 @@ class Tracker(_TrackerCore):
     """
 
     def __init__(
-        self, preset: str = "roneldv2", *, config: TrackerConfig | None = None, **knobs: Any
+        self, preset: Preset = "roneldv2", *, config: TrackerConfig | None = None, **knobs: Any
     ) -> None:
         base = config if config is not None else TrackerConfig.preset(preset)
         self._init(base.replace(**knobs) if knobs else base)

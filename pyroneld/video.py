@@ -14,6 +14,7 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
+from typing import TypeVar
 
 import cv2
 import numpy as np
@@ -28,6 +29,7 @@ __all__ = [
     "TRACKED_COLOUR",
     "TRUTH_COLOUR",
     "AnnotatedVideo",
+    "Mp4Writer",
     "annotate_frame",
 ]
 
@@ -127,25 +129,27 @@ def annotate_frame(
     return image
 
 
-class AnnotatedVideo:
-    """An MP4 being written frame by frame; use as a context manager.
+_Writer = TypeVar("_Writer", bound="Mp4Writer")
+
+
+class Mp4Writer:
+    """An MP4 being written image by image (BGR uint8); use as a context manager.
+
+    The file is opened with the first image (its folder is created) and has that image's size;
+    later images of another size are resized to it. ``pyroneld track --video`` builds on it
+    (:class:`AnnotatedVideo`), and so does the LDW demo's overlay video.
 
     Parameters
     ----------
     path : path-like
-        The MP4 file (its folder is created).
+        The MP4 file.
     fps : float, optional
         Playback rate.
 
     Attributes
     ----------
     frames_written : int
-        Frames added so far.
-
-    Notes
-    -----
-    The video has the size of the first frame added; later frames of another size are
-    resized to it.
+        Images written so far.
     """
 
     def __init__(self, path: str | os.PathLike[str], fps: float = DEFAULT_FPS) -> None:
@@ -157,7 +161,7 @@ class AnnotatedVideo:
         self._writer: cv2.VideoWriter | None = None
         self._size: tuple[int, int] | None = None
 
-    def __enter__(self) -> AnnotatedVideo:
+    def __enter__(self: _Writer) -> _Writer:
         return self
 
     def __exit__(
@@ -168,15 +172,8 @@ class AnnotatedVideo:
     ) -> None:
         self.close()
 
-    def add(
-        self,
-        frame: Frame,
-        map_size: ImageSize,
-        tracked: Sequence[LanePoints],
-        raw: Sequence[LanePoints],
-    ) -> None:
-        """Annotate one frame (see :func:`annotate_frame`) and append it to the video."""
-        image = annotate_frame(frame, map_size, tracked, raw)
+    def write_image(self, image: Image) -> None:
+        """Append one BGR image."""
         if self._writer is None:
             self._size = (image.shape[1], image.shape[0])
             self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -198,3 +195,17 @@ class AnnotatedVideo:
         if self._writer is not None:
             self._writer.release()
             self._writer = None
+
+
+class AnnotatedVideo(Mp4Writer):
+    """The video of ``pyroneld track --video``: each frame annotated by :func:`annotate_frame`."""
+
+    def add(
+        self,
+        frame: Frame,
+        map_size: ImageSize,
+        tracked: Sequence[LanePoints],
+        raw: Sequence[LanePoints],
+    ) -> None:
+        """Annotate one frame (see :func:`annotate_frame`) and append it to the video."""
+        self.write_image(annotate_frame(frame, map_size, tracked, raw))

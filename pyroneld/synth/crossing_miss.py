@@ -11,7 +11,8 @@ in view with the weight it has accumulated: the case the RONELDv2 paper's EWMA w
 (its section on weighing tracked lanes; spec section 2.7).
 
 The model: the crossed marking is missed from the moment the outer edge of the leading front
-tyre reaches the marking's near paint edge (DLC = 0 in the old lane, the issue-4 crossing) until
+tyre reaches the marking's near paint edge (DLC = 0 in the old lane, the scenario's line
+crossing) until
 the outer edge of the trailing front tyre is ``margin`` m past its far paint edge (DLC =
 ``margin`` in the new lane), over its whole length. With the defaults (1.755 m track, 0.15 m
 paint, ``CROSSED_MISS_MARGIN_M`` = 0.5 m) the vehicle covers 2.4 m sideways in that time, 2.7 s

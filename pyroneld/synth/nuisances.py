@@ -36,8 +36,8 @@ FloatArray = NDArray[np.float64]
 # Length of the road-fixed stretches in which solid paint is worn or not (m): one dash period of
 # the default broken line (MUTCD 3.05 m + 9.14 m).
 WORN_STRETCH_M = 12.19
-# Road-works paint: temporary markings are wide, 0.30 m (issue 4's upper bound; cf. MUTCD 3A.05
-# wide lines, at least twice the normal width).
+# Road-works paint: temporary markings are wide, 0.30 m (the upper bound of the marking widths
+# covered; cf. MUTCD 3A.05 wide lines, at least twice the normal width).
 THICK_MARKING_M = 0.30
 # Painted arrows and text are about 5 m long (MUTCD figure 3B-24: 7.5 m arrows on freeways;
 # shorter in towns) and are drawn as a ~0.5 m wide response in the lane centre.

@@ -20,9 +20,10 @@ from numpy.typing import ArrayLike, NDArray
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
-# Default lane width (issue 4): 3.6 m, e.g. EU motorways (3.5-3.75 m) and US Interstates (12 ft).
+# Default lane width: 3.6 m, e.g. EU motorways (3.5-3.75 m) and US Interstates (12 ft).
 DEFAULT_LANE_WIDTH_M = 3.6
-# Marking widths (issue 4): 0.10-0.30 m. Normal line 0.15 m: MUTCD section 3A.05 (4-6 in.).
+# Marking widths, 0.10-0.30 m (the range the scenarios must cover). Normal line 0.15 m: MUTCD
+# section 3A.05 (4-6 in.).
 DEFAULT_MARKING_WIDTH_M = 0.15
 MIN_MARKING_WIDTH_M = 0.10
 MAX_MARKING_WIDTH_M = 0.30

@@ -24,7 +24,7 @@ from pyroneld.synth.truth import FrameTruth, lane_position
 from pyroneld.synth.vehicle import Trajectory
 from pyroneld.vehicle import TurnSignal
 
-# Default frame rate (Hz): one frame per cycle of the LDW status message (issue 5: 50 ms).
+# Default frame rate (Hz): one frame per cycle of the LDW status message (50 ms).
 DEFAULT_FPS = 20.0
 # Events are searched on a grid this many times finer than the frame period, then refined.
 EVENT_GRID_PER_FRAME = 4

@@ -50,7 +50,8 @@ from pyroneld.synth.vehicle import LateralProfile, SignalInterval, Trajectory, V
 from pyroneld.vehicle import TurnSignal, VehicleParams
 
 KMH = 1.0 / 3.6  # m/s per km/h
-# Issue 4: departures at 0.1-0.8 m/s at 72 and 100 km/h; the LDW speed gate test at 50 km/h.
+# Required coverage: departures at 0.1-0.8 m/s at 72 and 100 km/h; the LDW speed gate test at
+# 50 km/h.
 DRIFT_RATES_MPS = (0.1, 0.3, 0.5, 0.8)
 DRIFT_SPEEDS_KMH = (72.0, 100.0)
 CURVE_RADII_M = (600.0, 1200.0)

@@ -1,6 +1,6 @@
 """``pyroneld eval`` on the real CULane sample (90 ENet-SAD frames of one clip).
 
-Skips with a clear message when the sample is absent. Reference figures (issue 2 and
+Skips with a clear message when the sample is absent. Reference figures (as in
 tests/core/test_sample.py): the raw network output with this metric scores
 0.994 / 0.987 / 0.904 at IoU 0.3 / 0.4 / 0.5, the published Python RONELD
 0.994 / 0.994 / 0.962, which RONELDv2 must match or beat.

@@ -15,9 +15,10 @@ from pyroneld import _core, errors, stages
 REPO = Path(__file__).resolve().parents[2]
 
 
-def test_python_status_codes_mirror_the_c_enum() -> None:
-    for name, value in _core.STATUS_CODES.items():
-        assert getattr(errors, name) == value
+def test_the_status_enum_is_the_c_enum() -> None:
+    assert _core.STATUS_CODES == {m.name: int(m) for m in pyroneld.Status}
+    # every error status has its exception class, and only those
+    assert set(errors.STATUS_EXCEPTIONS) == {m.name for m in pyroneld.Status} - {"OK"}
     header = (REPO / "libroneld" / "include" / "roneld.h").read_text()
     in_header = dict(re.findall(r"RONELD_(OK|ERR_\w+) = (-?\d+)", header))
     assert {k: int(v) for k, v in in_header.items()} == _core.STATUS_CODES
@@ -27,7 +28,7 @@ def test_python_status_codes_mirror_the_c_enum() -> None:
 
 def test_every_entry_point_rejects_null_pointers() -> None:
     statuses = _core._null_pointer_statuses()
-    assert statuses and set(statuses.values()) == {errors.ERR_NULL}, statuses
+    assert statuses and set(statuses.values()) == {pyroneld.Status.ERR_NULL}, statuses
 
 
 def _good(seed: int = 0) -> np.ndarray:
@@ -135,7 +136,8 @@ def test_bad_float_values_are_rejected_naming_the_place(value: float) -> None:
 def test_map_size_change_within_a_clip_needs_a_reset() -> None:
     t = pyroneld.Tracker()
     t.update(_good())
-    with pytest.raises(pyroneld.GeometryError, match="reset"):
+    # the message names both sizes: the new maps' and the clip's
+    with pytest.raises(pyroneld.GeometryError, match=r"50x160 .* clip's are 60x160; call reset"):
         t.update(np.zeros((4, 50, 160), np.uint8))
     assert t.frame == 1
     t.reset()

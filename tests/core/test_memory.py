@@ -17,7 +17,7 @@ SOURCES = sorted((REPO / "libroneld" / "src").glob("*.c"))
 HEAP = {"malloc", "calloc", "realloc", "free", "aligned_alloc", "posix_memalign"}
 # double-precision libm functions whose float versions (sqrtf, ...) the library must use
 DOUBLE_MATH = {"sqrt", "exp", "log", "atan2", "cos", "sin", "tan", "fabs", "floor", "pow"}
-TRACKER_BUDGET = 8 * 1024  # bytes (issue 7: firmware budget with the default limits)
+TRACKER_BUDGET = 8 * 1024  # bytes: the firmware budget with the default limits
 
 
 @pytest.fixture(scope="module")

@@ -1,7 +1,7 @@
 """The tracker on the real CULane sample (90 frames of one clip, ENet-SAD maps).
 
 Skips with a clear message when the sample is absent. Reference figures with
-this metric on these frames (issue 2): raw network output 0.994 / 0.987 / 0.904,
+this metric on these frames: raw network output 0.994 / 0.987 / 0.904,
 the published Python RONELD implementation 0.994 / 0.994 / 0.962 at IoU
 0.3 / 0.4 / 0.5. The trackers run with the papers' defaults (not tuned here).
 """

@@ -21,7 +21,7 @@ from ldw_demo.rules import RuleConfig
 from ldw_demo.runner import RunOptions, RunResult, run
 from ldw_demo.sources import Segment
 
-# ISO 17361 warning threshold placement zone, passenger cars (issue 5): the earliest warning
+# ISO 17361 warning threshold placement zone, passenger cars: the earliest warning
 # line is 0.75 m inside the lane boundary up to 0.5 m/s, 1.5 s x rate from 0.5 to 1.0 m/s,
 # 1.5 m above; the latest warning line 0.3 m outside.
 ISO_LATEST_M = -0.3

@@ -1,6 +1,7 @@
 """The warning rules on hand-made cycles: gate, zone, TLC, turn signal, availability, re-arm.
 
-Oracle: the numbers of issue 5 and ISO 17361 (conftest.iso_earliest_m), worked out per case.
+Oracle: the LDW requirements' numbers (docs/LDW.md) and ISO 17361 (conftest.iso_earliest_m),
+worked out per case.
 """
 
 from __future__ import annotations

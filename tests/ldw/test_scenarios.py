@@ -30,7 +30,7 @@ DRIFTS = [
 ]
 CURVES = [f"curve_r{r:g}_drift_{side}" for r in CURVE_RADII_M for side in ("left", "right")]
 QUIET = ["lane_keeping", "below_speed_gate", *scenario_names(tag="lane_change")]
-# Issue 5's goal for the lateral offset on the clean drive (m RMS).
+# The required accuracy of the lateral offset on the clean drive (m RMS).
 OFFSET_RMS_GOAL_M = 0.05
 
 Run = Callable[[str], RunResult]

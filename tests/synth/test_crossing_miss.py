@@ -43,7 +43,7 @@ def test_the_miss_runs_from_the_leading_tyre_on_the_line_to_the_trailing_tyre_ha
     trailing = end.dlc_right if side == "left" else end.dlc_left
     assert leading == pytest.approx(0.0, abs=DISTANCE_TOL_M)
     assert trailing == pytest.approx(CROSSED_MISS_MARGIN_M, abs=DISTANCE_TOL_M)
-    # The miss starts at the issue-4 crossing the scenario finds on its own.
+    # The miss starts at the line crossing the scenario finds on its own.
     (crossing,) = sc.crossings
     assert crossing.side == side and crossing.t_cross == pytest.approx(miss.t_start, abs=1e-5)
     assert miss.t_start < change.t < miss.t_end

@@ -1,4 +1,4 @@
-"""The trackers on the synthetic scenarios (issue 4): accuracy against the raw network output,
+"""The trackers on the synthetic scenarios: accuracy against the raw network output,
 RONELDv2 against RONELD, and lane changes, also with the crossed marking missed.
 
 The numbers these tests see are the ones docs/EVALUATION.md ("Synthetic scenarios") reports,

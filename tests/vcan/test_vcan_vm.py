@@ -1,4 +1,4 @@
-"""python-can's socketcan path on a real kernel's vcan0, in a QEMU VM (issue 6).
+"""python-can's socketcan path on a real kernel's vcan0, in a QEMU VM.
 
 Boots Debian's stock kernel on this machine's root (tools/vcan_vm), runs a sender against
 vcan0 while candump and a python-can receiver listen, and checks on the host that every frame
@@ -6,7 +6,7 @@ the sender logged was seen by both, in order, with the same id and data, that ea
 passes the scenario's own check, and that the sender reported no send failure.
 
 Two senders: a stand-in python-can sender (tools/vcan_vm/can_sender.py) and the LDW demo
-itself (issue 5), `ldw-demo --interface socketcan --channel vcan0` on its short smoke drive,
+itself, `ldw-demo --interface socketcan --channel vcan0` on its short smoke drive,
 whose frames must each decode with ldw.dbc and pass the AUTOSAR E2E Profile 2 check, and whose
 summary.json must say that it used socketcan (not the virtual-bus fallback) and lost nothing.
 """

@@ -1,4 +1,4 @@
-"""Benchmark: synthetic frames per second at 976 x 351 x 4 (issue 4 asks for >= 200).
+"""Benchmark: synthetic frames per second at 976 x 351 x 4 (required: >= 200).
 
 ``python tools/synth/bench.py [--scenario NAME ...] [--frames N] [--dtype uint8|float32]``
 renders N frames of each scenario (maps only, and maps with ground truth) and prints the rate.

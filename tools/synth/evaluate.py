@@ -35,8 +35,8 @@ from pyroneld.synth.scenarios import MISSED_LANE_CHANGE_AFTER_S, lane_change, ma
 
 PRESETS = ("roneldv2", "roneld")
 METHODS = (*PRESETS, "original")
-# Scenarios on which the trackers should beat the raw output (issue 4: "the noisy and
-# degraded scenarios").
+# Scenarios on which the trackers should beat the raw output (the requirement names
+# "the noisy and degraded scenarios").
 HARD_SCENARIOS = ("noisy", "night", "roadworks", "occlusion", "unfamiliar_road")
 LANE_CHANGE_SCENARIOS = ("lane_change_left", "lane_change_right")
 # Lane changes in which the network misses the crossed marking while it passes under the

@@ -1,0 +1,66 @@
+# _bench.pxi - benchmark timers: roneld_process and one streaming pass over the maps,
+# each timed in C without Python in the timed region (included by _core.pyx; used by
+# pyroneld.bench).
+
+from posix.time cimport clock_gettime, timespec, CLOCK_MONOTONIC
+
+cdef extern from "_floor.h" nogil:
+    float pyroneld_floor_pass(const roneld_maps_t *maps)
+
+
+def stream_max(maps, str layout="chw"):
+    """One streaming pass over every map element (the benchmark floor): the maximum."""
+    cdef _Maps mp = _make_maps(maps, layout)
+    cdef float out
+    with nogil:
+        out = pyroneld_floor_pass(&mp.m)
+    return out
+
+
+cdef inline double _now() noexcept nogil:
+    cdef timespec ts
+    clock_gettime(CLOCK_MONOTONIC, &ts)
+    return ts.tv_sec + 1e-9 * ts.tv_nsec
+
+
+def time_core(_TrackerCore tracker, maps, str layout="chw", int repeats=1):
+    """Benchmark helper: seconds per roneld_process call on `maps`, timed in C.
+
+    Calls the C core `repeats` times on the same frame (the tracker keeps
+    tracking it) and returns a float64 array of the wall time of each call,
+    without any Python in the timed region.
+    """
+    cdef _Maps mp = _make_maps(maps, layout)
+    cdef roneld_result_t res
+    cdef double[::1] out = np.empty(max(repeats, 0), dtype=np.float64)
+    cdef int i
+    cdef double t0
+    cdef roneld_status_t st = RONELD_OK
+    with nogil:
+        for i in range(repeats):
+            t0 = _now()
+            st = roneld_process(&tracker._t, &mp.m, &res)
+            out[i] = _now() - t0
+            if st != RONELD_OK:
+                break
+    _check(st, "time_core")
+    return np.asarray(out)
+
+
+def time_stream(maps, str layout="chw", int repeats=1):
+    """Benchmark helper: seconds per streaming pass (stream_max) over `maps`, timed in C.
+
+    One pass that reads every element once through the same strides: the
+    least any method that looks at every pixel can cost.
+    """
+    cdef _Maps mp = _make_maps(maps, layout)
+    cdef double[::1] out = np.empty(max(repeats, 0), dtype=np.float64)
+    cdef int i
+    cdef double t0
+    cdef volatile float sink = 0
+    with nogil:
+        for i in range(repeats):
+            t0 = _now()
+            sink = pyroneld_floor_pass(&mp.m)
+            out[i] = _now() - t0
+    return np.asarray(out)
