@@ -9,7 +9,7 @@ tracker's ego-left and ego-right lanes are the new lane's markings is counted.
 When the network misses the crossed marking (``*_missed`` scenarios), the frames are also
 counted from the marking's return to the maps.
 
-``python -m pyroneld.synth.evaluate [--seeds N] [--lane-change-speeds V,...] [--ablate KNOB=V,...]
+``python tools/synth/evaluate.py [--seeds N] [--lane-change-speeds V,...] [--ablate KNOB=V,...]
 [--per-seed] [NAME ...]`` prints the tables that docs/EVALUATION.md ("Synthetic scenarios")
 quotes. ``--ablate`` adds RONELDv2 variants, spelled as for ``pyroneld eval``
 (:func:`pyroneld.methods.parse_ablation`), e.g. ``--ablate weighting=linear``.
@@ -35,8 +35,8 @@ from pyroneld.synth.scenarios import MISSED_LANE_CHANGE_AFTER_S, lane_change, ma
 
 PRESETS = ("roneldv2", "roneld")
 METHODS = (*PRESETS, "original")
-# Scenarios on which the trackers should beat the raw output (issue 4: "the noisy and
-# degraded scenarios").
+# Scenarios on which the trackers should beat the raw output (the requirement names
+# "the noisy and degraded scenarios").
 HARD_SCENARIOS = ("noisy", "night", "roadworks", "occlusion", "unfamiliar_road")
 LANE_CHANGE_SCENARIOS = ("lane_change_left", "lane_change_right")
 # Lane changes in which the network misses the crossed marking while it passes under the
