@@ -8,6 +8,14 @@ and sent with python-can as LDW_Status and lane geometry frames packed by cantoo
 ``ldw.dbc``, E2E-protected (AUTOSAR Profile 2). ``ldw-demo`` (or ``python -m ldw_demo``) runs
 it on a built-in synthetic drive or a CULane clip; docs/LDW.md describes every rule and its
 source.
+
+The application needs the ``ldw`` extra (python-can, cantools and the tools' OpenCV, SciPy,
+Matplotlib, tqdm); without it, importing any part of it says so in one message.
 """
 
+from pyroneld._optional import require
+
 __version__ = "0.1.0"
+
+for _module in ("can", "cantools", "cv2", "scipy", "matplotlib", "tqdm"):
+    require(_module, "ldw")

@@ -30,11 +30,13 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from tqdm import tqdm
 
 from pyroneld import _core, culane
+from pyroneld._optional import require
 from pyroneld.tracker import Tracker
 from pyroneld.tracking import ClipReader
+
+tqdm = require("tqdm", "tools").tqdm
 
 __all__ = [
     "DEFAULT_DECODE_REPEATS",

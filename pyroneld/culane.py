@@ -20,10 +20,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
-import cv2
 import numpy as np
 import numpy.typing as npt
-from PIL import Image
+
+from pyroneld._optional import require
+
+cv2 = require("cv2", "io")
+Image = require("PIL.Image", "io")
 
 __all__ = [
     "CULANE_CAMERA_SIZE",

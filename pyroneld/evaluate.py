@@ -18,13 +18,14 @@ from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from tqdm import tqdm
-
 from pyroneld import culane
+from pyroneld._optional import require
 from pyroneld.errors import InvalidInputError
 from pyroneld.methods import MethodSpec
 from pyroneld.metrics import LaneMetric
 from pyroneld.tracking import ClipReader, frame_names
+
+tqdm = require("tqdm", "tools").tqdm
 
 __all__ = ["ClipOutcome", "DatasetResult", "evaluate_clip", "evaluate_dataset"]
 

@@ -19,12 +19,14 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-import cv2
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import linear_sum_assignment
 
+from pyroneld._optional import require
 from pyroneld.culane import ImageSize
+
+cv2 = require("cv2", "metrics")
+linear_sum_assignment = require("scipy.optimize", "metrics").linear_sum_assignment
 
 __all__ = [
     "CURVE_THRESHOLDS",

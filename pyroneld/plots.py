@@ -13,10 +13,12 @@ from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 
+from pyroneld._optional import require
 from pyroneld.metrics import CURVE_THRESHOLDS
+
+FigureCanvasAgg = require("matplotlib.backends.backend_agg", "tools").FigureCanvasAgg
+Figure = require("matplotlib.figure", "tools").Figure
 
 __all__ = ["FIGURE_DPI", "FIGURE_SIZE_IN", "plot_accuracy"]
 

@@ -14,12 +14,15 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
+from typing import Any
 
-import cv2
 import numpy as np
 import numpy.typing as npt
 
+from pyroneld._optional import require
 from pyroneld.culane import CULANE_CAMERA_SIZE, Frame, ImageSize
+
+cv2 = require("cv2", "video")
 
 __all__ = [
     "DEFAULT_FPS",
@@ -154,7 +157,7 @@ class AnnotatedVideo:
         self.path = Path(path)
         self.fps = fps
         self.frames_written = 0
-        self._writer: cv2.VideoWriter | None = None
+        self._writer: Any = None  # cv2.VideoWriter once the first frame is written
         self._size: tuple[int, int] | None = None
 
     def __enter__(self) -> AnnotatedVideo:

@@ -16,13 +16,15 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-import cv2
 import numpy as np
 from numpy.typing import NDArray
-from tqdm import tqdm
 
+from pyroneld._optional import require
 from pyroneld.synth.scenario import Scenario
 from pyroneld.synth.truth import FrameTruth
+
+cv2 = require("cv2", "tools")
+tqdm = require("tqdm", "tools").tqdm
 
 SIDECAR_NAME = "synth_truth.json"
 SIDECAR_FORMAT = "pyroneld.synth/1"

@@ -22,14 +22,16 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-import cv2
 import numpy as np
 from numpy.lib.stride_tricks import as_strided
 from numpy.typing import DTypeLike, NDArray
 
+from pyroneld._optional import require
 from pyroneld.synth.camera import CameraModel
 from pyroneld.synth.road import MarkingKind, MarkingStyle
 from pyroneld.synth.scene import MarkingRows
+
+cv2 = require("cv2", "tools")
 
 FloatArray = NDArray[np.float64]
 

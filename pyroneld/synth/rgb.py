@@ -10,14 +10,16 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from pyroneld._optional import require
 from pyroneld.synth.camera import CameraModel
 from pyroneld.synth.road import MarkingKind, Road
 from pyroneld.synth.scene import ProjectedMarking, world_to_vehicle
 from pyroneld.synth.vehicle import VehicleState
+
+cv2 = require("cv2", "tools")
 
 # Colours (BGR, as OpenCV writes them).
 SKY_TOP = np.array([235.0, 205.0, 170.0])

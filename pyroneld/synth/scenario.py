@@ -15,13 +15,15 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import DTypeLike, NDArray
-from scipy.optimize import brentq
 
+from pyroneld._optional import require
 from pyroneld.synth.camera import CameraModel
 from pyroneld.synth.nuisances import MarkingMiss
 from pyroneld.synth.simulator import Simulator, SynthFrame
 from pyroneld.synth.truth import FrameTruth, lane_position
 from pyroneld.synth.vehicle import Trajectory, TurnSignal
+
+brentq = require("scipy.optimize", "tools").brentq
 
 # Default frame rate (Hz): one frame per cycle of the LDW status message (issue 5: 50 ms).
 DEFAULT_FPS = 20.0
