@@ -20,7 +20,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from pyroneld import bench, evaluate, report
+from pyroneld import __version__, bench, evaluate, report
 from pyroneld.baseline import original_lanes
 from pyroneld.config import PRESETS
 from pyroneld.errors import InvalidInputError
@@ -88,6 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="RONELDv2 lane tracking: track clips, reproduce the papers' tables, benchmark.",
         epilog="exit status: 0 ok, 1 nothing could be processed, 2 usage error",
     )
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     presets = sorted(PRESETS)
 
