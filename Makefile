@@ -1,7 +1,8 @@
 # Top-level build of roneld. The two set-up commands of the README:
 #   make demo   - the LDW demo on its built-in synthetic drive, into out/
 #   make test   - every test (creates .venv in the repo on first use)
-# Other targets: lib, lib-clang, firmware, test-m7, test-vcan, fuzz, bench, format, lint, clean.
+# Other targets: lib, lib-clang, firmware, test-m7, test-vcan, fuzz, bench, dist-check, cmake-check,
+# format, lint, clean.
 # Feature fragments live in mk/*.mk and are included at the end.
 
 SHELL := /bin/bash
@@ -19,7 +20,8 @@ STRICT_CFLAGS := -std=c99 -Wall -Wextra -pedantic -Wconversion -Wdouble-promotio
 HOST_CFLAGS ?= -O2 -g
 LIB_CPPFLAGS := -Ilibroneld/include
 
-.PHONY: all lib lib-clang test demo clean venv check-heap sizeof format lint bench
+.PHONY: all lib lib-clang test demo clean venv dist-check cmake-check check-heap sizeof format lint \
+	bench
 all: lib
 
 # ---------------------------------------------------------------- host library
@@ -58,14 +60,34 @@ check-heap: lib
 	else echo "check-heap: libroneld references no heap function"; fi
 
 # ---------------------------------------------------------------- Python
-# The venv is created on first use; the package is reinstalled on every run so
-# the tests always exercise what `pip install .` builds.
+# .venv holds an editable install of the package with every extra ([test]): the extension is
+# built in place (pyroneld/_core*.so), so `import pyroneld` works from the repository root as
+# well as from anywhere else. It is rebuilt only when a file the build reads changes (the
+# stamp); `make dist-check` proves what `pip install` builds from the source release.
+VENV_STAMP := $(VENV)/.roneld-installed
+PYX_SRCS := $(shell find pyroneld -name '*.pyx')
+PKG_BUILD_SRCS := pyproject.toml setup.py MANIFEST.in $(LIB_SRCS) $(LIB_HDRS) $(PYX_SRCS) \
+  $(filter-out $(PYX_SRCS:.pyx=.c),$(shell find pyroneld -name '*.pxd' -o -name '*.c' -o -name '*.h'))
+
 $(VPY):
 	$(PYTHON) -m venv $(VENV)
 	$(VPIP) install --quiet --upgrade pip
 
-venv: $(VPY)
-	$(VPIP) install --quiet '.[test]'
+$(VENV_STAMP): $(PKG_BUILD_SRCS) | $(VPY)
+	$(VPIP) install --quiet 'setuptools>=77' 'Cython>=3.0'
+	$(VPIP) install --quiet --no-build-isolation --editable '.[test]'
+	@touch $@
+
+venv: $(VENV_STAMP)
+
+# The source release: sdist and wheel built, checked (check-manifest, twine, contents) and the
+# sdist installed into a fresh venv outside the repository for a smoke test (tools/dist_check.py).
+dist-check: venv
+	$(VPY) tools/dist_check.py --outdir build/dist
+
+# libroneld's CMake project as an integrator uses it (tools/cmake_check.sh).
+cmake-check:
+	tools/cmake_check.sh
 
 # clang is part of the promise (warning-free with gcc and clang); CI installs it.
 CLANG := $(shell command -v clang 2>/dev/null)
@@ -84,11 +106,15 @@ HAVE_ANALYZERS := command -v cppcheck >/dev/null && command -v clang-tidy >/dev/
 HAVE_FUZZER := command -v clang >/dev/null && echo 'int LLVMFuzzerTestOneInput(const char*d,long n){return 0;}' \
 	| clang -x c -fsanitize=fuzzer -o /dev/null - >/dev/null 2>&1
 HAVE_VALGRIND := command -v valgrind >/dev/null
+HAVE_CMAKE := command -v cmake >/dev/null && command -v pkg-config >/dev/null \
+	&& command -v arm-none-eabi-gcc >/dev/null
 
 # The README's test command: every test and every check of the project's promises.
 test: lib check-heap sizeof venv
 	$(call optional_step,clang build,$(HAVE_CLANG),lib-clang,clang)
 	$(VENV)/bin/pytest
+	$(MAKE) --no-print-directory dist-check
+	$(call optional_step,cmake-check,$(HAVE_CMAKE),cmake-check,cmake pkg-config arm-none-eabi-gcc)
 	$(call optional_step,test-m7,$(HAVE_ARM),test-m7,arm-none-eabi-gcc qemu-system-arm)
 	$(call optional_step,static-analysis,$(HAVE_ANALYZERS),static-analysis,cppcheck clang-tidy)
 	$(MAKE) --no-print-directory fuzz-regress
@@ -114,6 +140,6 @@ lint:
 	$(VENV)/bin/ruff check pyroneld ldw_demo tests tools setup.py
 
 clean:
-	rm -rf build out pyroneld/_core.c pyroneld/*.so *.egg-info
+	rm -rf build out pyroneld/_core.c pyroneld/*.so *.egg-info $(VENV_STAMP)
 
 -include mk/*.mk

@@ -1,0 +1,232 @@
+"""Build and check the source release, then install it where the repository cannot help.
+
+``make dist-check`` runs this with the repository's .venv (which has build, twine and
+check-manifest from the ``test`` extra):
+
+1. ``python -m build``: the sdist, then the wheel built from that sdist;
+2. ``check-manifest``: every file git tracks is in the sdist or deliberately left out
+   (``[tool.check-manifest]`` in pyproject.toml);
+3. the contents: the sdist has every source the extension is built from (each
+   ``libroneld/src/*.c``, the headers, the .pyx/.pxd/.pyi, ``ldw.dbc``) and not the generated
+   ``_core.c``; the wheel has the compiled extension, the stubs and ``ldw.dbc``, and no C or
+   Cython source;
+4. ``twine check --strict`` of both;
+5. a fresh venv in a temporary directory outside the repository: ``pip install`` of the sdist
+   (timed; only numpy is pulled in), then from that directory: import, a Tracker on one
+   synthetic frame finds both ego lanes, and a module of an extra names the extra it needs;
+   then the ``ldw`` extra is added and ``pyroneld --version`` and ``ldw-demo --help`` run.
+
+Exit status 0 when every step passes; the first failure is reported and ends the run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+import zipfile
+from pathlib import Path
+
+import tomllib
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: Run in the fresh venv from a directory outside the repository.
+SMOKE = r"""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pyroneld
+from pyroneld._optional import MissingDependencyError
+
+where = Path(pyroneld.__file__).resolve()
+assert "site-packages" in where.parts, f"pyroneld imported from {where}, not the fresh venv"
+# two straight ego lines converging upwards, 3 px ridges in maps 1 and 2 of 4
+maps = np.zeros((4, 176, 488), np.uint8)
+for m, (bottom, top) in ((1, (140.0, 230.0)), (2, (340.0, 260.0))):
+    for y in range(176 // 3, 176):
+        x = int(top + (bottom - top) * y / 175 + 0.5)
+        maps[m, y, x - 1 : x + 2] = (180, 250, 180)
+result = pyroneld.Tracker().update(maps)
+assert result.left is not None and result.right is not None, result
+for lane, drawn in ((result.left, 140.0), (result.right, 340.0)):
+    x = lane.a * 175 + lane.b
+    assert abs(x - drawn) < 3.0, (x, drawn)
+try:
+    import pyroneld.culane  # needs the io extra, which is not installed
+except MissingDependencyError as error:
+    assert "pyroneld[io]" in str(error), error
+else:
+    sys.exit("pyroneld.culane imported without the io extra installed")
+xl, xr = (lane.a * 175 + lane.b for lane in (result.left, result.right))
+print(f"smoke: pyroneld {pyroneld.__version__} from {where.parent}: one frame, "
+      f"left x={xl:.1f} right x={xr:.1f}; pyroneld.culane without [io]: the extra is named")
+"""
+
+
+class CheckError(Exception):
+    """A step failed; the message says which and why."""
+
+
+def run(cmd: list[str], *, cwd: Path = ROOT, quiet: bool = False) -> str:
+    """Run ``cmd``; raise :class:`CheckError` with its output when it fails."""
+    done = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise CheckError(f"{' '.join(cmd)} exited {done.returncode}:\n{done.stdout}{done.stderr}")
+    if not quiet and done.stdout.strip():
+        print(done.stdout.rstrip())
+    return done.stdout
+
+
+def say(message: str) -> None:
+    print(f"dist-check: {message}", flush=True)
+
+
+def build(outdir: Path) -> tuple[Path, Path]:
+    for old in outdir.glob("pyroneld-*"):
+        old.unlink()
+    run([sys.executable, "-m", "build", "--outdir", str(outdir), str(ROOT)], quiet=True)
+    sdists = sorted(outdir.glob("pyroneld-*.tar.gz"))
+    wheels = sorted(outdir.glob("pyroneld-*.whl"))
+    if len(sdists) != 1 or len(wheels) != 1:
+        raise CheckError(f"expected one sdist and one wheel in {outdir}, got {sdists + wheels}")
+    for artefact in (sdists[0], wheels[0]):
+        say(f"built {artefact.name} ({artefact.stat().st_size / 1024:.0f} KiB)")
+    return sdists[0], wheels[0]
+
+
+def check_sdist(sdist: Path) -> None:
+    with tarfile.open(sdist) as tar:
+        names = {name.split("/", 1)[1] for name in tar.getnames() if "/" in name}
+    need = {
+        "pyproject.toml",
+        "setup.py",
+        "MANIFEST.in",
+        "README.md",
+        "libroneld/CMakeLists.txt",
+        "libroneld/src/roneld_internal.h",
+        "libroneld/include/roneld_limits.h",
+        "ldw_demo/ldw.dbc",
+        "pyroneld/py.typed",
+    }
+    for pattern in (
+        "libroneld/src/*.c",
+        "libroneld/include/*.h",
+        "pyroneld/*.pyx",
+        "pyroneld/*.pxd",
+        "pyroneld/*.pyi",
+        "pyroneld/*.c",
+        "pyroneld/*.h",
+        "libroneld/cmake/*",
+    ):
+        need |= {str(p.relative_to(ROOT)) for p in ROOT.glob(pattern)}
+    need -= {"pyroneld/_core.c"}
+    missing = sorted(need - names)
+    if missing:
+        raise CheckError(f"the sdist lacks {missing}")
+    if "pyroneld/_core.c" in names:
+        raise CheckError("the sdist carries the generated pyroneld/_core.c")
+    say(f"sdist: {len(names)} files, every build source present, no generated _core.c")
+
+
+def check_wheel(wheel: Path) -> None:
+    with zipfile.ZipFile(wheel) as whl:
+        names = set(whl.namelist())
+    sources = sorted(n for n in names if n.endswith((".c", ".h", ".pyx")))
+    if sources:
+        raise CheckError(f"the wheel carries sources it does not need: {sources}")
+    if not any(n.startswith("pyroneld/_core.") and n.endswith((".so", ".pyd")) for n in names):
+        raise CheckError("the wheel has no compiled pyroneld._core")
+    for need in (
+        "pyroneld/_core.pyi",
+        "pyroneld/py.typed",
+        "ldw_demo/ldw.dbc",
+        "ldw_demo/py.typed",
+    ):
+        if need not in names:
+            raise CheckError(f"the wheel lacks {need}")
+    metadata = next(n for n in names if n.endswith(".dist-info/METADATA"))
+    with zipfile.ZipFile(wheel) as whl:
+        text = whl.read(metadata).decode()
+    requires = [line for line in text.splitlines() if line.startswith("Requires-Dist:")]
+    core = [line for line in requires if "extra ==" not in line]
+    if len(core) != 1 or "numpy" not in core[0]:
+        raise CheckError(f"the core must need numpy only, the wheel requires {core}")
+    if "License-Expression: MIT" not in text:
+        raise CheckError("the wheel's metadata has no License-Expression")
+    say(
+        f"wheel: {len(names)} files, compiled extension and stubs, no C/Cython source; "
+        f"core requirement: {core[0].split(':', 1)[1].strip()}"
+    )
+
+
+def fresh_venv(sdist: Path, wheel_dir: Path) -> None:
+    version = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    with tempfile.TemporaryDirectory(prefix="roneld-dist-") as tmp:
+        home = Path(tmp)
+        if ROOT in home.resolve().parents:
+            raise CheckError(f"{home} is inside the repository")
+        venv = home / "venv"
+        run([sys.executable, "-m", "venv", str(venv)], cwd=home)
+        python, pip = venv / "bin" / "python", [str(venv / "bin" / "python"), "-m", "pip", "-q"]
+        start = time.monotonic()
+        run([*pip, "install", str(sdist)], cwd=home)
+        say(f"fresh venv: pip install {sdist.name} took {time.monotonic() - start:.1f} s")
+        installed = run([*pip, "list", "--format=freeze"], cwd=home, quiet=True).split()
+        extra = sorted(
+            p.split("==")[0]
+            for p in installed
+            if p.split("==")[0].lower() not in {"pyroneld", "numpy", "pip", "setuptools"}
+        )
+        if extra:
+            raise CheckError(f"installing the core pulled in {extra}; it must need numpy only")
+        run([str(python), "-c", SMOKE], cwd=home)
+        start = time.monotonic()
+        run(
+            [*pip, "install", "--find-links", str(wheel_dir), f"pyroneld[ldw]=={version}"], cwd=home
+        )
+        say(f"fresh venv: the ldw extra took {time.monotonic() - start:.1f} s")
+        out = run([str(venv / "bin" / "pyroneld"), "--version"], cwd=home, quiet=True).strip()
+        if out != f"pyroneld {version}":
+            raise CheckError(f"pyroneld --version printed {out!r}, not 'pyroneld {version}'")
+        helptext = run([str(venv / "bin" / "ldw-demo"), "--help"], cwd=home, quiet=True)
+        if "usage: ldw-demo" not in helptext:
+            raise CheckError(f"ldw-demo --help printed no usage:\n{helptext}")
+        say(f"fresh venv: `pyroneld --version` -> {out!r}; `ldw-demo --help` prints its usage")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument(
+        "--outdir",
+        type=Path,
+        default=ROOT / "build" / "dist",
+        help="where the artefacts go (default build/dist)",
+    )
+    args = parser.parse_args(argv)
+    outdir = args.outdir if args.outdir.is_absolute() else ROOT / args.outdir
+    outdir.mkdir(parents=True, exist_ok=True)
+    try:
+        sdist, wheel = build(outdir)
+        run([sys.executable, "-m", "check_manifest", "--no-build-isolation", str(ROOT)], quiet=True)
+        say("check-manifest: the sdist holds every tracked file it should")
+        check_sdist(sdist)
+        check_wheel(wheel)
+        run(
+            [sys.executable, "-m", "twine", "check", "--strict", str(sdist), str(wheel)], quiet=True
+        )
+        say(f"twine check --strict: {sdist.name} and {wheel.name} PASSED")
+        fresh_venv(sdist, outdir)
+    except CheckError as error:
+        print(f"dist-check: FAILED: {error}", file=sys.stderr)
+        return 1
+    say("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
