@@ -6,8 +6,8 @@
 #                      (one line says so and how to create it).
 #   make demo-smoke    a few seconds with one departure, no video (a quick check)
 # DEMO_ARGS adds ldw-demo options, e.g. DEMO_ARGS='--realtime', DEMO_ARGS='--clip DIR' or
-# DEMO_ARGS='--interface virtual'. The installed console script runs (not `python -m` from the
-# repository root, whose source tree would shadow the installed package).
+# DEMO_ARGS='--interface virtual'. `venv` rebuilds the package only when its C, Cython or
+# packaging files changed (the stamp in the Makefile), so a second run goes straight to the demo.
 
 DEMO_OUT ?= out
 DEMO_ARGS ?=

@@ -1,8 +1,8 @@
 """Suite-wide set-up: point the tests at the CULane sample beside this checkout.
 
-The tests import the installed package (``make test`` does a regular install),
-whose location says nothing about where the repository is, so the sample is
-located from this file instead: ``<repo>/../shared/data/culane-sample``, unless
+The tests import the installed package (``make test`` installs this checkout in
+editable mode; a regular install works as well), whose location need not say
+where the repository is, so the sample is located from this file instead: ``<repo>/../shared/data/culane-sample``, unless
 ``$RONELD_SAMPLE_DIR`` is already set. Tests that need it skip when it is absent.
 """
 
