@@ -3,7 +3,11 @@
 The tests import the installed package (``make test`` does a regular install),
 whose location says nothing about where the repository is, so the sample is
 located from this file instead: ``<repo>/../shared/data/culane-sample``, unless
-``$RONELD_SAMPLE_DIR`` is already set. Tests that need it skip when it is absent.
+``$RONELD_SAMPLE_DIR`` is already set. Tests that need it skip when it is absent,
+except under ``CI=true``: CI has the sample, so a missing sample there is a broken
+set-up and the tests fail instead of skipping quietly. The hook below turns every
+skip whose reason starts with "CULane sample not found" (this fixture's message and
+the few tests that locate the sample themselves) into a failure under ``CI=true``.
 """
 
 from __future__ import annotations
@@ -19,6 +23,24 @@ if "RONELD_SAMPLE_DIR" not in os.environ and _SAMPLE.is_dir():
     os.environ["RONELD_SAMPLE_DIR"] = str(_SAMPLE)
 
 
+SAMPLE_MISSING = "CULane sample not found"
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo[None]):  # type: ignore[no-untyped-def]
+    """Under CI=true a test skipped for a missing CULane sample is reported as failed."""
+    outcome = yield
+    report = outcome.get_result()
+    if not report.skipped or os.environ.get("CI") != "true":
+        return
+    reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
+    if reason.startswith("Skipped: "):
+        reason = reason[len("Skipped: ") :]
+    if reason.startswith(SAMPLE_MISSING):
+        report.outcome = "failed"
+        report.longrepr = f"{reason} -- the sample is required under CI=true"
+
+
 @pytest.fixture
 def sample_dir() -> Path:
     """The CULane sample folder; skips the test, saying where to put it, when it is absent."""
@@ -26,8 +48,9 @@ def sample_dir() -> Path:
 
     found = default_sample_dir()
     if found is None:
-        pytest.skip(
+        message = (
             f"CULane sample not found: set ${SAMPLE_DIR_ENV} or place it at "
             "<repo>/../shared/data/culane-sample"
         )
+        pytest.skip(message)
     return found

@@ -1,0 +1,427 @@
+"""A reference RONELD / RONELDv2 in NumPy float64, written from the method's description.
+
+This is the test suite's independent oracle. It follows the behavioural specification
+(``../shared/spec/roneld-algorithm.md``), the RONELDv2 paper and the decisions written down
+in docs/ALGORITHM.md, section by section (the comments cite the section numbers), and it
+never calls libroneld or any of its stage functions: the only thing shared with the library
+is the meaning of the settings (:class:`pyroneld.TrackerConfig` is read as plain data).
+
+It is written for clarity, not speed: plain loops, float64 everywhere, no quantisation of
+the lane cache (the library stores cache points in 1/16 px, docs/ALGORITHM.md 2.9, which the
+agreement tests allow for in their tolerances). Only 8-bit maps (K, H, W) are accepted.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+E_HALF = math.exp(-0.5)
+MIN_STRAIGHT = 3  # a lane needs more than this many points (2.3)
+MIN_CURVE = 9  # a curve needs at least this many points (2.3)
+SIGMA_FLOOR = 0.5  # px, the floor of the v2 refit's s_i (2.5)
+CURVE_ON, CURVE_OFF, CURVE_FRAMES = 15, 10, 10  # 2.11
+# The k-sigma edge is inclusive (<=). With k = 0 only a lane identical to the track matches,
+# and a float64 round trip through the merge and the Hesse form leaves ~1e-13 px of noise
+# where the exact distance is 0, so the inclusive edge is taken this far beyond k sigma.
+EDGE_EPS_PX = 1e-9
+
+
+# ----------------------------------------------------------------------------- 2.1
+def threshold(maps: npt.NDArray[np.uint8]) -> int:
+    """T = max / 3, integer division, at least 1 (8-bit maps)."""
+    return max(1, int(maps.max()) // 3)
+
+
+# ----------------------------------------------------------------------------- 2.2
+def extract(m: npt.NDArray[np.uint8], t: int) -> list[tuple[float, float, float]]:
+    """Lane points (x, y, confidence in [0, 1]) of one map, top to bottom."""
+    h, w = m.shape
+    stride = max(1, h // 20)
+    # hits[row, c] = number of values >= T in columns [0, c) of the row: a window test in O(1)
+    hits = np.zeros((h, w + 1), dtype=np.int32)
+    np.cumsum(m >= t, axis=1, out=hits[:, 1:])
+    row, left, right = 0, 0, w
+    points = []
+    while row < h:
+        if hits[row, right] - hits[row, left] == 0:
+            row += 1
+            continue
+        block = m[row : min(row + stride, h), left:right]
+        k = int(np.argmax(block))  # the first maximum in row-major order
+        y, x = row + k // block.shape[1], left + k % block.shape[1]
+        points.append((float(x), float(y), float(m[y, x]) / 255.0))
+        left = max(0, math.trunc(x - w / 4))
+        right = min(w, math.trunc(x + w / 4))
+        row = row + stride + 1
+    return points
+
+
+# ----------------------------------------------------------------------------- 2.3, 2.4
+def r2(x: npt.NDArray[np.float64], y: npt.NDArray[np.float64]) -> float:
+    """Coefficient of determination with population moments; 1 when a variance is 0."""
+    vx, vy = np.var(x), np.var(y)
+    if vx == 0.0 or vy == 0.0:
+        return 1.0
+    cov = np.mean((x - x.mean()) * (y - y.mean()))
+    return float(cov * cov / (vx * vy))
+
+
+def fit(x: npt.NDArray[np.float64], y: npt.NDArray[np.float64], w: npt.NDArray[np.float64]):
+    """Weighted least squares of x = a y + b; a vertical line when all rows are equal."""
+    sw = w.sum()
+    my, mx = (w * y).sum() / sw, (w * x).sum() / sw
+    syy = (w * (y - my) ** 2).sum()
+    if syy == 0.0:
+        return 0.0, float(mx)
+    a = (w * (y - my) * (x - mx)).sum() / syy
+    return float(a), float(mx - a * my)
+
+
+def to_hesse(a: float, b: float) -> tuple[float, float]:
+    """x cos(theta) + y sin(theta) = r for x = a y + b, theta in (-pi/2, pi/2)."""
+    n = math.hypot(1.0, a)
+    return b / n, math.atan2(-a, 1.0)
+
+
+def from_hesse(r: float, theta: float) -> tuple[float, float]:
+    return -math.tan(theta), r / math.cos(theta)
+
+
+# ----------------------------------------------------------------------------- 2.5
+def bilinear(m: npt.NDArray[np.uint8], x: float, y: float) -> float:
+    """The map at (x, y) (pixel centres at integer coordinates), as a confidence in [0, 1]."""
+    h, w = m.shape
+    x0, y0 = min(int(math.floor(x)), w - 1), min(int(math.floor(y)), h - 1)
+    x1, y1 = min(x0 + 1, w - 1), min(y0 + 1, h - 1)
+    fx, fy = x - x0, y - y0
+    top = float(m[y0, x0]) * (1.0 - fx) + float(m[y0, x1]) * fx
+    bottom = float(m[y1, x0]) * (1.0 - fx) + float(m[y1, x1]) * fx
+    return float(top * (1.0 - fy) + bottom * fy) / 255.0
+
+
+@dataclass
+class PointSigma:
+    x: float
+    y: float
+    confidence: float
+    sigma: float
+
+
+def point_sigma(
+    m: npt.NDArray[np.uint8],
+    x: float,
+    y: float,
+    nx: float,
+    ny: float,
+    limit: float,
+    move: bool,
+    subpixel: bool,
+) -> PointSigma:
+    """Hill-climb along the normal, then the e^-1/2 half-widths on both sides (2.5).
+
+    ``m`` is the 8-bit map (sampled as confidences in [0, 1]). Samples lie at integer
+    offsets s along the unit normal (nx, ny) from the extracted point; a sample outside the
+    pixel centres ends a walk; the climb moves at most ``limit`` from the extracted point
+    and the two crossing walks go up to ``limit`` from the moved point.
+    """
+    h, w = m.shape
+
+    def inside(s: float) -> bool:
+        px, py = x + s * nx, y + s * ny
+        return 0.0 <= px <= w - 1 and 0.0 <= py <= h - 1
+
+    def f(s: float) -> float:
+        return bilinear(m, x + s * nx, y + s * ny)
+
+    centre, cd = 0, f(0)
+    if move:
+        climbing = True
+        while climbing:
+            climbing = False
+            for direction in (1, -1):
+                s = centre + direction
+                while abs(s) <= limit and inside(s):
+                    v = f(s)
+                    if v > cd:
+                        centre, cd, climbing = s, v, True
+                        break
+                    if v <= E_HALF * cd:
+                        break
+                    s += direction
+                if climbing:
+                    break
+    level = E_HALF * cd
+    distances = []
+    for direction in (1, -1):
+        prev, d, found = cd, 1, None
+        while d <= limit and inside(centre + direction * d):
+            v = f(centre + direction * d)
+            if v <= level:
+                found = (d - 1) + (prev - level) / (prev - v)
+                break
+            prev, d = v, d + 1
+        distances.append(found if found is not None else float(d - 1))
+    sigma = 0.5 * (distances[0] + distances[1])
+    offset = float(centre)
+    if move and subpixel and inside(centre - 1) and inside(centre + 1):
+        lo, mid, hi = f(centre - 1), cd, f(centre + 1)
+        if lo > 0.0 and mid > 0.0 and hi > 0.0:
+            l0, l1, l2 = math.log(lo), math.log(mid), math.log(hi)
+            curvature = l0 - 2.0 * l1 + l2
+            if curvature < 0.0:
+                offset += min(0.5, max(-0.5, 0.5 * (l0 - l2) / curvature))
+    return PointSigma(x + offset * nx, y + offset * ny, cd, sigma)
+
+
+def median(v: list[float]) -> float:
+    s = sorted(v)
+    n = len(s)
+    return s[n // 2] if n % 2 else 0.5 * (s[n // 2 - 1] + s[n // 2])
+
+
+# ----------------------------------------------------------------------------- lanes
+@dataclass
+class Lane:
+    map_index: int
+    a: float
+    b: float
+    r: float
+    theta: float
+    points: npt.NDArray[np.float64]  # (N, 2) x, y, top to bottom
+    point_confidence: npt.NDArray[np.float64]
+    point_sigma: npt.NDArray[np.float64]
+    confidence: float
+    sigma: float
+    is_curve: bool
+    weight: float = 0.0  # this frame's w_f for a detection, W for a track
+    track_id: int = 0
+    frames_tracked: int = 0
+    seen: bool = False
+
+    @property
+    def n_points(self) -> int:
+        return len(self.points)
+
+    def x_at(self, y: float) -> float:
+        return self.a * y + self.b
+
+
+def build_lane(m8: npt.NDArray[np.uint8], t: int, index: int, cfg: Any) -> Lane | None:
+    """2.2 - 2.5 for one map: points, curve test, fits, outliers, variance."""
+    pts = extract(m8, t)
+    n = len(pts)
+    if n <= MIN_STRAIGHT:
+        return None
+    x = np.array([p[0] for p in pts])
+    y = np.array([p[1] for p in pts])
+    c = np.array([p[2] for p in pts])
+    curve = n >= MIN_CURVE and r2(x, y) < r2(x[3:], y[3:])
+    a, b = fit(x, y, c)
+    if not curve:
+        dist = np.abs(x - (a * y + b))
+        drop = min(math.trunc(0.2 * n) + 1, n - 3)
+        order = sorted(range(n), key=lambda i: dist[i])  # stable: ties keep index order
+        keep = sorted(order[: n - drop])
+        x, y, c = x[keep], y[keep], c[keep]
+        a, b = fit(x, y, c)
+    m = m8
+    h, w = m.shape
+    limit = cfg.search_limit_ratio * w
+    # Normals from the points as extracted (before any moves).
+    normals = []
+    k = len(x)
+    for i in range(k):
+        if curve:
+            j0, j1 = max(0, i - 1), min(k - 1, i + 1)
+            dx, dy = x[j1] - x[j0], y[j1] - y[j0]
+        else:
+            dx, dy = a, 1.0
+        length = math.hypot(dx, dy)
+        normals.append((dy / length, -dx / length))
+    measured = [
+        point_sigma(m, x[i], y[i], *normals[i], limit, cfg.use_variance, cfg.use_subpixel)
+        for i in range(k)
+    ]
+    sig = np.array([p.sigma for p in measured])
+    if cfg.use_variance:
+        order = sorted(range(k), key=lambda i: measured[i].y)
+        measured = [measured[i] for i in order]
+        sig = sig[order]
+        x = np.array([p.x for p in measured])
+        y = np.array([p.y for p in measured])
+        c = np.array([p.confidence for p in measured])
+        s = np.maximum(np.maximum(sig, median(list(sig))), SIGMA_FLOOR)
+        a, b = fit(x, y, c / (s * s))
+    r, theta = to_hesse(a, b)
+    return Lane(
+        map_index=index,
+        a=a,
+        b=b,
+        r=r,
+        theta=theta,
+        points=np.stack([x, y], axis=1),
+        point_confidence=c,
+        point_sigma=sig,
+        confidence=float(np.sqrt(np.mean(c * c))),
+        sigma=float(np.sqrt(np.mean(sig * sig))),
+        is_curve=bool(curve),
+    )
+
+
+def lane_distance(a1: float, b1: float, a2: float, b2: float, h: float) -> float:
+    """RMS horizontal distance of two lines over rows 0..H (2.6)."""
+    da, db = a1 - a2, b1 - b2
+    return math.sqrt(max(0.0, da * da * h * h / 3.0 + da * db * h + db * db))
+
+
+# ----------------------------------------------------------------------------- tracker
+@dataclass
+class Output:
+    left: Lane | None
+    right: Lane | None
+    curve_mode: bool
+    top_y: float | None
+    drawn_as_curve: tuple[bool, bool]
+    threshold: int
+    detections: list[Lane]
+    tracks: list[Lane]
+
+
+@dataclass
+class Reference:
+    """The tracker of 2.6 - 2.12 over a clip; ``cfg`` is a TrackerConfig (read only)."""
+
+    cfg: Any
+    tracks: list[Lane] = field(default_factory=list)
+    history: list[int] = field(default_factory=list)
+    curve_mode: bool = False
+    next_id: int = 1
+
+    def reset(self) -> None:
+        self.tracks, self.history, self.curve_mode, self.next_id = [], [], False, 1
+
+    def _psi(self, index: int) -> float:
+        ego = [i for i in self.cfg.ego_maps if i is not None]
+        return self.cfg.ego_psi if index in ego else 1.0
+
+    def update(self, maps: npt.NDArray[np.uint8]) -> Output:
+        cfg = self.cfg
+        k_maps, h, w = maps.shape
+        t = threshold(maps)
+        dets = [d for i in range(k_maps) if (d := build_lane(maps[i], t, i, cfg)) is not None]
+        for d in dets:  # 2.7: w_f = psi c N
+            d.weight = self._psi(d.map_index) * d.confidence * d.n_points
+        # 2.6: each detection picks its closest track (ties: the older); a track keeps
+        # only its closest detection (ties: the earlier detection).
+        choice: list[int | None] = []
+        for d in dets:
+            best, best_dist = None, math.inf
+            for j, tr in enumerate(self.tracks):
+                dist = lane_distance(d.a, d.b, tr.a, tr.b, h)
+                ok = (
+                    dist <= cfg.match_sigma * d.sigma + EDGE_EPS_PX
+                    if cfg.use_sigma_match
+                    else dist < cfg.match_width_ratio * w
+                )
+                if ok and dist < best_dist:
+                    best, best_dist = j, dist
+            choice.append(best)
+        owner: dict[int, tuple[float, int]] = {}
+        for i, (d, j) in enumerate(zip(dets, choice, strict=True)):
+            if j is None:
+                continue
+            dist = lane_distance(d.a, d.b, self.tracks[j].a, self.tracks[j].b, h)
+            if j not in owner or dist < owner[j][0]:
+                owner[j] = (dist, i)
+        matched_det = {i: j for j, (_, i) in owner.items()}
+        # 2.7, 2.8: update matched tracks, decay the others.
+        linear = cfg.weighting == "linear"
+        alpha = cfg.alpha
+        updated: list[Lane] = []
+        for j, tr in enumerate(self.tracks):
+            if j in owner:
+                d = dets[owner[j][1]]
+                prev = tr.weight
+                new_w = prev + d.weight if linear else alpha * d.weight + (1 - alpha) * prev
+                r, theta, sigma = d.r, d.theta, d.sigma
+                if cfg.use_merge:
+                    den = d.weight * tr.sigma + prev * d.sigma
+                    zeta = 1.0 if den == 0.0 else d.weight * tr.sigma / den
+                    r = zeta * d.r + (1 - zeta) * tr.r
+                    theta = zeta * d.theta + (1 - zeta) * tr.theta
+                    sigma = zeta * d.sigma + (1 - zeta) * tr.sigma
+                a, b = from_hesse(r, theta)
+                new = replace(
+                    d,
+                    a=a,
+                    b=b,
+                    r=r,
+                    theta=theta,
+                    sigma=sigma,
+                    weight=new_w,
+                    track_id=tr.track_id,
+                    frames_tracked=min(65535, tr.frames_tracked + 1),
+                    seen=True,
+                )
+                updated.append(new)
+            else:
+                decayed = tr.weight / math.e if linear else (1 - alpha) * tr.weight
+                updated.append(replace(tr, weight=decayed, seen=False))
+        # 2.9: drop below the floor, then insert the new lanes in map order.
+        cache = [tr for tr in updated if tr.weight >= cfg.weight_floor]
+        n_old = len(cache)
+        old_ids = {tr.track_id for tr in cache}
+        for i, d in enumerate(dets):
+            if i in matched_det:
+                continue
+            new = replace(
+                d,
+                weight=d.weight if linear else alpha * d.weight,
+                track_id=self.next_id,
+                frames_tracked=1,
+                seen=True,
+            )
+            self.next_id += 1
+            if len(cache) >= cfg.cache_capacity:
+                pool = [q for q, tr in enumerate(cache) if tr.track_id in old_ids]
+                if not pool:
+                    pool = list(range(len(cache)))
+                victim = min(pool, key=lambda q: (cache[q].weight, q))
+                old_ids.discard(cache[victim].track_id)
+                del cache[victim]
+            cache.append(new)
+        del n_old
+        self.tracks = cache
+        # 2.10: ego lanes by weight (ties: the older track), with last frame's curve mode.
+        ranked = sorted(range(len(cache)), key=lambda q: -cache[q].weight)
+        centre = cfg.center_ratio * w
+        left = right = None
+        for q in ranked:
+            tr = cache[q]
+            bottom_x = tr.x_at(h - 1)
+            top_px, bottom_px = tr.points[0, 0], tr.points[-1, 0]
+            if left is None and bottom_x < centre and (self.curve_mode or top_px >= bottom_px):
+                left = tr
+            elif right is None and bottom_x >= centre and (self.curve_mode or top_px <= bottom_px):
+                right = tr
+        # 2.11: curve mode from the last 10 frames.
+        count = sum(1 for lane in (left, right) if lane is not None and lane.is_curve)
+        self.history = (self.history + [count])[-CURVE_FRAMES:]
+        total = sum(self.history)
+        if total >= CURVE_ON:
+            self.curve_mode = True
+        elif total <= CURVE_OFF:
+            self.curve_mode = False
+        # 2.12: the common top row of straight lanes.
+        tops = [lane.points[0, 1] for lane in (left, right) if lane is not None]
+        top_y = min([h * (1 - cfg.lane_ratio)] + tops) if tops else None
+        drawn = tuple(
+            bool(self.curve_mode and lane is not None and lane.n_points > MIN_CURVE)
+            for lane in (left, right)
+        )
+        return Output(left, right, self.curve_mode, top_y, drawn, t, dets, list(cache))

@@ -1,0 +1,569 @@
+"""The maintained list of mutants that `make mutation` applies, one at a time.
+
+Each mutant is one realistic slip (an operator, a constant, a condition, two swapped terms,
+a dropped line) defined by a source snippet and its replacement. A libroneld mutant names no
+file: the snippet is looked up in every libroneld/src/*.c file and must occur exactly once
+in exactly one of them, so the list survives functions moving between files; a Python
+mutant names its file (the snippet must occur exactly once there). The runner fails loudly
+when a snippet is missing or ambiguous: update the list in the same change that edits the
+code.
+
+``ci`` marks the bounded subset that `make test` runs (the issue's seven survivors and a
+spread over every pipeline step). ``tests`` names the test group a mutant runs against (see
+run.py: GROUPS).
+
+When a mutant survives and is equivalent (no input can tell it from the original), say why
+in ``equivalent``; docs/TESTING.md lists them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Mutant:
+    id: str
+    what: str
+    find: str
+    replace: str
+    file: str | None = None  # None: libroneld/src/*.c, found by the snippet
+    tests: str = "core"
+    ci: bool = False
+    equivalent: str = ""
+
+
+C = [
+    # ------------------------------------------------------------ 2.1 threshold, 2.2 extraction
+    Mutant(
+        "E01",
+        "threshold T = max / 4 instead of max / 3",
+        "uint32_t t = max_value / RONELD_THRESHOLD_DIVISOR;",
+        "uint32_t t = max_value / (RONELD_THRESHOLD_DIVISOR + 1U);",
+    ),
+    Mutant("E02", "8-bit threshold floor 0 instead of 1", "return t < 1U ? 1U : t;", "return t;"),
+    Mutant(
+        "E03",
+        "the row after a block is not skipped",
+        "row += block + 1U;",
+        "row += block;",
+        ci=True,
+    ),
+    Mutant(
+        "E04",
+        "block height rounded up (ceil(H / 20))",
+        "uint32_t block = maps->height / RONELD_STRIDE_DIVISOR;",
+        "uint32_t block = (maps->height + RONELD_STRIDE_DIVISOR - 1U) / RONELD_STRIDE_DIVISOR;",
+    ),
+    Mutant(
+        "E05",
+        "block maximum ties go to the lower row",
+        "        if (m > best) {",
+        "        if (m >= best) {",
+    ),
+    Mutant(
+        "E06",
+        "row test > T instead of >= T",
+        "if (!(first_max >= scan->threshold_raw)) {",
+        "if (!(first_max > scan->threshold_raw)) {",
+        ci=True,
+    ),
+    Mutant(
+        "E07",
+        "search window +- W/8 instead of +- W/4",
+        "float quarter = (float)width / RONELD_WINDOW_DIVISOR;",
+        "float quarter = (float)width / (2.0f * RONELD_WINDOW_DIVISOR);",
+    ),
+    # ------------------------------------------------------------ 2.3 lane construction
+    Mutant(
+        "L01",
+        "a 9-point lane can never be a curve (n > 9)",
+        "if (n < RONELD_MIN_CURVE) {",
+        "if (n <= RONELD_MIN_CURVE) {",
+    ),
+    Mutant(
+        "L02",
+        "curve test inverted (r^2 all > r^2 without the top three)",
+        "return r2_all < r2_low ? 1U : 0U;",
+        "return r2_all > r2_low ? 1U : 0U;",
+    ),
+    Mutant(
+        "L03",
+        "outlier removal drops trunc(0.2 n) points, without the + 1",
+        "uint32_t drop = (uint32_t)(RONELD_OUTLIER_SHARE * (float)n) + 1U;",
+        "uint32_t drop = (uint32_t)(RONELD_OUTLIER_SHARE * (float)n);",
+    ),
+    Mutant(
+        "L04",
+        "outlier ties drop the earlier point",
+        "            if (d >= worst_d) {",
+        "            if (d > worst_d) {",
+        ci=True,
+    ),
+    Mutant(
+        "L05",
+        "lane confidence = median instead of RMS of the point confidences",
+        "float conf = roneld_rms_f32(work->c, n);",
+        "float conf = roneld_median_f32(work->c, n);",
+    ),
+    Mutant(
+        "L06",
+        "ego factor on the ego-left map only",
+        "float psi = (map == cfg->ego_left_map || map == cfg->ego_right_map) ? cfg->ego_psi"
+        " : 1.0f;",
+        "float psi = (map == cfg->ego_left_map) ? cfg->ego_psi : 1.0f;",
+        ci=True,
+    ),
+    Mutant(
+        "L07",
+        "frame weight counts the points before outlier removal",
+        "info->frame_weight = psi * conf * (float)n;",
+        "info->frame_weight = psi * conf * (float)info->n_extracted;",
+    ),
+    # ------------------------------------------------------------ 2.4 fit
+    Mutant(
+        "F01",
+        "unweighted cross term in the fit",
+        "sxy += w[i] * dy * (x[i] - mx);",
+        "sxy += dy * (x[i] - mx);",
+    ),
+    Mutant(
+        "F02",
+        "r instead of r^2 in the curve test",
+        "*r2 = (cxy * cxy) / (vx * vy);",
+        "*r2 = fabsf(cxy) / sqrtf(vx * vy);",
+    ),
+    Mutant(
+        "F03",
+        "r^2 is 0 (not 1) when a variance is 0",
+        "        *r2 = 1.0f;\n",
+        "        *r2 = 0.0f;\n",
+    ),
+    Mutant(
+        "F04",
+        "Hesse angle with the wrong sign",
+        "*theta = atan2f(-a, 1.0f);",
+        "*theta = atan2f(a, 1.0f);",
+    ),
+    # ------------------------------------------------------------ 2.5 point variance
+    Mutant(
+        "V01",
+        "search limit W/32 -> H/32",
+        "float limit = cfg->search_limit_ratio * (float)maps->width;",
+        "float limit = cfg->search_limit_ratio * (float)maps->height;",
+        ci=True,
+    ),
+    Mutant(
+        "V02",
+        "crossing level 0.5 c_d instead of exp(-1/2) c_d",
+        "float level = RONELD_EXP_M_HALF_F * *cd;",
+        "float level = 0.5f * *cd;",
+    ),
+    Mutant(
+        "V03",
+        "crossing interpolated from the wrong end",
+        "float frac = drop > 0.0f ? (prev - level) / drop : 0.0f;",
+        "float frac = drop > 0.0f ? (level - v) / drop : 0.0f;",
+    ),
+    Mutant(
+        "V04",
+        "distance at the image edge one step too far",
+        "            *dist = (float)(t - 1);\n            return 0;",
+        "            *dist = (float)t;\n            return 0;",
+    ),
+    Mutant(
+        "V05",
+        "distance at the search limit one step short",
+        "*dist = (float)w->limit;",
+        "*dist = (float)(w->limit - 1);",
+    ),
+    Mutant(
+        "V06",
+        "hill-climb not bounded by the search limit",
+        "if (move && v > *cd && s <= w->limit && s >= -w->limit) {",
+        "if (move && v > *cd) {",
+    ),
+    Mutant(
+        "V07",
+        "hill-climb moves on equal samples (plateaus)",
+        "if (move && v > *cd && s <= w->limit",
+        "if (move && v >= *cd && s <= w->limit",
+    ),
+    Mutant(
+        "V08",
+        "sub-pixel offset with the wrong sign",
+        "float d = 0.5f * (lm - lp) / curv;",
+        "float d = 0.5f * (lp - lm) / curv;",
+    ),
+    Mutant(
+        "V09",
+        "point sigma = larger half-width instead of the mean",
+        "point->sigma = 0.5f * scale * (d_plus + d_minus);",
+        "point->sigma = scale * (d_plus > d_minus ? d_plus : d_minus);",
+    ),
+    Mutant(
+        "V10", "moved point keeps its extracted confidence", "        point->confidence = cd;\n", ""
+    ),
+    Mutant(
+        "V11",
+        "median cap on the v2 refit weights dropped",
+        "float s = w->s[i] > med ? w->s[i] : med;",
+        "float s = w->s[i];",
+        ci=True,
+    ),
+    Mutant(
+        "V12",
+        "sigma floor 1 px instead of 0.5 px",
+        "s = s > RONELD_SIGMA_FLOOR_PX ? s : RONELD_SIGMA_FLOOR_PX;",
+        "s = s > 2.0f * RONELD_SIGMA_FLOOR_PX ? s : 2.0f * RONELD_SIGMA_FLOOR_PX;",
+    ),
+    Mutant(
+        "V13",
+        "refit weights c / sigma instead of c / sigma^2",
+        "wt[i] = w->c[i] / (s * s);",
+        "wt[i] = w->c[i] / s;",
+    ),
+    Mutant(
+        "V14",
+        "curve normals from the already-moved previous point",
+        "float lo_x = i > 0U ? px : w->x[i];\n            float lo_y = i > 0U ? py : w->y[i];",
+        "float lo_x = i > 0U ? w->x[i - 1U] : w->x[i];\n"
+        "            float lo_y = i > 0U ? w->y[i - 1U] : w->y[i];",
+    ),
+    Mutant("V15", "points not re-sorted by row after moving", "    lane_sort_rows(w, n);\n", ""),
+    Mutant(
+        "V16",
+        "points move even with point variance off",
+        "flags |= cfg->use_variance ? RONELD_WALK_MOVE : 0U;",
+        "flags |= RONELD_WALK_MOVE;",
+    ),
+    Mutant(
+        "V17",
+        "sigma-weighted refit even with point variance off",
+        "    if (!cfg->use_variance) {\n        return;\n    }\n    lane_sort_rows(w, n);",
+        "    lane_sort_rows(w, n);",
+    ),
+    # ------------------------------------------------------------ 2.6 matching
+    Mutant(
+        "K01",
+        "k-sigma with the tracked lane's sigma instead of the detection's",
+        "(dist <= cfg->match_sigma * d->sigma)",
+        "(dist <= cfg->match_sigma * t->tracks[j].sigma)",
+        ci=True,
+    ),
+    Mutant(
+        "K02",
+        "k-sigma edge: < instead of <=",
+        "(dist <= cfg->match_sigma * d->sigma)",
+        "(dist < cfg->match_sigma * d->sigma)",
+    ),
+    Mutant(
+        "K03",
+        "RONELD match edge: <= instead of <",
+        "(dist < cfg->match_width_ratio * width)",
+        "(dist <= cfg->match_width_ratio * width)",
+    ),
+    Mutant(
+        "K04",
+        "lane distance with h^2 / 2 instead of h^2 / 3",
+        "float m = da * da * h * h / 3.0f + da * db * h + db * db;",
+        "float m = da * da * h * h / 2.0f + da * db * h + db * db;",
+    ),
+    Mutant(
+        "K05",
+        "closest-track ties go to the newer track",
+        "if (ok && (best < 0 || dist < best_d)) {",
+        "if (ok && (best < 0 || dist <= best_d)) {",
+    ),
+    Mutant(
+        "K06",
+        "a track's detection ties go to the later detection",
+        "(t->det_dist[k] == t->det_dist[i] && k < i)",
+        "(t->det_dist[k] == t->det_dist[i] && k > i)",
+    ),
+    Mutant(
+        "K07",
+        "a tracked lane may take several detections",
+        "            if (k_wins) {",
+        "            if (k_wins && 0) {",
+    ),
+    # ------------------------------------------------------------ 2.7 weights, 2.8 merge
+    Mutant(
+        "W01",
+        "EWMA with alpha and 1 - alpha swapped",
+        "return cfg->alpha * frame_weight + (1.0f - cfg->alpha) * prev;",
+        "return (1.0f - cfg->alpha) * frame_weight + cfg->alpha * prev;",
+        ci=True,
+    ),
+    Mutant(
+        "W02",
+        "EWMA new lane starts at w_f, not alpha w_f",
+        "return cfg->alpha * frame_weight;",
+        "return frame_weight;",
+    ),
+    Mutant(
+        "W03",
+        "EWMA unseen decay by alpha instead of 1 - alpha",
+        "return (1.0f - cfg->alpha) * prev;",
+        "return cfg->alpha * prev;",
+    ),
+    Mutant(
+        "W04",
+        "linear unseen decay by e^2 instead of e",
+        "return prev / RONELD_E_F;",
+        "return prev / RONELD_E2_F;",
+    ),
+    Mutant(
+        "W05",
+        "linear matched weight = max instead of sum",
+        "return prev + frame_weight;",
+        "return prev > frame_weight ? prev : frame_weight;",
+    ),
+    Mutant(
+        "W06",
+        "merge zeta with the detection's sigma in the numerator",
+        "float num = frame_weight * prev_sigma;",
+        "float num = frame_weight * sigma;",
+    ),
+    Mutant(
+        "W07",
+        "merge: theta not merged",
+        "theta = z * det->theta + (1.0f - z) * track->theta;",
+        "theta = det->theta;",
+    ),
+    Mutant(
+        "W08",
+        "merge: sigma not merged",
+        "sigma = z * det->sigma + (1.0f - z) * track->sigma;",
+        "sigma = det->sigma;",
+    ),
+    Mutant(
+        "W09",
+        "merge: r with zeta and 1 - zeta swapped",
+        "r = z * det->r + (1.0f - z) * track->r;",
+        "r = (1.0f - z) * det->r + z * track->r;",
+    ),
+    Mutant(
+        "W10",
+        "RONELDv2 preset without merging",
+        "        cfg->use_merge = 1U;",
+        "        cfg->use_merge = 0U;",
+    ),
+    # ------------------------------------------------------------ 2.9 cache
+    Mutant(
+        "C01",
+        "weight floor: <= instead of <",
+        "if (t->tracks[j].weight < cfg->weight_floor) {",
+        "if (t->tracks[j].weight <= cfg->weight_floor) {",
+    ),
+    Mutant(
+        "C02",
+        "eviction ties go to the newer track",
+        "if (t->tracks[j].weight < t->tracks[v].weight) {",
+        "if (t->tracks[j].weight <= t->tracks[v].weight) {",
+        ci=True,
+    ),
+    Mutant(
+        "C03",
+        "eviction may pick a lane inserted this frame",
+        "uint32_t lim = n_old > 0U ? n_old : t->n_tracks;",
+        "uint32_t lim = t->n_tracks;",
+    ),
+    Mutant(
+        "C04",
+        "frames_tracked not counted",
+        "track->frames = (uint16_t)(frames < CACHE_FRAMES_MAX ? frames + 1U : frames);",
+        "track->frames = (uint16_t)frames;",
+    ),
+    Mutant("C05", "unseen tracks stay marked seen", "            tr->seen = 0U;\n", ""),
+    # ------------------------------------------------------------ 2.10 - 2.12 selection, output
+    Mutant(
+        "S01",
+        "curve-mode hysteresis > 15 instead of >= 15",
+        "if (sum >= RONELD_CURVE_ON_SUM) {",
+        "if (sum > RONELD_CURVE_ON_SUM) {",
+        ci=True,
+    ),
+    Mutant(
+        "S02",
+        "curve mode off at < 10 instead of <= 10",
+        "} else if (sum <= RONELD_CURVE_OFF_SUM) {",
+        "} else if (sum < RONELD_CURVE_OFF_SUM) {",
+    ),
+    Mutant(
+        "S03",
+        "ego selection ties go to the newer track",
+        "(best < 0 || tr->weight > t->tracks[best].weight)) {",
+        "(best < 0 || tr->weight >= t->tracks[best].weight)) {",
+        ci=True,
+    ),
+    Mutant(
+        "S04",
+        "left lean test strict (top x > bottom x)",
+        "(curve_mode || top_x >= bottom_x);",
+        "(curve_mode || top_x > bottom_x);",
+    ),
+    Mutant(
+        "S05",
+        "right lean test kept in curve mode",
+        "return x_bottom > centre && (curve_mode || top_x <= bottom_x);",
+        "return x_bottom > centre && (top_x <= bottom_x);",
+    ),
+    Mutant(
+        "S06",
+        "bottom x at row H instead of H - 1",
+        "float x_bottom = a * (height - 1.0f) + b;",
+        "float x_bottom = a * height + b;",
+    ),
+    Mutant(
+        "S07",
+        "curve history of 9 frames",
+        "t->curve_pos = (uint8_t)((t->curve_pos + 1U) % RONELD_CURVE_HISTORY);",
+        "t->curve_pos = (uint8_t)((t->curve_pos + 1U) % (RONELD_CURVE_HISTORY - 1U));",
+    ),
+    Mutant(
+        "O01",
+        "common top row = the lower of the two top points",
+        "top = y < top ? y : top;",
+        "top = y > top ? y : top;",
+    ),
+    Mutant(
+        "O02",
+        "lane_ratio (the horizon) ignored",
+        "float top = height * (1.0f - t->cfg.lane_ratio);",
+        "float top = height;",
+    ),
+    Mutant(
+        "O03",
+        "curve drawing needs more than 10 points",
+        "if (t->curve_mode && tr->n >= RONELD_CURVE_DRAW_MIN) {",
+        "if (t->curve_mode && tr->n > RONELD_CURVE_DRAW_MIN) {",
+    ),
+    Mutant(
+        "O04",
+        "PCHIP interior slope with the two weights swapped",
+        "ms[k] = (w1 + w2) / (w1 / del[k - 1U] + w2 / del[k]);",
+        "ms[k] = (w1 + w2) / (w2 / del[k - 1U] + w1 / del[k]);",
+    ),
+]
+
+PY = [
+    # ------------------------------------------------------------ ldw_demo warning rules
+    Mutant(
+        "R01",
+        "line reached only strictly beyond it (dlc < 0)",
+        "if inp.dlc <= LINE_REACHED_DLC_M:",
+        "if inp.dlc < LINE_REACHED_DLC_M:",
+        file="ldw_demo/rules.py",
+        tests="ldw",
+        ci=True,
+    ),
+    Mutant(
+        "R02",
+        "TLC trigger strict (<)",
+        "tlc <= self.config.tlc_threshold_s",
+        "tlc < self.config.tlc_threshold_s",
+        file="ldw_demo/rules.py",
+        tests="ldw",
+    ),
+    Mutant(
+        "R03",
+        "warning zone edge strict (<)",
+        "in_zone = inp.dlc <= earliest_warning_line(inp.rate)",
+        "in_zone = inp.dlc < earliest_warning_line(inp.rate)",
+        file="ldw_demo/rules.py",
+        tests="ldw",
+    ),
+    Mutant(
+        "R04",
+        "speed gate without hysteresis",
+        "self._gate_open = kmh >= gate - SPEED_GATE_HYSTERESIS_KMH",
+        "self._gate_open = kmh >= gate",
+        file="ldw_demo/rules.py",
+        tests="ldw",
+    ),
+    Mutant(
+        "R05",
+        "turn-signal cooldown edge inclusive (<=)",
+        "return off is not None and t - off < self.config.turn_signal_cooldown_s",
+        "return off is not None and t - off <= self.config.turn_signal_cooldown_s",
+        file="ldw_demo/rules.py",
+        tests="ldw",
+    ),
+    Mutant(
+        "R06",
+        "warning held while departing even past warning_max_s",
+        "if age < cfg.warning_min_s or (departing and age < cfg.warning_max_s):",
+        "if age < cfg.warning_min_s or departing:",
+        file="ldw_demo/rules.py",
+        tests="ldw",
+    ),
+    Mutant(
+        "R07",
+        "re-arm TLC factor dropped",
+        "return inp.tlc is None or inp.tlc >= REARM_TLC_FACTOR * cfg.tlc_threshold_s",
+        "return inp.tlc is None or inp.tlc >= cfg.tlc_threshold_s",
+        file="ldw_demo/rules.py",
+        tests="ldw",
+    ),
+    Mutant(
+        "R08",
+        "earliest line: slow-rate branch strict (<)",
+        "if rate <= EARLIEST_LINE_SLOW_MAX_RATE:",
+        "if rate < EARLIEST_LINE_SLOW_MAX_RATE:",
+        file="ldw_demo/rules.py",
+        tests="ldw",
+    ),
+    Mutant(
+        "R09",
+        "unseen timeout edge strict (<)",
+        "t - side.last_seen <= cfg.unseen_timeout_s",
+        "t - side.last_seen < cfg.unseen_timeout_s",
+        file="ldw_demo/rules.py",
+        tests="ldw",
+    ),
+    # ------------------------------------------------------------ pyroneld.metrics
+    Mutant(
+        "M01",
+        "true positive at IoU >= t instead of > t (frame result)",
+        "return int(np.count_nonzero(self.matched_iou > threshold))",
+        "return int(np.count_nonzero(self.matched_iou >= threshold))",
+        file="pyroneld/metrics.py",
+        tests="metrics",
+        ci=True,
+    ),
+    Mutant(
+        "M02",
+        "true positive at IoU >= t instead of > t (accumulated)",
+        "np.asarray(self.matched_ious, dtype=np.float64) > threshold",
+        "np.asarray(self.matched_ious, dtype=np.float64) >= threshold",
+        file="pyroneld/metrics.py",
+        tests="metrics",
+    ),
+    Mutant(
+        "M03",
+        "line widths truncated instead of rounded",
+        "return int(math.floor(value + 0.5))",
+        "return int(math.floor(value))",
+        file="pyroneld/metrics.py",
+        tests="metrics",
+    ),
+    Mutant(
+        "M04",
+        "assignment minimises the summed IoU",
+        "linear_sum_assignment(matrix, maximize=True)",
+        "linear_sum_assignment(matrix)",
+        file="pyroneld/metrics.py",
+        tests="metrics",
+    ),
+    Mutant(
+        "M05",
+        "an empty ratio is 0 instead of NaN",
+        "return numerator / denominator if denominator else math.nan",
+        "return numerator / denominator if denominator else 0.0",
+        file="pyroneld/metrics.py",
+        tests="metrics",
+    ),
+]
+
+ALL = C + PY

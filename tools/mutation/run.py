@@ -1,0 +1,333 @@
+"""Mutation testing of libroneld and of the Python rules that decide outcomes.
+
+Usage (from the repository root, after `make venv`)::
+
+    .venv/bin/python tools/mutation/run.py              # every mutant (make mutation)
+    .venv/bin/python tools/mutation/run.py --ci         # the bounded subset (make test)
+    .venv/bin/python tools/mutation/run.py --only K01 W01 --keep-going
+
+How it stays fast: the Cython extension's C file (pyroneld/_core.c, written by the package
+build) and every libroneld object are compiled once into build/mutation/; a C mutant
+recompiles only the one mutated file and relinks the extension into a staging copy of the
+packages (build/mutation/stage, put first on PYTHONPATH), which the tests then import. A
+Python mutant edits the staging copy of its file. The staging copy is made from this
+worktree, so the mutants run against the current sources, not a stale install.
+
+A mutant is killed when its test group fails (or times out: a mutant can loop forever);
+it survives when the group passes. The run prints one line per mutant, the survivors, and
+``mutation score: K/N``; it exits 1 when a survivor is not explained as equivalent in
+mutants.py or the libroneld share killed is below --min-score, 2 when the set-up fails (a
+snippet not found exactly once, the unmutated build failing its own tests).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import mutants as mutant_list  # noqa: E402
+
+BUILD = ROOT / "build" / "mutation"
+STAGE = BUILD / "stage"
+SRC_DIR = ROOT / "libroneld" / "src"
+CC = os.environ.get("CC", "cc")
+# The flags of setup.py's libroneld build (plus those setuptools adds), so a mutant is built
+# as the package builds the library.
+LIB_FLAGS = [
+    "-std=c99",
+    "-O2",
+    "-fno-math-errno",
+    "-fwrapv",
+    "-fPIC",
+    "-DNDEBUG",
+    "-I",
+    str(ROOT / "libroneld" / "include"),
+    "-I",
+    str(SRC_DIR),
+]
+if os.uname().machine in ("x86_64", "AMD64"):
+    LIB_FLAGS.append("-DRONELD_X86_DISPATCH=1")
+EXT_FLAGS = [
+    "-O1",
+    "-fwrapv",
+    "-fPIC",
+    "-DNDEBUG",
+    "-I",
+    str(ROOT / "pyroneld"),
+    "-I",
+    str(ROOT / "libroneld" / "include"),
+    "-I",
+    sysconfig.get_paths()["include"],
+]
+
+# Test groups: what a mutant of each kind runs against. The oracle's agreement tests come
+# first (they kill most mutants within seconds), then the behaviour tests of the step.
+GROUPS = {
+    "core": ["tests/oracle", "tests/core"],
+    "ldw": ["tests/ldw/test_rules.py", "tests/ldw/test_motion.py", "tests/ldw/test_scenarios.py"],
+    "metrics": ["tests/metrics"],
+}
+# --suite old: the suite as it was before the oracle and the boundary tests, for the
+# before/after comparison (the same groups without the new files).
+NEW_TESTS = ["tests/oracle", "tests/core/test_boundaries.py"]
+
+
+class SetupError(RuntimeError):
+    pass
+
+
+def run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
+    return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, **kw)
+
+
+def ext_suffix() -> str:
+    return sysconfig.get_config_var("EXT_SUFFIX")
+
+
+def compile_c(src: Path, obj: Path, flags: list[str]) -> None:
+    obj.parent.mkdir(parents=True, exist_ok=True)
+    res = run([CC, *flags, "-c", str(src), "-o", str(obj)])
+    if res.returncode != 0:
+        raise SetupError(f"compiling {src} failed:\n{res.stderr}")
+
+
+def link(objs: list[Path], out: Path) -> None:
+    res = run([CC, "-shared", "-o", str(out), *map(str, objs), "-lm"])
+    if res.returncode != 0:
+        raise SetupError(f"linking {out} failed:\n{res.stderr}")
+
+
+def prepare() -> tuple[dict[str, Path], list[Path]]:
+    """Compile everything once; stage the packages; return the library objects and the rest."""
+    core_c = ROOT / "pyroneld" / "_core.c"
+    cython = Path(sys.executable).with_name("cython")
+    if cython.exists():
+        res = run(
+            [
+                str(cython),
+                "-3",
+                "-X",
+                "boundscheck=False",
+                "-X",
+                "wraparound=False",
+                "-X",
+                "embedsignature=True",
+                "-I",
+                "pyroneld",
+                "pyroneld/_core.pyx",
+                "-o",
+                str(BUILD / "_core.c"),
+            ]
+        )
+        if res.returncode != 0:
+            raise SetupError(f"cython failed:\n{res.stderr}")
+        core_c = BUILD / "_core.c"
+    elif not core_c.exists():
+        raise SetupError("neither cython nor pyroneld/_core.c: run `make venv` first")
+    BUILD.mkdir(parents=True, exist_ok=True)
+    ext_objs = [BUILD / "obj" / "_core.o", BUILD / "obj" / "_floor.o"]
+    compile_c(core_c, ext_objs[0], EXT_FLAGS)
+    compile_c(ROOT / "pyroneld" / "_floor.c", ext_objs[1], EXT_FLAGS)
+    lib_objs = {}
+    for src in sorted(SRC_DIR.glob("*.c")):
+        obj = BUILD / "obj" / f"{src.stem}.o"
+        compile_c(src, obj, LIB_FLAGS)
+        lib_objs[src.name] = obj
+    if STAGE.exists():
+        shutil.rmtree(STAGE)
+    ignore = shutil.ignore_patterns("*.so", "__pycache__", "*.c", "*.pyx")
+    for pkg in ("pyroneld", "ldw_demo"):
+        shutil.copytree(ROOT / pkg, STAGE / pkg, ignore=ignore)
+    link(ext_objs + list(lib_objs.values()), STAGE / "pyroneld" / f"_core{ext_suffix()}")
+    shutil.copy2(STAGE / "pyroneld" / f"_core{ext_suffix()}", BUILD / "baseline.so")
+    return lib_objs, ext_objs
+
+
+def locate(m: mutant_list.Mutant) -> Path:
+    if m.file is not None:
+        path = ROOT / m.file
+        n = path.read_text().count(m.find)
+        if n != 1:
+            raise SetupError(f"mutant {m.id}: snippet found {n} times in {m.file}")
+        return path
+    hits = [(p, p.read_text().count(m.find)) for p in sorted(SRC_DIR.glob("*.c"))]
+    hits = [(p, n) for p, n in hits if n]
+    if len(hits) != 1 or hits[0][1] != 1:
+        where = ", ".join(f"{p.name} x{n}" for p, n in hits) or "nowhere"
+        raise SetupError(
+            f"mutant {m.id}: snippet must occur once in libroneld/src/*.c, found {where}:\n{m.find}"
+        )
+    return hits[0][0]
+
+
+def pytest_cmd(paths: list[str], old_suite: bool) -> list[str]:
+    cmd = [
+        str(Path(sys.executable).with_name("pytest")),
+        "-x",
+        "-q",
+        "-p",
+        "no:cacheprovider",
+        "--no-header",
+        "-o",
+        "addopts=--import-mode=importlib",
+        *paths,
+    ]
+    if old_suite:
+        for new in NEW_TESTS:
+            cmd += ["--ignore", new]
+    return cmd
+
+
+def run_tests(paths: list[str], old_suite: bool, timeout: float) -> tuple[str, float]:
+    env = dict(os.environ, PYTHONPATH=str(STAGE), PYTHONDONTWRITEBYTECODE="1")
+    env.pop("CI", None)  # a mutant's run never needs the CI-only checks
+    t0 = time.monotonic()
+    try:
+        res = subprocess.run(
+            pytest_cmd(paths, old_suite),
+            cwd=ROOT,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+        )
+    except subprocess.TimeoutExpired:
+        return "timeout", time.monotonic() - t0
+    dt = time.monotonic() - t0
+    if res.returncode == 0:
+        return "passed", dt
+    if res.returncode == 5:  # no tests collected
+        raise SetupError(f"no tests collected in {paths}")
+    return "failed", dt
+
+
+def check_stage() -> None:
+    env = dict(os.environ, PYTHONPATH=str(STAGE))
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "import pyroneld, ldw_demo; print(pyroneld._core.__file__); print(ldw_demo.__file__)",
+        ],
+        cwd=BUILD,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    if res.returncode != 0 or any(str(STAGE) not in line for line in res.stdout.split()):
+        raise SetupError(
+            f"the staged packages are not the ones imported:\n{res.stdout}{res.stderr}"
+        )
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--ci", action="store_true", help="only the bounded CI subset")
+    ap.add_argument("--only", nargs="+", metavar="ID", help="only these mutants")
+    ap.add_argument("--kind", choices=("c", "py", "all"), default="all")
+    ap.add_argument(
+        "--suite",
+        choices=("new", "old"),
+        default="new",
+        help="old: without the oracle and boundary tests (for before/after)",
+    )
+    ap.add_argument(
+        "--min-score",
+        type=float,
+        default=0.9,
+        help="fail below this share of killed libroneld mutants (default 0.9)",
+    )
+    args = ap.parse_args(argv)
+
+    chosen = [
+        m
+        for m in mutant_list.ALL
+        if (not args.ci or m.ci)
+        and (not args.only or m.id in args.only)
+        and (args.kind == "all" or (m.file is None) == (args.kind == "c"))
+    ]
+    try:
+        for m in mutant_list.ALL:  # every snippet must still be found, chosen or not
+            locate(m)
+        lib_objs, ext_objs = prepare()
+        check_stage()
+        base_times = {}
+        for group in sorted({m.tests for m in chosen}):
+            status, dt = run_tests(GROUPS[group], args.suite == "old", timeout=3600)
+            if status != "passed":
+                raise SetupError(f"the unmutated build fails test group {group!r}")
+            base_times[group] = dt
+            print(f"baseline {group}: passed in {dt:.1f} s", flush=True)
+    except SetupError as err:
+        print(f"mutation: set-up failed: {err}", file=sys.stderr)
+        return 2
+
+    results = []
+    so = STAGE / "pyroneld" / f"_core{ext_suffix()}"
+    for m in chosen:
+        path = locate(m)
+        text = path.read_text()
+        mutated = text.replace(m.find, m.replace, 1)
+        t0 = time.monotonic()
+        try:
+            if m.file is None:
+                src = BUILD / "mut" / path.name
+                src.parent.mkdir(parents=True, exist_ok=True)
+                src.write_text(mutated)
+                obj = BUILD / "mut" / f"{path.stem}.o"
+                compile_c(src, obj, LIB_FLAGS)
+                objs = [obj if name == path.name else o for name, o in lib_objs.items()]
+                link(ext_objs + objs, so)
+            else:
+                staged = STAGE / m.file
+                staged.write_text(mutated)
+        except SetupError as err:
+            print(f"mutation: mutant {m.id} does not build: {err}", file=sys.stderr)
+            return 2
+        build_dt = time.monotonic() - t0
+        timeout = max(60.0, 5.0 * base_times[m.tests])
+        status, dt = run_tests(GROUPS[m.tests], args.suite == "old", timeout)
+        # restore
+        if m.file is None:
+            shutil.copy2(BUILD / "baseline.so", so)
+        else:
+            shutil.copy2(ROOT / m.file, STAGE / m.file)
+        killed = status != "passed"
+        results.append((m, killed))
+        print(
+            f"{m.id:4} {'killed' if killed else 'SURVIVED':8} ({status}, build {build_dt:.1f} s,"
+            f" tests {dt:.1f} s)  {m.what}",
+            flush=True,
+        )
+
+    survivors = [m for m, k in results if not k]
+    c_res = [(m, k) for m, k in results if m.file is None]
+    py_res = [(m, k) for m, k in results if m.file is not None]
+    if survivors:
+        print("survivors:")
+        for m in survivors:
+            note = f" -- equivalent: {m.equivalent}" if m.equivalent else ""
+            print(f"  {m.id}: {m.what}{note}")
+    if c_res:
+        print(f"libroneld: {sum(k for _, k in c_res)}/{len(c_res)} killed")
+    if py_res:
+        print(f"python rules: {sum(k for _, k in py_res)}/{len(py_res)} killed")
+    killed = sum(k for _, k in results)
+    print(f"mutation score: {killed}/{len(results)}")
+    unexplained = [m for m in survivors if not m.equivalent]
+    c_score = sum(k for _, k in c_res) / len(c_res) if c_res else 1.0
+    if unexplained or c_score < args.min_score:
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
