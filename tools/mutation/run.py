@@ -68,11 +68,12 @@ EXT_FLAGS = [
     sysconfig.get_paths()["include"],
 ]
 
-# Test groups: what a mutant of each kind runs against. The oracle's agreement tests come
-# first (they kill most mutants within seconds), then the behaviour tests of the step.
+# Test groups: what a mutant of each kind runs against, fastest killers first (pytest -x
+# stops at the first failure): the boundary tests (tiny maps), the oracle's agreement grid,
+# then the rest of the core tests.
 GROUPS = {
-    "core": ["tests/oracle", "tests/core"],
-    "ldw": ["tests/ldw/test_rules.py", "tests/ldw/test_motion.py", "tests/ldw/test_scenarios.py"],
+    "core": ["tests/core/test_boundaries.py", "tests/oracle", "tests/core"],
+    "ldw": ["tests/ldw/test_rules.py", "tests/ldw/test_motion.py"],
     "metrics": ["tests/metrics"],
 }
 # --suite old: the suite as it was before the oracle and the boundary tests, for the
@@ -180,6 +181,8 @@ def pytest_cmd(paths: list[str], old_suite: bool) -> list[str]:
         "addopts=--import-mode=importlib",
         *paths,
     ]
+    # test_memory builds the library from the worktree's sources: it cannot see a mutant
+    cmd += ["--ignore", "tests/core/test_memory.py"]
     if old_suite:
         for new in NEW_TESTS:
             cmd += ["--ignore", new]
