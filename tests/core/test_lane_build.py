@@ -129,7 +129,7 @@ def test_outlier_removal_drops_the_farthest_points(maps_of, ridge) -> None:
 
 @pytest.mark.parametrize("angle_deg", [0.0, 15.0, 30.0, 45.0])
 @pytest.mark.parametrize("sigma", [2.0, 4.0, 6.0])
-def test_sigma_of_a_gaussian_ridge_within_10_percent(
+def test_sigma_of_a_gaussian_ridge_within_3_5_percent(
     maps_of, ridge, angle_deg: float, sigma: float
 ) -> None:
     a = math.tan(math.radians(angle_deg))  # lane direction (a, 1) in (x, y)
@@ -141,7 +141,8 @@ def test_sigma_of_a_gaussian_ridge_within_10_percent(
     for y in (40.0, 100.0, 160.0):
         x = round(a * y + 150.0)
         _, _, _, s = stages.point_sigma(maps, 0, float(x), y, nx, ny, limit=30.0, move=False)
-        assert s == pytest.approx(sigma, rel=0.10), (angle_deg, sigma, y)
+        # measured worst over this grid: 1.13 % (the linear interpolation of the crossing)
+        assert s == pytest.approx(sigma, rel=0.035), (angle_deg, sigma, y)
 
 
 def test_hill_climb_moves_a_point_to_the_ridge(maps_of, ridge) -> None:
@@ -211,7 +212,8 @@ def test_row_walk_recovers_sigma_along_the_normal(maps_of, ridge, angle_deg: flo
         _, _, _, s = stages.point_sigma(
             maps, 0, float(x), y, 1.0 / norm, -a / norm, limit=30.0, move=False, rows=True
         )
-        assert s == pytest.approx(3.0, rel=0.10), (angle_deg, y)
+        # measured worst over this grid: 0.75 %
+        assert s == pytest.approx(3.0, rel=0.025), (angle_deg, y)
 
 
 def test_row_walk_is_immune_to_fading_along_the_lane(maps_of, ridge) -> None:
