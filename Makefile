@@ -89,6 +89,7 @@ HAVE_VALGRIND := command -v valgrind >/dev/null
 test: lib check-heap sizeof venv
 	$(call optional_step,clang build,$(HAVE_CLANG),lib-clang,clang)
 	$(VENV)/bin/pytest
+	$(MAKE) --no-print-directory mutation-ci
 	$(call optional_step,test-m7,$(HAVE_ARM),test-m7,arm-none-eabi-gcc qemu-system-arm)
 	$(call optional_step,static-analysis,$(HAVE_ANALYZERS),static-analysis,cppcheck clang-tidy)
 	$(MAKE) --no-print-directory fuzz-regress

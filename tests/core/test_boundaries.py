@@ -274,15 +274,16 @@ def _curve_frame(left_curve: bool, right_curve: bool) -> np.ndarray:
         ridge(maps, 1, lambda y: 85 + 0.35 * t(y), 2.0, top=40)
     if right_curve:
         ridge(maps, 2, lambda y: 220 - 0.15 * t(y) - 0.0008 * t(y) ** 2, 2.0, top=40)
-    else:
-        ridge(maps, 2, lambda y: 235 - 0.35 * t(y), 2.0, top=40)
+    else:  # from row 57: 13 points, 10 after outlier removal (the drawing edge of 2.12)
+        ridge(maps, 2, lambda y: 235 - 0.35 * t(y), 2.0, top=57)
     return maps
 
 
 def test_curve_mode_turns_on_at_15_and_off_at_10() -> None:
     """Curve counts 2 x 7, 1 x 2, then 0: the 10-frame sums run 2 .. 14, 15, 16, 16, 14, 12,
     10, 8, so the mode is on from the 8th frame (sum 15) to the 12th (12) and off again at
-    the 13th (sum 10). alpha = 0.75 lets a new straight lane outweigh the decaying curve."""
+    the 13th (sum 10). alpha = 0.75 lets a new straight lane outweigh the decaying curve.
+    In curve mode the 10-point straight right lane is drawn as a curve (more than 9)."""
     counts = [2] * 7 + [1] * 2 + [0] * 5
     frames = [_curve_frame(c >= 1, c >= 2) for c in counts]
     tracker = pyroneld.Tracker(alpha=0.75)
@@ -295,4 +296,78 @@ def test_curve_mode_turns_on_at_15_and_off_at_10() -> None:
         history = (history + [count])[-10:]
         mode = True if sum(history) >= 15 else False if sum(history) <= 10 else mode
         assert res.curve_mode is mode, (i, sum(history))
+        if count == 1:  # the straight right lane: the 10-point edge case, in curve mode
+            assert res.right.n_points == 10 and mode is True
+        # 2.12: in curve mode a lane with more than 9 points is drawn as a curve
+        for lane in (res.left, res.right):
+            assert lane.drawn_as_curve is (mode and lane.n_points > 9), (i, lane.n_points)
+
     assert [sum(([0] * 10 + counts)[i + 1 : i + 11]) for i in range(len(counts))][7] == 15
+
+
+# ---------------------------------------------------------------------------- 2.6 ties, edges
+def _vertical(x: int, n: int = 6) -> list[tuple[int, int]]:
+    return [(x, STEP * k) for k in range(n)]
+
+
+def test_roneld_match_edge_is_strict() -> None:
+    """Vertical dot lanes are exact lines (a = 0, b = x); W / 64 = 5 px exactly: a lane 5 px
+    from the track is not matched (distance < W / 64 fails), 4 px is."""
+    for shift, matched in ((5, False), (4, True)):
+        tracker = roneld(ego_maps=(None, None), match_width_ratio=1.0 / 64.0)
+        tracker.update(put(blank(), 0, _vertical(100)))
+        tracker.update(put(blank(), 0, _vertical(100 + shift)))
+        seen = [t.track_id for t in tracker.tracks if t.seen]
+        assert (seen == [1]) is matched, shift
+
+
+def test_closest_track_ties_go_to_the_older_track() -> None:
+    """Tracks at x = 96 and 104, a detection at 100: 4 px from both; the older one takes it."""
+    tracker = roneld(ego_maps=(None, None), match_width_ratio=1.0 / 32.0)
+    maps = put(blank(), 0, _vertical(96))
+    put(maps, 1, _vertical(104))
+    tracker.update(maps)
+    tracker.update(put(blank(), 2, _vertical(100)))
+    assert [(t.track_id, t.seen) for t in tracker.tracks] == [(1, True), (2, False)]
+
+
+def test_a_track_takes_only_its_closest_detection_ties_to_the_lower_map() -> None:
+    """A track at x = 100, detections at 96 (map 0) and 104 (map 1), 4 px each: the track
+    takes map 0's; map 1's starts a new track."""
+    tracker = roneld(ego_maps=(None, None), match_width_ratio=1.0 / 32.0)
+    tracker.update(put(blank(), 0, _vertical(100)))
+    maps = put(blank(), 0, _vertical(96))
+    put(maps, 1, _vertical(104))
+    tracker.update(maps)
+    first, second = tracker.tracks
+    assert (first.track_id, first.map_index, second.track_id, second.map_index) == (1, 0, 2, 1)
+    assert set(first.points[:, 0].tolist()) == {96.0}
+
+
+# ---------------------------------------------------------------------------- 3 presets
+SPEC_PRESETS = {
+    "roneldv2": dict(
+        weighting="ewma", use_variance=True, use_subpixel=True, use_sigma_match=True, use_merge=True
+    ),
+    "roneld": dict(weighting="linear", use_variance=False, use_sigma_match=False, use_merge=False),
+}
+
+
+@pytest.mark.parametrize("preset", sorted(SPEC_PRESETS))
+def test_presets_are_the_documented_ones(preset: str) -> None:
+    """The values of the spec and docs/ALGORITHM.md section 3, typed in by hand (the oracle
+    reads its settings from TrackerConfig, so this pins what it is given)."""
+    cfg = pyroneld.TrackerConfig.preset(preset)
+    for name, value in SPEC_PRESETS[preset].items():
+        assert getattr(cfg, name) == value, name
+    assert cfg.alpha == pytest.approx(0.5)
+    assert cfg.match_sigma == pytest.approx(2.0)
+    assert cfg.match_width_ratio == pytest.approx(1.0 / 200.0)
+    assert cfg.center_ratio == pytest.approx(0.5)
+    assert cfg.lane_ratio == 0.0
+    assert cfg.weight_floor == pytest.approx(math.exp(-10.0), rel=1e-6)
+    assert cfg.ego_psi == pytest.approx(math.exp(2.0), rel=1e-6)
+    assert cfg.search_limit_ratio == pytest.approx(1.0 / 32.0)
+    assert cfg.use_row_walk is False
+    assert tuple(cfg.ego_maps) == (1, 2)
+    assert cfg.cache_capacity == pyroneld.MAX_TRACKS == 32

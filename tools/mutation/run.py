@@ -35,7 +35,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import mutants as mutant_list  # noqa: E402
 
-BUILD = ROOT / "build" / "mutation"
+BUILD = Path(os.environ.get("MUTATION_BUILD", ROOT / "build" / "mutation")).resolve()
 STAGE = BUILD / "stage"
 SRC_DIR = ROOT / "libroneld" / "src"
 CC = os.environ.get("CC", "cc")
@@ -71,10 +71,12 @@ EXT_FLAGS = [
 # Test groups: what a mutant of each kind runs against, fastest killers first (pytest -x
 # stops at the first failure): the boundary tests (tiny maps), the oracle's agreement grid,
 # then the rest of the core tests.
+# Each group is a list of stages, each stage one pytest run; a mutant killed by a stage skips
+# the later ones (collecting the whole group up front costs more than the fast stages).
 GROUPS = {
-    "core": ["tests/core/test_boundaries.py", "tests/oracle", "tests/core"],
-    "ldw": ["tests/ldw/test_rules.py", "tests/ldw/test_motion.py"],
-    "metrics": ["tests/metrics"],
+    "core": [["tests/core/test_boundaries.py"], ["tests/oracle"], ["tests/core"]],
+    "ldw": [["tests/ldw/test_rules.py", "tests/ldw/test_motion.py"]],
+    "metrics": [["tests/metrics"]],
 }
 # --suite old: the suite as it was before the oracle and the boundary tests, for the
 # before/after comparison (the same groups without the new files).
@@ -133,6 +135,8 @@ def prepare() -> tuple[dict[str, Path], list[Path]]:
         core_c = BUILD / "_core.c"
     elif not core_c.exists():
         raise SetupError("neither cython nor pyroneld/_core.c: run `make venv` first")
+    elif core_c.stat().st_mtime < (ROOT / "pyroneld" / "_core.pyx").stat().st_mtime:
+        raise SetupError("pyroneld/_core.c is older than _core.pyx: run `make venv` first")
     BUILD.mkdir(parents=True, exist_ok=True)
     ext_objs = [BUILD / "obj" / "_core.o", BUILD / "obj" / "_floor.o"]
     compile_c(core_c, ext_objs[0], EXT_FLAGS)
@@ -189,6 +193,26 @@ def pytest_cmd(paths: list[str], old_suite: bool) -> list[str]:
     return cmd
 
 
+def stages(group: str, old_suite: bool) -> list[list[str]]:
+    out = []
+    for stage in GROUPS[group]:
+        paths = [p for p in stage if not (old_suite and p in NEW_TESTS)]
+        if paths:
+            out.append(paths)
+    return out
+
+
+def run_group(group: str, old_suite: bool, timeout: float) -> tuple[str, float, int]:
+    """Run the stages of a group until one fails: (status, seconds, failing stage or -1)."""
+    total = 0.0
+    for i, paths in enumerate(stages(group, old_suite)):
+        status, dt = run_tests(paths, old_suite, timeout)
+        total += dt
+        if status != "passed":
+            return status, total, i
+    return "passed", total, -1
+
+
 def run_tests(paths: list[str], old_suite: bool, timeout: float) -> tuple[str, float]:
     env = dict(os.environ, PYTHONPATH=str(STAGE), PYTHONDONTWRITEBYTECODE="1")
     env.pop("CI", None)  # a mutant's run never needs the CI-only checks
@@ -243,6 +267,12 @@ def main(argv: list[str] | None = None) -> int:
         help="old: without the oracle and boundary tests (for before/after)",
     )
     ap.add_argument(
+        "--skip-baseline",
+        action="store_true",
+        help="do not rerun the unmutated build's tests (only right after a run that checked"
+        " the same sources)",
+    )
+    ap.add_argument(
         "--min-score",
         type=float,
         default=0.9,
@@ -264,7 +294,10 @@ def main(argv: list[str] | None = None) -> int:
         check_stage()
         base_times = {}
         for group in sorted({m.tests for m in chosen}):
-            status, dt = run_tests(GROUPS[group], args.suite == "old", timeout=3600)
+            if args.skip_baseline:
+                base_times[group] = 600.0
+                continue
+            status, dt, _ = run_group(group, args.suite == "old", timeout=3600)
             if status != "passed":
                 raise SetupError(f"the unmutated build fails test group {group!r}")
             base_times[group] = dt
@@ -297,7 +330,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         build_dt = time.monotonic() - t0
         timeout = max(60.0, 5.0 * base_times[m.tests])
-        status, dt = run_tests(GROUPS[m.tests], args.suite == "old", timeout)
+        status, dt, stage = run_group(m.tests, args.suite == "old", timeout)
         # restore
         if m.file is None:
             shutil.copy2(BUILD / "baseline.so", so)
@@ -305,9 +338,10 @@ def main(argv: list[str] | None = None) -> int:
             shutil.copy2(ROOT / m.file, STAGE / m.file)
         killed = status != "passed"
         results.append((m, killed))
+        by = " ".join(stages(m.tests, args.suite == "old")[stage]) if killed else "-"
         print(
-            f"{m.id:4} {'killed' if killed else 'SURVIVED':8} ({status}, build {build_dt:.1f} s,"
-            f" tests {dt:.1f} s)  {m.what}",
+            f"{m.id:4} {'killed' if killed else 'SURVIVED':8} ({status} in {by}, build"
+            f" {build_dt:.1f} s, tests {dt:.1f} s)  {m.what}",
             flush=True,
         )
 
