@@ -513,6 +513,8 @@ PY = [
         "if rate < EARLIEST_LINE_SLOW_MAX_RATE:",
         file="ldw_demo/rules.py",
         tests="ldw",
+        equivalent="at rate 0.5 m/s both branches give 0.75 m (1.5 s x 0.5 m/s): the earliest"
+        " warning line is continuous at the edge, so the branch taken there cannot matter",
     ),
     Mutant(
         "R09",

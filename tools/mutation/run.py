@@ -75,12 +75,14 @@ EXT_FLAGS = [
 # the later ones (collecting the whole group up front costs more than the fast stages).
 GROUPS = {
     "core": [["tests/core/test_boundaries.py"], ["tests/oracle"], ["tests/core"]],
-    "ldw": [["tests/ldw/test_rules.py", "tests/ldw/test_motion.py"]],
+    "ldw": [
+        ["tests/ldw/test_rule_edges.py", "tests/ldw/test_rules.py", "tests/ldw/test_motion.py"]
+    ],
     "metrics": [["tests/metrics"]],
 }
 # --suite old: the suite as it was before the oracle and the boundary tests, for the
 # before/after comparison (the same groups without the new files).
-NEW_TESTS = ["tests/oracle", "tests/core/test_boundaries.py"]
+NEW_TESTS = ["tests/oracle", "tests/core/test_boundaries.py", "tests/ldw/test_rule_edges.py"]
 
 
 class SetupError(RuntimeError):
@@ -287,6 +289,7 @@ def main(argv: list[str] | None = None) -> int:
         and (not args.only or m.id in args.only)
         and (args.kind == "all" or (m.file is None) == (args.kind == "c"))
     ]
+    chosen.sort(key=lambda m: not m.ci)  # the CI subset first: a cut-short run still has it
     try:
         for m in mutant_list.ALL:  # every snippet must still be found, chosen or not
             locate(m)
@@ -297,10 +300,16 @@ def main(argv: list[str] | None = None) -> int:
             if args.skip_baseline:
                 base_times[group] = 600.0
                 continue
-            status, dt, _ = run_group(group, args.suite == "old", timeout=3600)
+            if args.ci:
+                # make test has just run the whole suite on these sources: checking the
+                # staged build on the group's first stage is enough to trust its kills
+                status, dt = run_tests(stages(group, args.suite == "old")[0], False, 3600)
+                base_times[group] = max(dt, 120.0) * 4
+            else:
+                status, dt, _ = run_group(group, args.suite == "old", timeout=3600)
+                base_times[group] = dt
             if status != "passed":
                 raise SetupError(f"the unmutated build fails test group {group!r}")
-            base_times[group] = dt
             print(f"baseline {group}: passed in {dt:.1f} s", flush=True)
     except SetupError as err:
         print(f"mutation: set-up failed: {err}", file=sys.stderr)
