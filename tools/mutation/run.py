@@ -78,11 +78,16 @@ GROUPS = {
     "ldw": [
         ["tests/ldw/test_rule_edges.py", "tests/ldw/test_rules.py", "tests/ldw/test_motion.py"]
     ],
-    "metrics": [["tests/metrics"]],
+    "metrics": [["tests/metrics/test_metric_edges.py", "tests/metrics"]],
 }
 # --suite old: the suite as it was before the oracle and the boundary tests, for the
 # before/after comparison (the same groups without the new files).
-NEW_TESTS = ["tests/oracle", "tests/core/test_boundaries.py", "tests/ldw/test_rule_edges.py"]
+NEW_TESTS = [
+    "tests/oracle",
+    "tests/core/test_boundaries.py",
+    "tests/ldw/test_rule_edges.py",
+    "tests/metrics/test_metric_edges.py",
+]
 
 
 class SetupError(RuntimeError):
