@@ -63,8 +63,12 @@ PARAMS = [
         id=f"{case.name}-{data}".replace(" ", "_"),
         marks=[pytest.mark.sample] if data.startswith("sample") else [],
     )
+    # real maps first, then every config's short run, then the synthetic drives (rendered
+    # once per session): a changed behaviour fails early under `pytest -x`
+    for data_kind in ("sample", "sample30", "synth")
     for case in GRID
     for data in case.data
+    if (data if data.startswith("sample") else "synth") == data_kind
 ]
 
 
