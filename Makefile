@@ -119,6 +119,7 @@ test: lib check-heap sizeof venv
 	$(MAKE) --no-print-directory py-checks
 	$(MAKE) --no-print-directory dist-check
 	$(call optional_step,cmake-check,$(HAVE_CMAKE),cmake-check,cmake pkg-config arm-none-eabi-gcc)
+	$(MAKE) --no-print-directory mutation-ci
 	$(call optional_step,test-m7,$(HAVE_ARM),test-m7,arm-none-eabi-gcc qemu-system-arm)
 	$(call optional_step,static-analysis,$(HAVE_ANALYZERS),static-analysis,cppcheck clang-tidy)
 	$(MAKE) --no-print-directory fuzz-regress
