@@ -11,6 +11,9 @@ positive at threshold ``t`` when its matched IoU exceeds ``t``.
 A dataset run feeds every frame to a :class:`LaneMetric`, which keeps each truth lane's
 matched IoU so that any threshold can be read off afterwards; metrics from worker
 processes are combined with :meth:`LaneMetric.merge`.
+
+CULane's benchmark metric (F1 over all lanes at 1640 x 590) lives in
+:mod:`pyroneld.culane_f1` and is re-exported here: :func:`culane_f1`, :class:`CulaneF1`.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ import numpy.typing as npt
 from scipy.optimize import linear_sum_assignment
 
 from pyroneld.culane import ImageSize
+from pyroneld.culane_f1 import CulaneF1, FrameF1, culane_f1, culane_frame_f1
 
 __all__ = [
     "CURVE_THRESHOLDS",
@@ -32,8 +36,12 @@ __all__ = [
     "REFERENCE_MAP_WIDTH",
     "REPORT_THRESHOLDS",
     "TRUTH_WIDTH_AT_REFERENCE",
+    "CulaneF1",
+    "FrameF1",
     "FrameResult",
     "LaneMetric",
+    "culane_f1",
+    "culane_frame_f1",
     "iou_matrix",
     "lane_mask",
     "line_widths",
