@@ -5,7 +5,8 @@
     (map pixels, left lane first) and optionally an annotated MP4.
 ``pyroneld eval DATA_DIR [--methods original,roneld,roneldv2] [--ablate KNOB=V1,V2 ...]``
     The papers' tables (accuracy at IoU 0.3 / 0.4 / 0.5 and precision) over every clip
-    under DATA_DIR, printed and saved as CSV, JSON and PNG plots in ``--out``.
+    under DATA_DIR, printed and saved as CSV, JSON and PNG plots in ``--out``;
+    ``--metric active,culane-f1`` adds CULane's F1 over all lanes.
 ``pyroneld bench CLIP_DIR [--repeats R] [--json out.json]``
     Per-frame C core, Python call, PNG decoding and streaming-pass (floor) timings.
 
@@ -24,7 +25,7 @@ from pyroneld import bench, evaluate, report
 from pyroneld.baseline import original_lanes
 from pyroneld.config import PRESETS
 from pyroneld.errors import InvalidInputError
-from pyroneld.methods import MethodError, all_methods
+from pyroneld.methods import all_methods
 from pyroneld.tracker import Tracker
 from pyroneld.tracking import ClipReader, tracked_lanes, write_lanes_json
 from pyroneld.video import DEFAULT_FPS, AnnotatedVideo
@@ -37,6 +38,7 @@ EXIT_NOTHING_PROCESSED = 1
 EXIT_USAGE = 2
 
 DEFAULT_METHODS = "original,roneld,roneldv2"
+DEFAULT_METRICS = evaluate.METRIC_ACTIVE
 DEFAULT_EVAL_OUT = "eval_out"
 PROG = "pyroneld"
 
@@ -117,6 +119,15 @@ def build_parser() -> argparse.ArgumentParser:
         "(use_merge); booleans take on/off/true/false; repeatable",
     )
     ev.add_argument(
+        "--metric",
+        default=DEFAULT_METRICS,
+        metavar="NAMES",
+        help="comma-separated among "
+        + ", ".join(evaluate.METRICS)
+        + " (the papers' active-lane accuracy; CULane's F1 over all lanes) "
+        "(default: %(default)s)",
+    )
+    ev.add_argument(
         "--jobs",
         type=_positive_int,
         default=None,
@@ -195,9 +206,12 @@ def _eval(args: argparse.Namespace, argv: Sequence[str]) -> int:
     root = _directory(args.data_dir)
     try:
         methods = all_methods(args.methods, args.ablate)
-    except MethodError as error:
+        metrics = evaluate.parse_metrics(args.metric)
+    except ValueError as error:  # MethodError is one
         raise UsageError(str(error)) from None
-    result = evaluate.evaluate_dataset(root, methods, jobs=args.jobs, progress=not args.no_progress)
+    result = evaluate.evaluate_dataset(
+        root, methods, jobs=args.jobs, progress=not args.no_progress, metrics=metrics
+    )
     _report_issues(result.issues)
     if not result.clips:
         _warn(f"{root}: no clip (folder with *_1_avg.png maps) found")

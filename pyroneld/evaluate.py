@@ -6,7 +6,9 @@ per clip) and scores the lanes with :class:`pyroneld.metrics.LaneMetric` (spec s
 Tasks run in a :class:`concurrent.futures.ProcessPoolExecutor` when ``jobs > 1``; the
 clips' metrics are merged in clip order, so the figures do not depend on ``jobs``.
 A frame with a bad file is skipped for every method and reported with the file's path;
-the run goes on.
+the run goes on. With ``metrics`` holding :data:`METRIC_CULANE_F1`, every frame is also
+scored with CULane's F1 over all lanes in image pixels (:mod:`pyroneld.culane_f1`, the
+lanes from :mod:`pyroneld.image_lanes`).
 """
 
 from __future__ import annotations
@@ -18,15 +20,35 @@ from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+import numpy.typing as npt
 from tqdm import tqdm
 
 from pyroneld import culane
+from pyroneld.culane_f1 import CulaneF1
 from pyroneld.errors import InvalidInputError
+from pyroneld.image_lanes import map_to_image, raw_output_lanes
 from pyroneld.methods import MethodSpec
 from pyroneld.metrics import LaneMetric
-from pyroneld.tracking import ClipReader, frame_names
+from pyroneld.tracking import ClipFrame, ClipReader, frame_names
 
-__all__ = ["ClipOutcome", "DatasetResult", "evaluate_clip", "evaluate_dataset"]
+__all__ = [
+    "METRICS",
+    "METRIC_ACTIVE",
+    "METRIC_CULANE_F1",
+    "ClipOutcome",
+    "DatasetResult",
+    "evaluate_clip",
+    "evaluate_dataset",
+    "parse_metrics",
+]
+
+#: The papers' active-lane accuracy and precision (:mod:`pyroneld.metrics`).
+METRIC_ACTIVE = "active"
+#: CULane's benchmark F1 over all lanes (:mod:`pyroneld.culane_f1`).
+METRIC_CULANE_F1 = "culane-f1"
+#: Metrics a run can report, in table order.
+METRICS: tuple[str, ...] = (METRIC_ACTIVE, METRIC_CULANE_F1)
 
 #: Worker processes are started with "spawn": a clean interpreter per worker, no state
 #: inherited from the parent (OpenCV's and OpenMP's thread pools do not survive fork).
@@ -47,6 +69,8 @@ class ClipOutcome:
         Frames found in the folder and frames given to the methods.
     issues : list of str
         One message per skipped frame, naming the bad file.
+    f1 : dict of str to CulaneF1
+        One per method label when CULane F1 was asked for, else empty.
     """
 
     clip: Path
@@ -54,6 +78,7 @@ class ClipOutcome:
     frames_total: int = 0
     frames_processed: int = 0
     issues: list[str] = field(default_factory=list)
+    f1: dict[str, CulaneF1] = field(default_factory=dict)
 
     @property
     def frames_bad(self) -> int:
@@ -62,7 +87,10 @@ class ClipOutcome:
 
 
 def evaluate_clip(
-    clip: Path, methods: Sequence[MethodSpec], on_progress: Callable[[int], object] | None = None
+    clip: Path,
+    methods: Sequence[MethodSpec],
+    on_progress: Callable[[int], object] | None = None,
+    metrics: Sequence[str] = (METRIC_ACTIVE,),
 ) -> ClipOutcome:
     """Run every method over one clip in frame order and score it.
 
@@ -74,6 +102,9 @@ def evaluate_clip(
         The rows; each gets a fresh tracker for this clip.
     on_progress : callable, optional
         Called with the number of frames handled (readable or not) since the last call.
+    metrics : sequence of str, optional
+        :data:`METRICS` to compute; the active-lane metric is always kept (it counts the
+        frames), CULane F1 only when asked for.
 
     Returns
     -------
@@ -88,6 +119,8 @@ def evaluate_clip(
         frames_total=len(reader),
         issues=reader.issues,
     )
+    if METRIC_CULANE_F1 in metrics:
+        outcome.f1 = {spec.label: CulaneF1() for spec in methods}
     reported = 0
     for item in reader:
         lanes = []
@@ -104,6 +137,10 @@ def evaluate_clip(
                     camera_size=item.frame.camera_size,
                     map_size=item.map_size,
                 )
+                if outcome.f1:
+                    outcome.f1[spec.label].add_frame(
+                        _image_lanes(spec, item, predictions), item.frame.lanes
+                    )
             outcome.frames_processed += 1
         if on_progress is not None:
             on_progress(reader.handled - reported)
@@ -111,6 +148,17 @@ def evaluate_clip(
     if on_progress is not None and reader.handled > reported:
         on_progress(reader.handled - reported)
     return outcome
+
+
+def _image_lanes(
+    spec: MethodSpec, item: ClipFrame, predictions: Sequence[npt.ArrayLike]
+) -> list[npt.NDArray[np.float64]]:
+    """A method's lanes for CULane F1, image pixels: the raw output's from every map whose
+    existence flag is set, a tracker's from its reported lanes."""
+    frame = item.frame
+    if spec.preset is None:
+        return raw_output_lanes(item.maps, frame.exist, frame.camera_size)
+    return map_to_image(predictions, map_size=item.map_size, image_size=frame.camera_size)
 
 
 @dataclass
@@ -127,12 +175,18 @@ class DatasetResult:
         One per clip, in sorted clip order.
     metrics : dict of str to LaneMetric
         Per method label, all clips merged (in clip order).
+    f1 : dict of str to CulaneF1
+        Per method label, CULane F1 of all clips (empty when not asked for).
+    metric_names : tuple of str
+        The :data:`METRICS` the run reports.
     """
 
     data_dir: Path
     methods: list[MethodSpec]
     clips: list[ClipOutcome]
     metrics: dict[str, LaneMetric]
+    f1: dict[str, CulaneF1] = field(default_factory=dict)
+    metric_names: tuple[str, ...] = (METRIC_ACTIVE,)
 
     @property
     def frames_total(self) -> int:
@@ -161,6 +215,21 @@ class DatasetResult:
         return [issue for c in self.clips for issue in c.issues]
 
 
+def parse_metrics(text: str) -> tuple[str, ...]:
+    """Parse ``--metric``: comma-separated among :data:`METRICS`, returned in table order.
+
+    Raises
+    ------
+    ValueError
+        An unknown or empty name.
+    """
+    names = {name.strip().lower() for name in text.split(",")}
+    unknown = sorted(names - set(METRICS))
+    if unknown:
+        raise ValueError(f"unknown metric {unknown[0]!r} in {text!r}; choose from {list(METRICS)}")
+    return tuple(name for name in METRICS if name in names)
+
+
 def _pool_jobs(jobs: int | None, clips: int) -> int:
     """Worker count: ``jobs`` (default: every core), at most one per clip."""
     wanted = jobs if jobs is not None else (os.cpu_count() or 1)
@@ -175,6 +244,7 @@ def evaluate_dataset(
     *,
     jobs: int | None = None,
     progress: bool = True,
+    metrics: Sequence[str] = (METRIC_ACTIVE,),
 ) -> DatasetResult:
     """Evaluate every method on every clip under ``data_dir``.
 
@@ -189,6 +259,8 @@ def evaluate_dataset(
         Worker processes (default: ``os.cpu_count()``); 1 runs in this process.
     progress : bool, optional
         Show a tqdm progress bar over frames on stderr.
+    metrics : sequence of str, optional
+        :data:`METRICS` to report (default: the active-lane metric only).
 
     Returns
     -------
@@ -201,6 +273,9 @@ def evaluate_dataset(
         ``data_dir`` is not a directory.
     """
     root = Path(data_dir)
+    wanted = tuple(name for name in METRICS if name in metrics)
+    if len(wanted) != len(set(metrics)):
+        raise ValueError(f"unknown metric in {list(metrics)}; choose from {list(METRICS)}")
     clips = culane.find_clips(root)
     workers = _pool_jobs(jobs, len(clips))
     total = sum(len(frame_names(clip)) for clip in clips)
@@ -208,12 +283,12 @@ def evaluate_dataset(
     with tqdm(total=total, desc="eval", unit="frame", disable=not progress) as bar:
         if workers == 1:
             for i, clip in enumerate(clips):
-                outcomes[i] = evaluate_clip(clip, methods, on_progress=bar.update)
+                outcomes[i] = evaluate_clip(clip, methods, on_progress=bar.update, metrics=wanted)
         else:
             context = multiprocessing.get_context(POOL_START_METHOD)
             with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
                 futures: dict[Future[ClipOutcome], int] = {
-                    pool.submit(evaluate_clip, clip, list(methods)): i
+                    pool.submit(evaluate_clip, clip, list(methods), None, wanted): i
                     for i, clip in enumerate(clips)
                 }
                 for future in as_completed(futures):
@@ -225,4 +300,19 @@ def evaluate_dataset(
         spec.label: LaneMetric.merged(outcome.metrics[spec.label] for outcome in done)
         for spec in methods
     }
-    return DatasetResult(data_dir=root, methods=list(methods), clips=done, metrics=merged)
+    f1 = (
+        {
+            spec.label: CulaneF1.merged(outcome.f1[spec.label] for outcome in done)
+            for spec in methods
+        }
+        if METRIC_CULANE_F1 in wanted
+        else {}
+    )
+    return DatasetResult(
+        data_dir=root,
+        methods=list(methods),
+        clips=done,
+        metrics=merged,
+        f1=f1,
+        metric_names=wanted or (METRIC_ACTIVE,),
+    )

@@ -5,6 +5,8 @@ at the papers' IoU thresholds 0.3 / 0.4 / 0.5 (spec section 4), the lane counts 
 them, and the frame counts (scored, without ground truth, skipped for a bad file).
 The JSON holds the same plus the accuracy and precision curves (0.3 to 0.5 in steps of
 0.01) and every bad-file message; the PNGs plot the curves (:mod:`pyroneld.plots`).
+A run with ``--metric`` holding ``culane-f1`` adds CULane's F1 table, columns and entries
+(:mod:`pyroneld.report_f1`); one without ``active`` leaves the active-lane ones out.
 """
 
 from __future__ import annotations
@@ -16,7 +18,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from pyroneld.evaluate import DatasetResult
+from pyroneld import report_f1
+from pyroneld.evaluate import METRIC_ACTIVE, METRIC_CULANE_F1, DatasetResult
 from pyroneld.metrics import CURVE_THRESHOLDS, REPORT_THRESHOLDS
 from pyroneld.plots import plot_accuracy
 
@@ -52,6 +55,7 @@ def method_rows(result: DatasetResult) -> list[dict[str, Any]]:
     """One flat dict per method: label, preset, knobs, accuracy/precision at 0.3/0.4/0.5,
     truth and predicted lanes, frames scored / without ground truth / with a bad file."""
     rows: list[dict[str, Any]] = []
+    active = METRIC_ACTIVE in result.metric_names
     for spec in result.methods:
         metric = result.metrics[spec.label]
         row: dict[str, Any] = {
@@ -59,12 +63,15 @@ def method_rows(result: DatasetResult) -> list[dict[str, Any]]:
             "preset": spec.preset or "",
             "knobs": " ".join(f"{name}={value}" for name, value in spec.knobs),
         }
-        for t in REPORT_THRESHOLDS:
-            row[_key("accuracy", t)] = metric.accuracy(t)
-        for t in REPORT_THRESHOLDS:
-            row[_key("precision", t)] = metric.precision(t)
-        row["truth_lanes"] = metric.num_truth
-        row["predicted_lanes"] = metric.num_predicted
+        if active:
+            for t in REPORT_THRESHOLDS:
+                row[_key("accuracy", t)] = metric.accuracy(t)
+            for t in REPORT_THRESHOLDS:
+                row[_key("precision", t)] = metric.precision(t)
+            row["truth_lanes"] = metric.num_truth
+            row["predicted_lanes"] = metric.num_predicted
+        if METRIC_CULANE_F1 in result.metric_names:
+            row.update(report_f1.f1_columns(result.f1[spec.label]))
         row["frames_scored"] = metric.num_frames
         row["frames_no_truth"] = metric.num_skipped
         row["frames_bad_file"] = result.frames_bad
@@ -77,7 +84,22 @@ def _cell(value: float) -> str:
 
 
 def format_table(result: DatasetResult) -> str:
-    """The printed table and a summary of the frames behind it."""
+    """The printed tables (each metric asked for) and a summary of the frames behind them."""
+    tables = []
+    if METRIC_ACTIVE in result.metric_names:
+        tables.append(_active_table(result))
+    if METRIC_CULANE_F1 in result.metric_names:
+        tables.append(report_f1.format_f1_table(result))
+    summary = (
+        f"{len(result.clips)} clip(s), {result.frames_total} frames: "
+        f"{result.frames_processed} processed, {result.frames_no_truth} without ground truth "
+        f"(not scored), {result.frames_bad} skipped for a bad file"
+    )
+    return "\n\n".join(tables) + "\n" + summary
+
+
+def _active_table(result: DatasetResult) -> str:
+    """The active-lane table: accuracy and precision at 0.3 / 0.4 / 0.5, lane counts."""
     rows = method_rows(result)
     width = max([len("method"), *(len(row["method"]) for row in rows)])
     metric_keys = [_key(kind, t) for kind in ("accuracy", "precision") for t in REPORT_THRESHOLDS]
@@ -97,11 +119,6 @@ def format_table(result: DatasetResult) -> str:
                 ]
             )
         )
-    lines.append(
-        f"{len(result.clips)} clip(s), {result.frames_total} frames: "
-        f"{result.frames_processed} processed, {result.frames_no_truth} without ground truth "
-        f"(not scored), {result.frames_bad} skipped for a bad file"
-    )
     return "\n".join(lines)
 
 
@@ -121,17 +138,25 @@ def _write_csv(rows: Sequence[dict[str, Any]], path: Path) -> None:
 def result_json(result: DatasetResult, command: Sequence[str] | None = None) -> dict[str, Any]:
     """Everything a run produced, JSON-friendly (NaN as null)."""
     methods = []
+    active = METRIC_ACTIVE in result.metric_names
     for spec, row in zip(result.methods, method_rows(result), strict=True):
         metric = result.metrics[spec.label]
         entry: dict[str, Any] = spec.as_dict()
-        entry["accuracy"] = {f"{t:.1f}": _number(metric.accuracy(t)) for t in REPORT_THRESHOLDS}
-        entry["precision"] = {f"{t:.1f}": _number(metric.precision(t)) for t in REPORT_THRESHOLDS}
-        entry["accuracy_curve"] = [_number(v) for v in metric.accuracy_curve()]
-        entry["precision_curve"] = [_number(v) for v in metric.precision_curve()]
-        for key in ("truth_lanes", "predicted_lanes", "frames_scored", "frames_no_truth"):
+        if active:
+            entry["accuracy"] = {f"{t:.1f}": _number(metric.accuracy(t)) for t in REPORT_THRESHOLDS}
+            entry["precision"] = {
+                f"{t:.1f}": _number(metric.precision(t)) for t in REPORT_THRESHOLDS
+            }
+            entry["accuracy_curve"] = [_number(v) for v in metric.accuracy_curve()]
+            entry["precision_curve"] = [_number(v) for v in metric.precision_curve()]
+            for key in ("truth_lanes", "predicted_lanes"):
+                entry[key] = row[key]
+        for key in ("frames_scored", "frames_no_truth"):
             entry[key] = row[key]
+        if METRIC_CULANE_F1 in result.metric_names:
+            entry["culane_f1"] = report_f1.f1_json(result.f1[spec.label])
         methods.append(entry)
-    return {
+    data = {
         "format": _FORMAT,
         "command": list(command) if command is not None else None,
         "data_dir": str(result.data_dir),
@@ -146,6 +171,10 @@ def result_json(result: DatasetResult, command: Sequence[str] | None = None) -> 
         "methods": methods,
         "issues": result.issues,
     }
+    if METRIC_CULANE_F1 in result.metric_names:
+        data["metrics"] = list(result.metric_names)
+        data["culane_f1_settings"] = report_f1.f1_settings(result)
+    return data
 
 
 def _plot_groups(result: DatasetResult) -> dict[str, list[str]]:
@@ -175,7 +204,8 @@ def write_outputs(
     written = [out / CSV_NAME, out / JSON_NAME]
     _write_csv(method_rows(result), written[0])
     written[1].write_text(json.dumps(result_json(result, command), indent=1) + "\n")
-    for name, labels in _plot_groups(result).items():
+    groups = _plot_groups(result) if METRIC_ACTIVE in result.metric_names else {}
+    for name, labels in groups.items():
         curves = {label: result.metrics[label].accuracy_curve() for label in labels}
         title = "methods" if name == PLOT_NAME else name[len("accuracy_") : -len(".png")]
         written.append(plot_accuracy(curves, out / name, title=f"Accuracy vs IoU: {title}"))
