@@ -135,3 +135,21 @@ def test_an_unknown_metric_is_a_usage_error(
     status = main(["eval", str(clip.parent), "--out", str(tmp_path / "o"), "--metric", value])
     assert status == 2
     assert "unknown metric" in capsys.readouterr().err
+
+
+#: The CULane sample's figures in docs/EVALUATION.md ("CULane F1"): (TP, FP, FN). The sample's
+#: truth holds the ego lanes only, so the raw output's far lanes count as false positives.
+SAMPLE_F1 = {"original": (152, 115, 4), "roneldv2": (151, 29, 5)}
+
+
+@pytest.mark.sample
+def test_the_sample_scores_as_documented(sample_dir: Path, tmp_path: Path) -> None:
+    args = ["--methods", "original,roneldv2", "--metric", "active,culane-f1"]
+    results = _eval(sample_dir, tmp_path / "out", *args)
+    rows = {m["label"]: m for m in results["methods"]}
+    for label, counts in SAMPLE_F1.items():
+        f1 = rows[label]["culane_f1"]
+        assert (f1["tp"], f1["fp"], f1["fn"]) == counts, label
+    # the active-lane figures are those of the default run
+    assert round(rows["original"]["accuracy"]["0.5"], 3) == 0.904
+    assert round(rows["roneldv2"]["accuracy"]["0.5"], 3) == 0.968
