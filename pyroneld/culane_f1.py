@@ -24,7 +24,7 @@ consecutive points (the spline cannot be fitted through them) are dropped before
 and a pair of lanes that both lie wholly outside the image has IoU 0.
 
 OpenCV and SciPy are needed only here; they are imported when a frame is scored, and a
-missing one raises :class:`ImportError` naming the ``pyroneld[eval]`` extra.
+missing one raises :class:`ImportError` naming the ``pyroneld[metrics]`` extra.
 """
 
 from __future__ import annotations
@@ -36,6 +36,8 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+
+from pyroneld._optional import require
 
 __all__ = [
     "CULANE_F1_IMAGE_SIZE",
@@ -70,24 +72,14 @@ LaneLike = npt.ArrayLike
 
 #: Pixel coordinates must fit OpenCV's 32-bit points.
 _INT32_LIMIT = 2.0**31
-_EXTRA_HINT = "install the evaluation extra: pip install 'pyroneld[eval]'"
-
-
 def _require_cv2() -> Any:
-    try:
-        import cv2
-    except ImportError as error:
-        raise ImportError(f"the CULane F1 metric needs OpenCV (cv2); {_EXTRA_HINT}") from error
-    return cv2
+    return require("cv2", "metrics")
 
 
 def _require_scipy() -> tuple[Any, Any, Any]:
-    try:
-        from scipy.interpolate import splev, splprep
-        from scipy.optimize import linear_sum_assignment
-    except ImportError as error:
-        raise ImportError(f"the CULane F1 metric needs SciPy; {_EXTRA_HINT}") from error
-    return splprep, splev, linear_sum_assignment
+    interpolate = require("scipy.interpolate", "metrics")
+    optimize = require("scipy.optimize", "metrics")
+    return interpolate.splprep, interpolate.splev, optimize.linear_sum_assignment
 
 
 def _check_image_size(image_size: Sequence[int]) -> tuple[int, int]:
@@ -515,7 +507,7 @@ def culane_f1(
     ValueError
         Different numbers of frames, a lane that is not (N, 2) finite values, bad options.
     ImportError
-        OpenCV or SciPy is not installed (the ``pyroneld[eval]`` extra).
+        OpenCV or SciPy is not installed (the ``pyroneld[metrics]`` extra).
     """
     if len(preds) != len(truths):
         raise ValueError(f"{len(preds)} frames of predictions but {len(truths)} of ground truth")

@@ -9,7 +9,6 @@ overlap on 31 - s of 31 + s columns in every row between their caps: IoU close t
 
 from __future__ import annotations
 
-import builtins
 import sys
 
 import cv2
@@ -384,14 +383,7 @@ def test_bad_options_are_rejected(options: dict) -> None:
 
 
 def test_missing_opencv_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
-    real_import = builtins.__import__
-
-    def no_cv2(name: str, *args: object, **kwargs: object):  # type: ignore[no-untyped-def]
-        if name == "cv2":
-            raise ImportError("No module named 'cv2'")
-        return real_import(name, *args, **kwargs)
-
-    monkeypatch.delitem(sys.modules, "cv2", raising=False)
-    monkeypatch.setattr(builtins, "__import__", no_cv2)
-    with pytest.raises(ImportError, match=r"pyroneld\[eval\]"):
+    # None in sys.modules makes any import of cv2 fail, as when it is not installed.
+    monkeypatch.setitem(sys.modules, "cv2", None)
+    with pytest.raises(ImportError, match=r"pyroneld\[metrics\]"):
         culane_f1([[vertical(300)]], [[vertical(300)]])
