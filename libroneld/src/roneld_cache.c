@@ -142,10 +142,12 @@ void roneld_cache_update(roneld_tracker_t *t)
             tr->seen = 0U;
         }
     }
-    /* 2.9: removal below the floor */
+    /* 2.9: removal below the floor; written so that a NaN or infinite weight
+     * (which no comparison with the floor would catch) is removed as well */
     uint32_t j = 0U;
     while (j < t->n_tracks) {
-        if (t->tracks[j].weight < cfg->weight_floor) {
+        float w = t->tracks[j].weight;
+        if (!(w >= cfg->weight_floor) || !(w <= FLT_MAX)) {
             cache_remove(t, j);
         } else {
             ++j;
