@@ -44,7 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ldw_demo.geometry import DEFAULT_MARKING_WIDTH_M, fit_lane
-from pyroneld import Tracker
+from pyroneld import Tracker, atomic
 from pyroneld.synth.camera import CULANE_FOCAL_PX, CULANE_IMAGE_WIDTH, CameraModel
 from pyroneld.synth.vehicle import DEFAULT_TRACK_WIDTH_M
 
@@ -263,10 +263,9 @@ def load_calibration(path: str | Path) -> Calibration:
 
 
 def write_calibration(calibration: Calibration, path: str | Path) -> Path:
-    """Write ``calibration`` as a JSON calibration file (readable by :func:`load_calibration`)."""
-    p = Path(path)
-    p.write_text(json.dumps(calibration.to_file_dict(), indent=2) + "\n", encoding="utf-8")
-    return p
+    """Write ``calibration`` as a JSON calibration file (readable by :func:`load_calibration`);
+    atomically: a failed write leaves a previous file whole."""
+    return atomic.write_text(path, json.dumps(calibration.to_file_dict(), indent=2) + "\n")
 
 
 # ---------------------------------------------------------------------- auto-calibration

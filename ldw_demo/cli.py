@@ -1,8 +1,9 @@
 """The ``ldw-demo`` command: run the LDW on a drive and write out/ (``main(argv) -> int``).
 
-Exit status: 0 when the run completed (send failures are counted in summary.json, not an
-error), 1 when the input, the calibration or an output could not be used (one message says
-what), 2 for a bad command line.
+Exit status: 0 when the run completed (send failures and skipped clip frames are counted in
+summary.json, not an error), 1 when the input, the calibration or an output could not be used
+(one message says what), 2 for a bad command line (an unknown scenario, a number that is not
+finite or outside its stated range), 141 when stdout's reader went away.
 """
 
 from __future__ import annotations
@@ -26,7 +27,16 @@ from ldw_demo.rules import (
 from ldw_demo.runner import RunOptions, run
 from ldw_demo.sources import CULANE_VIDEO_FPS, DEFAULT_CLIP_SPEED_KMH, Segment, clip_segment
 from ldw_demo.summary import summary_table
+from pyroneld.argtypes import float_in, int_in, stdout_closed
 from pyroneld.culane import ClipFormatError
+
+# Stated ranges of the numeric options (a value outside is a usage error, exit status 2).
+MAX_LANE_WIDTH_M = 10.0  # far wider than any road lane (3.5-3.75 m on motorways)
+MAX_SPEED_KMH = 400.0  # above any road vehicle's top speed
+MAX_CLIP_FPS = 1000.0  # above any automotive camera's frame rate
+MAX_TLC_S = 10.0  # ISO 17361 warning thresholds are about a second
+MAX_COOLDOWN_S = 60.0
+MAX_SEED = 2**32 - 1
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -53,24 +63,27 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--lane-width",
-        type=float,
+        type=float_in(0.0, MAX_LANE_WIDTH_M, low_open=True),
         default=DEFAULT_ASSUMED_LANE_WIDTH_M,
         metavar="M",
-        help="lane width the auto-calibration assumes (default %(default)s m)",
+        help=f"lane width the auto-calibration assumes, (0, {MAX_LANE_WIDTH_M:g}] "
+        "(default %(default)s m)",
     )
     p.add_argument(
         "--speed",
-        type=float,
+        type=float_in(0.0, MAX_SPEED_KMH),
         default=DEFAULT_CLIP_SPEED_KMH,
         metavar="KMH",
-        help="vehicle speed for a clip without one (default %(default)s km/h)",
+        help=f"vehicle speed for a clip without one, [0, {MAX_SPEED_KMH:g}] "
+        "(default %(default)s km/h)",
     )
     p.add_argument(
         "--clip-fps",
-        type=float,
+        type=float_in(0.0, MAX_CLIP_FPS, low_open=True),
         default=CULANE_VIDEO_FPS,
         metavar="FPS",
-        help="frame rate the clip's frame numbers count in (default %(default)s)",
+        help=f"frame rate the clip's frame numbers count in, (0, {MAX_CLIP_FPS:g}] "
+        "(default %(default)s)",
     )
     p.add_argument(
         "--interface",
@@ -95,24 +108,27 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(
         "--speed-gate",
-        type=float,
+        type=float_in(0.0, MAX_SPEED_KMH),
         default=DEFAULT_SPEED_GATE_KMH,
         metavar="KMH",
-        help="warnings only at or above this speed (default %(default)s km/h)",
+        help=f"warnings only at or above this speed, [0, {MAX_SPEED_KMH:g}] "
+        "(default %(default)s km/h)",
     )
     p.add_argument(
         "--tlc",
-        type=float,
+        type=float_in(0.0, MAX_TLC_S, low_open=True),
         default=DEFAULT_TLC_THRESHOLD_S,
         metavar="S",
-        help="time-to-line-crossing threshold inside the ISO 17361 zone (default %(default)s s)",
+        help=f"time-to-line-crossing threshold inside the ISO 17361 zone, (0, {MAX_TLC_S:g}] "
+        "(default %(default)s s)",
     )
     p.add_argument(
         "--cooldown",
-        type=float,
+        type=float_in(0.0, MAX_COOLDOWN_S),
         default=DEFAULT_TURN_SIGNAL_COOLDOWN_S,
         metavar="S",
-        help="suppression after the turn signal goes off (default %(default)s s)",
+        help=f"suppression after the turn signal goes off, [0, {MAX_COOLDOWN_S:g}] "
+        "(default %(default)s s)",
     )
     p.add_argument(
         "--preset",
@@ -120,7 +136,12 @@ def build_parser() -> argparse.ArgumentParser:
         default="roneldv2",
         help="tracker preset (default %(default)s)",
     )
-    p.add_argument("--seed", type=int, default=0, help="synthetic drive seed (default 0)")
+    p.add_argument(
+        "--seed",
+        type=int_in(0, MAX_SEED),
+        default=0,
+        help=f"synthetic drive seed, 0..{MAX_SEED} (default 0)",
+    )
     p.add_argument("--list-scenarios", action="store_true", help="list --scenario names")
     p.add_argument("--version", action="version", version=f"ldw-demo {__version__}")
     return p
@@ -136,7 +157,8 @@ def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
             fps=args.clip_fps,
             preset=args.preset,
         )
-        return [seg], {"kind": "clip", "clip": str(args.clip)}
+        # the list fills while the run reads the clip; summary.json shows it whole
+        return [seg], {"kind": "clip", "clip": str(args.clip), "frames_skipped": seg.skipped}
     segments = segments_for(args.scenario, args.seed)
     if args.camera is not None:
         calibration = load_calibration(args.camera)
@@ -151,9 +173,26 @@ def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    """Run the command line; returns the exit status (see the module docstring)."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.scenario is not None and args.scenario not in drive_names():
+            parser.error(
+                f"unknown scenario {args.scenario!r}; choose one of: {', '.join(drive_names())}"
+            )
+    except SystemExit as stop:  # argparse exits on --help/--version (0) and usage errors (2)
+        return int(stop.code) if isinstance(stop.code, int) else 2
+    try:
+        return _main(args)
+    except BrokenPipeError:
+        return stdout_closed()
+
+
+def _main(args: argparse.Namespace) -> int:
     if args.list_scenarios:
         print("\n".join(drive_names()))
+        sys.stdout.flush()
         return 0
     try:
         rules = RuleConfig(
@@ -198,4 +237,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"max {lat['max']:.2f} ms"
         )
     print("outputs: " + ", ".join(str(v) for v in s["outputs"].values() if v))
+    for seg in segments:
+        for issue in seg.skipped:
+            print(f"ldw-demo: skipped frame: {issue}", file=sys.stderr)
+    sys.stdout.flush()
     return 0

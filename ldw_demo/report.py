@@ -21,6 +21,7 @@ import numpy as np  # noqa: E402
 
 from ldw_demo.records import FrameRecord  # noqa: E402
 from ldw_demo.rules import LATEST_WARNING_LINE_M  # noqa: E402
+from pyroneld import atomic  # noqa: E402
 
 FIGSIZE_IN = (13.0, 9.0)
 DPI = 110
@@ -110,7 +111,9 @@ def plot_report(
         ax.legend(loc="upper right", fontsize=7, ncol=3)
     fig.tight_layout()
     out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=DPI)
-    plt.close(fig)
+    try:
+        with atomic.atomic_path(out) as temp:  # a failed save leaves no half PNG
+            fig.savefig(temp, dpi=DPI, format="png")
+    finally:
+        plt.close(fig)
     return out

@@ -11,7 +11,10 @@ crossings a lane-departure warning is judged against (synthetic scenarios only).
   auto-calibration gives the camera; frame times follow from the frame numbers (CULane names
   frames by their index in a 30 frames/s video). A clip written by pyroneld.synth carries its
   ground truth, speed and turn signal in ``synth_truth.json``; they are used when present,
-  otherwise the speed is ``speed_kmh`` and the turn signal off.
+  otherwise the speed is ``speed_kmh`` and the turn signal off. A frame whose files cannot be
+  read or decoded (a truncated JPEG, an unreadable ``.exist.txt``, a corrupt map) or whose maps
+  are not of the clip's size (the majority's, as :class:`pyroneld.tracking.ClipReader` decides
+  it) is skipped and recorded in :attr:`Segment.skipped`, as ``pyroneld track`` skips it.
 """
 
 from __future__ import annotations
@@ -31,11 +34,12 @@ from ldw_demo.calibration import (
     auto_calibrate,
     load_calibration,
 )
-from pyroneld.culane import ClipFormatError, Frame, load_maps, read_clip
+from pyroneld.culane import ClipFormatError, Frame, frame_stems, load_maps, read_frame, read_image
 from pyroneld.synth.culane_writer import SIDECAR_NAME, read_truth_sidecar
 from pyroneld.synth.scenario import LineCrossing, Scenario
 from pyroneld.synth.truth import FrameTruth
 from pyroneld.synth.vehicle import TurnSignal
+from pyroneld.tracking import clip_geometry
 
 KMH = 1.0 / 3.6  # m/s per km/h
 # CULane frames are numbered by their index in the 30 frames/s source video (the sample's
@@ -75,6 +79,8 @@ class Segment:
     crossings: tuple[LineCrossing, ...] = ()
     synthetic: bool = False
     info: dict[str, object] = field(default_factory=dict)
+    #: One message per frame skipped for a bad file (clips only), filled while reading.
+    skipped: list[str] = field(default_factory=list)
 
     @property
     def duration(self) -> float:
@@ -148,6 +154,46 @@ def _frame_time(frame: Frame, index: int, fps: float) -> float:
     return (int(frame.name) if frame.name.isdigit() else index) / fps
 
 
+def _readable_frames(folder: Path, skipped: list[str]) -> list[Frame]:
+    """The clip's frames whose text files and camera frame read; the others go to ``skipped``."""
+    if not folder.is_dir():
+        raise ClipFormatError(f"{folder}: not a directory")
+    names = frame_stems(folder)
+    if not names:
+        raise ClipFormatError(f"{folder}: no probability maps (*_avg.png) in this folder")
+    frames = []
+    for name in names:
+        try:
+            frames.append(read_frame(folder, name))
+        except ClipFormatError as error:
+            skipped.append(str(error))
+    if not frames:
+        raise ClipFormatError(f"{folder}: no readable frame ({len(names)} skipped)")
+    return frames
+
+
+def _clip_maps(
+    frame: Frame, geometry: tuple[int, int] | None, skipped: list[str]
+) -> NDArray[np.uint8] | None:
+    """The frame's maps, or None (recorded in ``skipped``) when unreadable or of another size."""
+    try:
+        maps = load_maps(frame)
+    except ClipFormatError as error:
+        if str(error) not in skipped:  # auto-calibration may have read the frame already
+            skipped.append(str(error))
+        return None
+    size = (int(maps.shape[-1]), int(maps.shape[-2]))
+    if geometry is not None and size != geometry:
+        message = (
+            f"{frame.map_paths[0]}: maps are {size[0]}x{size[1]} but the clip's are "
+            f"{geometry[0]}x{geometry[1]}"
+        )
+        if message not in skipped:
+            skipped.append(message)
+        return None
+    return maps
+
+
 def clip_segment(
     clip_dir: str | Path,
     *,
@@ -159,7 +205,9 @@ def clip_segment(
 ) -> Segment:
     """A segment over a CULane-layout clip; auto-calibrated unless ``camera_file`` is given."""
     folder = Path(clip_dir)
-    frames_meta = read_clip(folder)
+    skipped: list[str] = []
+    frames_meta = _readable_frames(folder, skipped)
+    geometry, _ = clip_geometry(folder, [f.name for f in frames_meta])
     truths: dict[str, FrameTruth] = {}
     crossings: tuple[LineCrossing, ...] = ()
     if (folder / SIDECAR_NAME).is_file():
@@ -176,8 +224,9 @@ def clip_segment(
                 f"{image_size.width}x{image_size.height} px frames"
             )
     else:
+        readable = (_clip_maps(f, geometry, skipped) for f in frames_meta)
         calibration = auto_calibrate(
-            (load_maps(f) for f in frames_meta),
+            (maps for maps in readable if maps is not None),
             (image_size.width, image_size.height),
             lane_width=lane_width,
             preset=preset,
@@ -186,6 +235,9 @@ def clip_segment(
 
     def frames(with_images: bool) -> Iterator[FrameInput]:
         for i, fr in enumerate(frames_meta):
+            maps = _clip_maps(fr, geometry, skipped)
+            if maps is None:
+                continue
             truth = truths.get(fr.name)
             if truth is not None:
                 t, speed, signal = truth.t, truth.speed, truth.turn_signal.value
@@ -197,10 +249,12 @@ def clip_segment(
             def image(p: Path = path) -> Image | None:
                 if not p.is_file():
                     return None
-                img = cv2.imread(str(p), cv2.IMREAD_COLOR)
-                return None if img is None else np.asarray(img, dtype=np.uint8)
+                try:
+                    return read_image(p, cv2.IMREAD_COLOR, "camera frame")
+                except ClipFormatError:  # drawn on a blank frame, like a missing image
+                    return None
 
-            yield FrameInput(i, t, load_maps(fr), speed, signal, truth, image)
+            yield FrameInput(i, t, maps, speed, signal, truth, image)
 
     return Segment(
         name=folder.name,
@@ -212,4 +266,5 @@ def clip_segment(
         crossings=crossings,
         synthetic=False,
         info={"clip": str(folder), "ground_truth": bool(truths)},
+        skipped=skipped,
     )

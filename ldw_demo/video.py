@@ -4,7 +4,8 @@ Each frame is the camera image scaled to the maps' resolution (the tracked lanes
 pixels) with the two ego lanes drawn in the colour of their side's status, and a panel below:
 the lane as a bar with the vehicle's tyres at the estimated offset (and the true offset as a
 tick on synthetic drives), DLC and TLC per side, warning lamps, the system state, speed and turn
-signal. Written with OpenCV's VideoWriter (MPEG-4 Part 2, plays everywhere).
+signal. Written with OpenCV's VideoWriter (MPEG-4 Part 2, plays everywhere) into a temporary
+file that :meth:`VideoWriter.close` renames into place, so a failed run leaves no half video.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from numpy.typing import NDArray
 
 from ldw_demo.pipeline import Cycle
 from ldw_demo.rules import SideStatus, SystemState
+from pyroneld.atomic import PendingFile
+from pyroneld.video import drawable_text
 
 Image = NDArray[np.uint8]
 
@@ -50,37 +53,59 @@ def _fmt(value: float | None, unit: str, fmt: str = "+.2f") -> str:
 
 
 class VideoWriter:
-    """Writes the overlay frames to ``path`` at ``fps`` (opened with the first frame)."""
+    """Writes the overlay frames to ``path`` at ``fps`` (opened with the first frame).
+
+    The frames go to a temporary file beside ``path``; :meth:`close` renames it to ``path``,
+    :meth:`discard` (and leaving a ``with`` block by an exception) removes it.
+    """
 
     def __init__(self, path: str | Path, fps: float, track_width: float) -> None:
         self.path = Path(path)
         self.fps = fps
         self.track_width = track_width
         self._writer: cv2.VideoWriter | None = None
+        self._pending: PendingFile | None = None
         self.frames = 0
 
     def __enter__(self) -> VideoWriter:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
+    def __exit__(self, exc_type: object, *exc: object) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.discard()
 
     def close(self) -> None:
+        """Finish the video and rename it into place (idempotent)."""
         if self._writer is not None:
             self._writer.release()
             self._writer = None
+        if self._pending is not None:
+            self._pending.commit()
+            self._pending = None
+
+    def discard(self) -> None:
+        """Stop writing and remove the unfinished video; ``path`` stays as it was."""
+        if self._writer is not None:
+            self._writer.release()
+            self._writer = None
+        if self._pending is not None:
+            self._pending.discard()
+            self._pending = None
 
     def write(self, cycle: Cycle, image: Image | None, title: str) -> None:
         frame = render_frame(cycle, image, title, self.track_width)
         if self._writer is None:
             h, w = frame.shape[:2]
-            self.path.parent.mkdir(parents=True, exist_ok=True)
+            pending = PendingFile(self.path)
             writer = cv2.VideoWriter(
-                str(self.path), cv2.VideoWriter.fourcc(*FOURCC), self.fps, (w, h)
+                str(pending.temp), cv2.VideoWriter.fourcc(*FOURCC), self.fps, (w, h)
             )
             if not writer.isOpened():
+                pending.discard()
                 raise OSError(f"cannot open {self.path} for writing ({FOURCC} video)")
-            self._writer = writer
+            self._writer, self._pending = writer, pending
         self._writer.write(frame)
         self.frames += 1
 
@@ -120,7 +145,8 @@ GAUGE_TEXT_OFFSET = (-110, 34)
 
 
 def _text(panel: Image, text: str, org: tuple[int, int], scale: float = TEXT_SCALE) -> None:
-    cv2.putText(panel, text, org, FONT, scale, WHITE, 1, cv2.LINE_AA)
+    # drawable_text: a clip folder's name may not be valid UTF-8 (surrogates crash putText)
+    cv2.putText(panel, drawable_text(text), org, FONT, scale, WHITE, 1, cv2.LINE_AA)
 
 
 def _draw_panel(panel: Image, cycle: Cycle, title: str, track_width: float) -> None:

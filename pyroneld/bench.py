@@ -6,7 +6,10 @@ float32 maps (``maps.astype(np.float32) / 255``):
 
 - **C core**: ``roneld_process`` alone, timed in C (:func:`pyroneld._core.time_core`);
 - **Python call**: ``Tracker.update`` timed with :func:`time.perf_counter`, and its excess
-  over the C core (what the wrapper adds);
+  over the C core (what the wrapper adds), measured paired: each repeat times the core and
+  then the call on the same frame, and the excess is the median of the repeats'
+  differences (not a difference of two medians taken in separate runs). A difference
+  below zero is timing noise; the report then says the call adds no measurable time;
 - **floor**: one streaming pass over the same maps, the least any method that looks at
   every pixel can cost, measured two ways: a C pass compiled like the core
   (:func:`pyroneld._core.time_stream`) and numpy's ``maps.max()``; the faster is "the floor";
@@ -32,7 +35,7 @@ import numpy as np
 import numpy.typing as npt
 from tqdm import tqdm
 
-from pyroneld import _core, culane
+from pyroneld import _core, atomic, culane
 from pyroneld.tracker import Tracker
 from pyroneld.tracking import ClipReader
 
@@ -153,6 +156,24 @@ def _median_seconds(fn: Callable[[], object], repeats: int) -> float:
     return float(np.median(samples))
 
 
+def _paired_seconds(
+    tracker: Tracker, maps: npt.NDArray[np.generic], repeats: int
+) -> tuple[float, float, float]:
+    """Medians of the C core, the Python call and their paired difference, in seconds.
+
+    Each repeat times ``roneld_process`` in C and then ``Tracker.update`` on the same frame,
+    back to back, so both see the same cache and clock state.
+    """
+    core = np.empty(repeats, dtype=np.float64)
+    call = np.empty(repeats, dtype=np.float64)
+    for i in range(repeats):
+        core[i] = float(_core.time_core(tracker, maps, repeats=1)[0])
+        start = time.perf_counter()
+        tracker.update(maps)
+        call[i] = time.perf_counter() - start
+    return float(np.median(core)), float(np.median(call)), float(np.median(call - core))
+
+
 def _as_input(maps: npt.NDArray[np.uint8], dtype: str) -> npt.NDArray[np.generic]:
     if dtype == "uint8":
         return maps
@@ -219,11 +240,10 @@ def run_bench(
                 maps = _as_input(item.maps, dtype)
                 tracker = trackers[dtype]
                 out = figures[dtype]
-                core = float(np.median(_core.time_core(tracker, maps, repeats=repeats)))
-                call = _median_seconds(partial(tracker.update, maps), repeats)
+                core, call, overhead = _paired_seconds(tracker, maps, repeats)
                 out[CORE].append(core)
                 out[PYTHON].append(call)
-                out[OVERHEAD].append(call - core)
+                out[OVERHEAD].append(overhead)
                 out[STREAM].append(float(np.median(_core.time_stream(maps, repeats=repeats))))
                 out[NUMPY].append(_median_seconds(maps.max, repeats))
             bar.update(1)
@@ -269,15 +289,23 @@ def format_bench(result: BenchResult) -> str:
     lines.append("* the floor: the faster of the two streaming passes")
     for dtype in result.floor:
         lines.append(
-            f"{dtype}: C core / floor = {result.ratio(dtype, CORE):.2f}, Python call adds "
-            f"{result.stats[dtype][OVERHEAD].median_us:.1f} us (median)"
+            f"{dtype}: C core / floor = {result.ratio(dtype, CORE):.2f}, "
+            + _overhead_text(result.stats[dtype][OVERHEAD].median_us)
         )
     return "\n".join(lines)
 
 
+def _overhead_text(median_us: float) -> str:
+    """What the wrapper adds, in words: a negative paired difference is timing noise."""
+    if median_us < 0.0:
+        return (
+            f"Python call adds no measurable time (paired difference {median_us:.1f} us "
+            "median, below zero: within the timing noise)"
+        )
+    return f"Python call adds {median_us:.1f} us (median of paired differences)"
+
+
 def write_bench_json(result: BenchResult, path: str | os.PathLike[str]) -> Path:
-    """Write :meth:`BenchResult.as_dict` as JSON."""
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result.as_dict(), indent=1) + "\n", encoding="utf-8")
-    return out
+    """Write :meth:`BenchResult.as_dict` as JSON (atomically: a failed write leaves a previous
+    file whole)."""
+    return atomic.write_text(path, json.dumps(result.as_dict(), indent=1) + "\n")

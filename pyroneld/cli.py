@@ -10,7 +10,9 @@
     Per-frame C core, Python call, PNG decoding and streaming-pass (floor) timings.
 
 Exit codes: 0 success (bad files are reported on stderr and counted, they do not fail a
-run), 1 nothing could be processed, 2 usage error (bad arguments, missing directory).
+run), 1 nothing could be processed (or the clip folder cannot be read), 2 usage error (bad
+arguments: a number that is not finite or outside its stated range, a missing directory),
+141 stdout closed by its reader. Every output file is written atomically.
 """
 
 from __future__ import annotations
@@ -21,13 +23,15 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from pyroneld import bench, evaluate, report
+from pyroneld.argtypes import float_in, int_in, stdout_closed
 from pyroneld.baseline import original_lanes
 from pyroneld.config import PRESETS
+from pyroneld.culane import ClipFormatError
 from pyroneld.errors import InvalidInputError
 from pyroneld.methods import MethodError, all_methods
 from pyroneld.tracker import Tracker
 from pyroneld.tracking import ClipReader, tracked_lanes, write_lanes_json
-from pyroneld.video import DEFAULT_FPS, AnnotatedVideo
+from pyroneld.video import DEFAULT_FPS, MAX_FPS, AnnotatedVideo
 
 __all__ = ["EXIT_NOTHING_PROCESSED", "EXIT_OK", "EXIT_USAGE", "build_parser", "main"]
 
@@ -39,6 +43,11 @@ EXIT_USAGE = 2
 DEFAULT_METHODS = "original,roneld,roneldv2"
 DEFAULT_EVAL_OUT = "eval_out"
 PROG = "pyroneld"
+#: Upper ends of the count options: far above any useful run, well below what would
+#: overflow a C size or allocate without bound.
+MAX_REPEATS = 1_000_000
+MAX_FRAMES = 10_000_000
+MAX_JOBS = 1024
 
 
 class UsageError(Exception):
@@ -61,26 +70,6 @@ def _directory(value: str) -> Path:
     return path
 
 
-def _positive_int(value: str) -> int:
-    try:
-        number = int(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{value!r} is not an integer") from None
-    if number < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {number}")
-    return number
-
-
-def _positive_float(value: str) -> float:
-    try:
-        number = float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{value!r} is not a number") from None
-    if not number > 0:
-        raise argparse.ArgumentTypeError(f"must be positive, got {value}")
-    return number
-
-
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     parser = argparse.ArgumentParser(
@@ -97,7 +86,10 @@ def build_parser() -> argparse.ArgumentParser:
     track.add_argument("--preset", choices=presets, default="roneldv2", help="tracker preset")
     track.add_argument("--video", metavar="MP4", help="also write an annotated MP4")
     track.add_argument(
-        "--fps", type=_positive_float, default=DEFAULT_FPS, help="MP4 frame rate (%(default)s)"
+        "--fps",
+        type=float_in(0.0, MAX_FPS, low_open=True),
+        default=DEFAULT_FPS,
+        help=f"MP4 frame rate, (0, {MAX_FPS:g}] (%(default)s)",
     )
     track.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -118,9 +110,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument(
         "--jobs",
-        type=_positive_int,
+        type=int_in(1, MAX_JOBS),
         default=None,
-        help="worker processes, one clip each (default: all cores)",
+        help=f"worker processes, one clip each, 1..{MAX_JOBS} (default: all cores)",
     )
     ev.add_argument(
         "--out", default=DEFAULT_EVAL_OUT, metavar="DIR", help="output folder (%(default)s/)"
@@ -131,17 +123,22 @@ def build_parser() -> argparse.ArgumentParser:
     be.add_argument("clip_dir", metavar="CLIP_DIR", help="a CULane-layout clip folder")
     be.add_argument(
         "--repeats",
-        type=_positive_int,
+        type=int_in(1, MAX_REPEATS),
         default=bench.DEFAULT_REPEATS,
-        help="warm-cache repeats per frame (%(default)s)",
+        help=f"warm-cache repeats per frame, 1..{MAX_REPEATS} (%(default)s)",
     )
     be.add_argument(
         "--decode-repeats",
-        type=_positive_int,
+        type=int_in(1, MAX_REPEATS),
         default=bench.DEFAULT_DECODE_REPEATS,
-        help="PNG decoding repeats per frame (%(default)s)",
+        help=f"PNG decoding repeats per frame, 1..{MAX_REPEATS} (%(default)s)",
     )
-    be.add_argument("--frames", type=_positive_int, default=None, help="time only N frames")
+    be.add_argument(
+        "--frames",
+        type=int_in(1, MAX_FRAMES),
+        default=None,
+        help=f"time only N frames, 1..{MAX_FRAMES}",
+    )
     be.add_argument("--preset", choices=presets, default="roneldv2", help="tracker preset")
     be.add_argument(
         "--dtypes",
@@ -174,9 +171,12 @@ def _track(args: argparse.Namespace) -> int:
             if video is not None:
                 raw = original_lanes(item.maps, item.frame.exist, item.frame.camera_size)
                 video.add(item.frame, item.map_size, lanes[item.frame.name], raw)
-    finally:
+    except BaseException:
         if video is not None:
-            video.close()
+            video.discard()  # no half video; a previous file stays
+        raise
+    if video is not None:
+        video.close()
     _report_issues(reader.issues)
     if not lanes:
         _warn(f"{reader.clip_dir}: no frame could be processed")
@@ -252,14 +252,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(stop.code) if isinstance(stop.code, int) else EXIT_USAGE
     try:
         if args.command == "track":
-            return _track(args)
-        if args.command == "eval":
-            return _eval(args, args_list)
-        return _bench(args)
+            status = _track(args)
+        elif args.command == "eval":
+            status = _eval(args, args_list)
+        else:
+            status = _bench(args)
+        sys.stdout.flush()
+        return status
+    except BrokenPipeError:
+        return stdout_closed()
     except UsageError as error:
         args.subparser.print_usage(sys.stderr)
         _warn(f"error: {error}")
         return EXIT_USAGE
+    except ClipFormatError as error:  # the clip folder itself cannot be read
+        _warn(f"error: {error}")
+        return EXIT_NOTHING_PROCESSED
     except OSError as error:
         _warn(f"error: {error}")
         return EXIT_NOTHING_PROCESSED

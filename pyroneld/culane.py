@@ -10,7 +10,10 @@ One folder per clip; per frame ``NNNNN``:
   (may be empty: no lanes; may be absent: the frame has no ground truth).
 
 The reader only parses the small text files and the camera frame's size; the maps are
-loaded on demand with :func:`load_maps`, which checks them.
+loaded on demand with :func:`load_maps`, which checks them. Every file is read by Python
+and decoded from memory (:func:`read_image`), so no path reaches OpenCV: a file name
+that is not valid UTF-8 is read like any other. A file that cannot be read (permissions,
+an I/O error) is a :class:`ClipFormatError` naming it, like a malformed one.
 """
 
 from __future__ import annotations
@@ -34,10 +37,12 @@ __all__ = [
     "SAMPLE_DIR_ENV",
     "default_sample_dir",
     "find_clips",
+    "frame_stems",
     "load_maps",
     "map_size",
     "read_clip",
     "read_frame",
+    "read_image",
 ]
 
 
@@ -108,11 +113,54 @@ class Frame:
         return self.lanes is not None
 
 
+def _read_text(path: Path) -> str:
+    """A small text file's content; an unreadable file is a :class:`ClipFormatError`."""
+    try:
+        return path.read_text(encoding="ascii", errors="replace")
+    except OSError as error:
+        raise ClipFormatError(f"{path}: cannot read the file ({error.strerror or error})") from None
+
+
+def read_image(path: Path, flags: int, what: str, kind: str = "an image") -> npt.NDArray[np.uint8]:
+    """Read an image file into memory and decode it with OpenCV (no path reaches OpenCV).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file.
+    flags : int
+        ``cv2.IMREAD_GRAYSCALE`` or ``cv2.IMREAD_COLOR``.
+    what, kind : str
+        What the file is and what it should be, for the error message ("probability map",
+        "a PNG").
+
+    Returns
+    -------
+    numpy.ndarray
+        (H, W) or (H, W, 3) uint8.
+
+    Raises
+    ------
+    ClipFormatError
+        The file cannot be read or decoded; the message names it.
+    """
+    try:
+        data = path.read_bytes()
+    except OSError as error:
+        raise ClipFormatError(
+            f"{path}: cannot read the {what} ({error.strerror or error})"
+        ) from None
+    decoded = cv2.imdecode(np.frombuffer(data, dtype=np.uint8), flags) if data else None
+    if decoded is None:
+        raise ClipFormatError(f"{path}: cannot decode the {what} (corrupt or not {kind})")
+    return np.asarray(decoded, dtype=np.uint8)
+
+
 def _parse_exist(path: Path, num_maps: int) -> tuple[bool, ...] | None:
     """Read a ``.exist.txt``: exactly ``num_maps`` flags, each ``0`` or ``1``."""
     if not path.is_file():
         return None
-    tokens = path.read_text(encoding="ascii", errors="replace").split()
+    tokens = _read_text(path).split()
     if len(tokens) != num_maps or any(token not in ("0", "1") for token in tokens):
         raise ClipFormatError(
             f"{path}: expected {num_maps} existence flags (0 or 1), got {tokens!r}"
@@ -125,7 +173,7 @@ def _parse_lines(path: Path) -> list[npt.NDArray[np.float64]] | None:
     if not path.is_file():
         return None
     lanes: list[npt.NDArray[np.float64]] = []
-    text = path.read_text(encoding="ascii", errors="replace")
+    text = _read_text(path)
     for number, line in enumerate(text.splitlines(), start=1):
         tokens = line.split()
         if not tokens:
@@ -203,12 +251,31 @@ def read_frame(
     )
 
 
-def _frame_names(folder: Path, num_maps: int) -> list[str]:
-    """Stems of every frame that has at least one of its ``_k_avg.png`` maps."""
-    names: set[str] = set()
-    for k in range(1, num_maps + 1):
-        tail = f"_{k}{_MAP_SUFFIX}"
-        names.update(path.name[: -len(tail)] for path in folder.glob("*" + tail))
+def frame_stems(clip_dir: str | os.PathLike[str], num_maps: int = CULANE_NUM_MAPS) -> list[str]:
+    """Stems of every frame that has at least one of its ``_k_avg.png`` maps, sorted.
+
+    Hidden files (a name starting with ``.``) are not frames.
+
+    Raises
+    ------
+    ClipFormatError
+        The folder cannot be listed (missing, not a folder, no permission).
+    """
+    folder = Path(clip_dir)
+    try:
+        entries = os.listdir(folder)
+    except OSError as error:
+        raise ClipFormatError(
+            f"{folder}: cannot list the folder ({error.strerror or error})"
+        ) from None
+    tails = [f"_{k}{_MAP_SUFFIX}" for k in range(1, num_maps + 1)]
+    names = {
+        entry[: -len(tail)]
+        for entry in entries
+        if not entry.startswith(".")
+        for tail in tails
+        if entry.endswith(tail)
+    }
     return sorted(names)
 
 
@@ -235,7 +302,7 @@ def read_clip(clip_dir: str | os.PathLike[str], num_maps: int = CULANE_NUM_MAPS)
     folder = Path(clip_dir)
     if not folder.is_dir():
         raise ClipFormatError(f"{folder}: not a directory")
-    names = _frame_names(folder, num_maps)
+    names = frame_stems(folder, num_maps)
     if not names:
         raise ClipFormatError(f"{folder}: no probability maps (*{_MAP_SUFFIX}) in this folder")
     return [read_frame(folder, name, num_maps) for name in names]
@@ -259,10 +326,13 @@ def find_clips(data_dir: str | os.PathLike[str]) -> list[Path]:
     ------
     FileNotFoundError
         ``data_dir`` is not a directory.
+    PermissionError
+        ``data_dir`` cannot be listed.
     """
     root = Path(data_dir)
     if not root.is_dir():
         raise FileNotFoundError(f"data directory {root} does not exist or is not a directory")
+    os.listdir(root)  # an unreadable root is an OSError, not an empty dataset
     return sorted({path.parent for path in root.rglob(_FIRST_MAP_GLOB) if path.is_file()})
 
 
@@ -289,12 +359,7 @@ def load_maps(frame: Frame) -> npt.NDArray[np.uint8]:
     for path in frame.map_paths:
         if not path.is_file():
             raise ClipFormatError(f"{path}: probability map is missing")
-        decoded = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
-        if decoded is None:
-            raise ClipFormatError(
-                f"{path}: cannot decode the probability map (corrupt or not a PNG)"
-            )
-        image = np.asarray(decoded, dtype=np.uint8)
+        image = read_image(path, cv2.IMREAD_GRAYSCALE, "probability map", "a PNG")
         if maps and image.shape != maps[0].shape:
             raise ClipFormatError(
                 f"{path}: map is {image.shape[1]}x{image.shape[0]} but "

@@ -6,7 +6,10 @@ per clip) and scores the lanes with :class:`pyroneld.metrics.LaneMetric` (spec s
 Tasks run in a :class:`concurrent.futures.ProcessPoolExecutor` when ``jobs > 1``; the
 clips' metrics are merged in clip order, so the figures do not depend on ``jobs``.
 A frame with a bad file is skipped for every method and reported with the file's path;
-the run goes on.
+the run goes on. A clip whose task fails as a whole (an exception, or its worker process
+killed by a signal, which breaks the pool) is reported and its frames counted as skipped;
+the other clips' results are kept: after a broken pool the clips without a result are run
+again, each in a fresh worker of its own, so one crashing clip cannot take the others down.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import multiprocessing
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -161,6 +165,40 @@ class DatasetResult:
         return [issue for c in self.clips for issue in c.issues]
 
 
+def _failed_clip(clip: Path, methods: Sequence[MethodSpec], reason: str) -> ClipOutcome:
+    """The outcome of a clip whose task failed: no frame processed, every frame counted."""
+    try:
+        total = len(frame_names(clip))
+    except culane.ClipFormatError:
+        total = 0
+    return ClipOutcome(
+        clip=clip,
+        metrics={spec.label: LaneMetric() for spec in methods},
+        frames_total=total,
+        issues=[
+            f"{clip}: the clip could not be evaluated ({reason}); its {total} frames "
+            "are counted as skipped"
+        ],
+    )
+
+
+def _reason(error: BaseException) -> str:
+    return f"{type(error).__name__}: {error}"
+
+
+def _run_isolated(
+    clip: Path, methods: Sequence[MethodSpec], context: multiprocessing.context.BaseContext
+) -> ClipOutcome:
+    """One clip in a fresh single-worker pool (after a broken pool: find the crashing clip)."""
+    with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
+        try:
+            return pool.submit(evaluate_clip, clip, list(methods)).result()
+        except BrokenProcessPool:
+            return _failed_clip(clip, methods, "its worker process died (a crash or a signal)")
+        except Exception as error:  # the task's own exception, reported per clip
+            return _failed_clip(clip, methods, _reason(error))
+
+
 def _pool_jobs(jobs: int | None, clips: int) -> int:
     """Worker count: ``jobs`` (default: every core), at most one per clip."""
     wanted = jobs if jobs is not None else (os.cpu_count() or 1)
@@ -208,18 +246,33 @@ def evaluate_dataset(
     with tqdm(total=total, desc="eval", unit="frame", disable=not progress) as bar:
         if workers == 1:
             for i, clip in enumerate(clips):
-                outcomes[i] = evaluate_clip(clip, methods, on_progress=bar.update)
+                try:
+                    outcomes[i] = evaluate_clip(clip, methods, on_progress=bar.update)
+                except Exception as error:  # reported per clip; the other clips go on
+                    outcomes[i] = _failed_clip(clip, methods, _reason(error))
         else:
             context = multiprocessing.get_context(POOL_START_METHOD)
+            orphans: list[int] = []
             with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
                 futures: dict[Future[ClipOutcome], int] = {
                     pool.submit(evaluate_clip, clip, list(methods)): i
                     for i, clip in enumerate(clips)
                 }
                 for future in as_completed(futures):
-                    outcome = future.result()
-                    outcomes[futures[future]] = outcome
+                    i = futures[future]
+                    try:
+                        outcome = future.result()
+                    except BrokenProcessPool:  # some worker died: which clip is not known
+                        orphans.append(i)
+                        continue
+                    except Exception as error:
+                        outcome = _failed_clip(clips[i], methods, _reason(error))
+                    outcomes[i] = outcome
                     bar.update(outcome.frames_total)
+            for i in sorted(orphans):
+                outcome = _run_isolated(clips[i], methods, context)
+                outcomes[i] = outcome
+                bar.update(outcome.frames_total)
     done = [outcome for outcome in outcomes if outcome is not None]
     merged = {
         spec.label: LaneMetric.merged(outcome.metrics[spec.label] for outcome in done)

@@ -16,6 +16,7 @@ import numpy.typing as npt
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from pyroneld import atomic
 from pyroneld.metrics import CURVE_THRESHOLDS
 
 __all__ = ["FIGURE_DPI", "FIGURE_SIZE_IN", "plot_accuracy"]
@@ -68,5 +69,6 @@ def plot_accuracy(
     axes.legend(fontsize="small")
     figure.tight_layout()
     out = Path(path)
-    figure.savefig(out, format="png")
+    with atomic.atomic_path(out) as temp:  # a failed save leaves no half PNG
+        figure.savefig(temp, format="png")
     return out

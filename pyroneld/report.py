@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from pyroneld import atomic
 from pyroneld.evaluate import DatasetResult
 from pyroneld.metrics import CURVE_THRESHOLDS, REPORT_THRESHOLDS
 from pyroneld.plots import plot_accuracy
@@ -106,7 +107,7 @@ def format_table(result: DatasetResult) -> str:
 
 
 def _write_csv(rows: Sequence[dict[str, Any]], path: Path) -> None:
-    with path.open("w", newline="", encoding="utf-8") as handle:
+    with atomic.atomic_path(path) as temp, temp.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.DictWriter(handle, fieldnames=list(rows[0]) if rows else ["method"])
         writer.writeheader()
         for row in rows:
@@ -162,7 +163,8 @@ def _plot_groups(result: DatasetResult) -> dict[str, list[str]]:
 def write_outputs(
     result: DatasetResult, out_dir: str | Path, command: Sequence[str] | None = None
 ) -> list[Path]:
-    """Write the CSV, the JSON and the accuracy plots into ``out_dir`` (created).
+    """Write the CSV, the JSON and the accuracy plots into ``out_dir`` (created), each
+    atomically (a failed write leaves the previous file whole).
 
     Returns
     -------
@@ -174,7 +176,7 @@ def write_outputs(
     out.mkdir(parents=True, exist_ok=True)
     written = [out / CSV_NAME, out / JSON_NAME]
     _write_csv(method_rows(result), written[0])
-    written[1].write_text(json.dumps(result_json(result, command), indent=1) + "\n")
+    atomic.write_text(written[1], json.dumps(result_json(result, command), indent=1) + "\n")
     for name, labels in _plot_groups(result).items():
         curves = {label: result.metrics[label].accuracy_curve() for label in labels}
         title = "methods" if name == PLOT_NAME else name[len("accuracy_") : -len(".png")]

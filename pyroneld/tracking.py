@@ -14,14 +14,16 @@ from __future__ import annotations
 
 import json
 import os
+from collections import Counter
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
+from PIL import Image
 
-from pyroneld import culane
+from pyroneld import atomic, culane
 from pyroneld._core import Result
 from pyroneld.errors import InvalidInputError
 
@@ -74,13 +76,47 @@ def frame_names(
     list of str
         E.g. ``["00000", "00030", ...]``; a frame missing some (not all) maps is listed, so
         that reading it reports the missing file.
+
+    Raises
+    ------
+    culane.ClipFormatError
+        The folder cannot be listed (missing, not a folder, no permission).
     """
-    folder = Path(clip_dir)
-    names: set[str] = set()
-    for k in range(1, num_maps + 1):
-        tail = f"_{k}{MAP_SUFFIX}"
-        names.update(path.name[: -len(tail)] for path in folder.glob("*" + tail))
-    return sorted(names)
+    return culane.frame_stems(clip_dir, num_maps)
+
+
+def _header_size(paths: Sequence[Path]) -> tuple[int, int] | None:
+    """(width, height) from the header of the first of a frame's maps that has one."""
+    for path in paths:
+        try:
+            with Image.open(path) as image:
+                width, height = image.size
+        except OSError:  # missing, unreadable or not an image: this map does not vote
+            continue
+        return int(width), int(height)
+    return None
+
+
+def clip_geometry(
+    clip_dir: Path, names: Sequence[str], num_maps: int = culane.CULANE_NUM_MAPS
+) -> tuple[tuple[int, int] | None, int]:
+    """The map size most of a clip's frames have, from the PNG headers only.
+
+    Returns
+    -------
+    (width, height) or None, int
+        The size held by the most frames (ties: the one met first in name order), None
+        when no header can be read; and the number of frames that have it.
+    """
+    votes: Counter[tuple[int, int]] = Counter()
+    for name in names:
+        size = _header_size([clip_dir / f"{name}_{k}{MAP_SUFFIX}" for k in range(1, num_maps + 1)])
+        if size is not None:
+            votes[size] += 1
+    if not votes:
+        return None, 0
+    size, count = votes.most_common(1)[0]  # most_common keeps first-seen order on ties
+    return size, count
 
 
 class ClipReader:
@@ -103,13 +139,23 @@ class ClipReader:
         One message per skipped frame, naming the bad file; filled while iterating.
     handled : int
         Frames iterated over so far, readable or not (for progress bars).
+    geometry : tuple of int or None
+        The clip's map size (width, height): the size most frames' map headers give (see
+        :func:`clip_geometry`); None when no header can be read.
+
+    Raises
+    ------
+    culane.ClipFormatError
+        The folder cannot be listed.
 
     Notes
     -----
     A frame is skipped when :func:`culane.read_frame` or :func:`culane.load_maps` raises
-    :class:`culane.ClipFormatError` (missing or undecodable map, maps of different sizes
-    within the frame, malformed text file or camera frame), or when its maps differ in size
-    from the clip's first readable frame (a tracker keeps one geometry per clip).
+    :class:`culane.ClipFormatError` (missing, unreadable or undecodable map, maps of
+    different sizes within the frame, unreadable or malformed text file or camera frame),
+    or when its maps differ in size from the clip's geometry (a tracker keeps one geometry
+    per clip). The geometry is the majority's, so one odd or oversized frame, first or
+    not, is skipped alone instead of deciding for the whole clip (docs/RELIABILITY.md).
 
     Examples
     --------
@@ -128,12 +174,12 @@ class ClipReader:
         self.names = frame_names(self.clip_dir, num_maps)
         self.issues: list[str] = []
         self.handled = 0
+        self.geometry, self._geometry_votes = clip_geometry(self.clip_dir, self.names, num_maps)
 
     def __len__(self) -> int:
         return len(self.names)
 
     def __iter__(self) -> Iterator[ClipFrame]:
-        first: ClipFrame | None = None
         for name in self.names:
             self.handled += 1
             try:
@@ -142,14 +188,14 @@ class ClipReader:
             except culane.ClipFormatError as error:
                 self.issues.append(str(error))
                 continue
-            if first is not None and item.maps.shape != first.maps.shape:
-                size, size0 = item.map_size, first.map_size
+            size = item.map_size
+            if self.geometry is not None and tuple(size) != self.geometry:
+                width, height = self.geometry
                 self.issues.append(
                     f"{frame.map_paths[0]}: maps are {size.width}x{size.height} but the clip's "
-                    f"first frame {first.frame.name} has {size0.width}x{size0.height}"
+                    f"are {width}x{height} ({self._geometry_votes} of {len(self.names)} frames)"
                 )
                 continue
-            first = first or item
             yield item
 
     def reject(self, item: ClipFrame, error: InvalidInputError) -> None:
@@ -185,14 +231,11 @@ def write_lanes_json(
     Returns
     -------
     pathlib.Path
-        The file written.
+        The file written (atomically: a failed write leaves the previous file whole).
     """
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
     # one frame per line: readable, and still a plain JSON object
     rows = [
         f"{json.dumps(name)}: {json.dumps(lanes_as_lists(frame_lanes))}"
         for name, frame_lanes in lanes.items()
     ]
-    out.write_text("{\n" + ",\n".join(rows) + "\n}\n", encoding="utf-8")
-    return out
+    return atomic.write_text(path, "{\n" + ",\n".join(rows) + "\n}\n")

@@ -5,11 +5,14 @@ prob2lines baseline, :func:`pyroneld.baseline.original_lanes`) and the ground tr
 (``.lines.txt``) in distinct colours, with a legend. Tracked and raw lanes are in map
 pixels and are scaled to camera pixels (CULane maps are the camera frame resized:
 spec section 5); ground truth is already in camera pixels. Written with OpenCV's
-``VideoWriter`` (MPEG-4 part 2, ``mp4v``, which the opencv-python wheels always carry).
+``VideoWriter`` (MPEG-4 part 2, ``mp4v``, which the opencv-python wheels always carry),
+into a temporary file renamed to the destination when the video is closed
+(:class:`pyroneld.atomic.PendingFile`): a run that fails half-way leaves no half video.
 """
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -19,16 +22,19 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld.culane import CULANE_CAMERA_SIZE, Frame, ImageSize
+from pyroneld.atomic import PendingFile
+from pyroneld.culane import CULANE_CAMERA_SIZE, ClipFormatError, Frame, ImageSize, read_image
 
 __all__ = [
     "DEFAULT_FPS",
     "FOURCC",
+    "MAX_FPS",
     "RAW_COLOUR",
     "TRACKED_COLOUR",
     "TRUTH_COLOUR",
     "AnnotatedVideo",
     "annotate_frame",
+    "drawable_text",
 ]
 
 #: Codec of the MP4 container: MPEG-4 part 2, encodable by every opencv-python build.
@@ -36,6 +42,9 @@ FOURCC = "mp4v"
 #: Playback rate. The CULane sample keeps every 30th frame of its 30 fps drive, so the
 #: clip's real rate is 1 fps; a faster default makes it watchable.
 DEFAULT_FPS = 5.0
+#: Highest playback rate accepted: far above any camera, and well inside what the encoder
+#: takes (an infinite rate hangs OpenCV's writer, 1e9 fps cannot be opened).
+MAX_FPS = 1000.0
 #: Colours in OpenCV's BGR order: tracked lanes red, raw network lanes yellow, truth green.
 TRACKED_COLOUR = (0, 0, 255)
 RAW_COLOUR = (0, 220, 255)
@@ -63,12 +72,22 @@ Image = npt.NDArray[np.uint8]
 
 def _camera_image(frame: Frame) -> Image:
     """The frame's camera image (BGR), or a black canvas of its size when unreadable."""
-    image = (
-        cv2.imread(str(frame.image_path), cv2.IMREAD_COLOR) if frame.image_path.is_file() else None
-    )
-    if image is None:
-        return np.zeros((frame.camera_size.height, frame.camera_size.width, 3), dtype=np.uint8)
-    return np.asarray(image, dtype=np.uint8)
+    if frame.image_path.is_file():
+        try:
+            return read_image(frame.image_path, cv2.IMREAD_COLOR, "camera frame")
+        except ClipFormatError:
+            pass
+    return np.zeros((frame.camera_size.height, frame.camera_size.width, 3), dtype=np.uint8)
+
+
+def drawable_text(text: str) -> str:
+    """``text`` as OpenCV's Hershey fonts can draw it: printable ASCII, the rest escaped.
+
+    A file name that is not valid UTF-8 holds surrogate escapes, which crash
+    ``cv2.putText``; they become ``\\udcff``-style escapes here.
+    """
+    escaped = text.encode("ascii", "backslashreplace").decode("ascii")
+    return "".join(c if c.isprintable() else "?" for c in escaped)
 
 
 def _draw(
@@ -122,7 +141,14 @@ def annotate_frame(
         cv2.putText(image, text, origin, _FONT, font_scale, colour, text_thickness, cv2.LINE_AA)
     name_origin = (width - _NAME_INSET_LINES * line_height, line_height)
     cv2.putText(
-        image, frame.name, name_origin, _FONT, font_scale, _NAME_COLOUR, text_thickness, cv2.LINE_AA
+        image,
+        drawable_text(frame.name),
+        name_origin,
+        _FONT,
+        font_scale,
+        _NAME_COLOUR,
+        text_thickness,
+        cv2.LINE_AA,
     )
     return image
 
@@ -135,7 +161,7 @@ class AnnotatedVideo:
     path : path-like
         The MP4 file (its folder is created).
     fps : float, optional
-        Playback rate.
+        Playback rate, in (0, :data:`MAX_FPS`].
 
     Attributes
     ----------
@@ -145,16 +171,19 @@ class AnnotatedVideo:
     Notes
     -----
     The video has the size of the first frame added; later frames of another size are
-    resized to it.
+    resized to it. It is written to a temporary file in the destination's folder and
+    renamed to ``path`` by :meth:`close`; :meth:`discard` (or leaving the ``with`` block
+    by an exception) removes it instead.
     """
 
     def __init__(self, path: str | os.PathLike[str], fps: float = DEFAULT_FPS) -> None:
-        if fps <= 0:
-            raise ValueError(f"fps must be positive, got {fps}")
+        if not (math.isfinite(fps) and 0 < fps <= MAX_FPS):
+            raise ValueError(f"fps must be in (0, {MAX_FPS:g}], got {fps}")
         self.path = Path(path)
         self.fps = fps
         self.frames_written = 0
         self._writer: cv2.VideoWriter | None = None
+        self._pending: PendingFile | None = None
         self._size: tuple[int, int] | None = None
 
     def __enter__(self) -> AnnotatedVideo:
@@ -166,7 +195,10 @@ class AnnotatedVideo:
         exc: BaseException | None,
         traceback: TracebackType | None,
     ) -> None:
-        self.close()
+        if exc_type is None:
+            self.close()
+        else:
+            self.discard()
 
     def add(
         self,
@@ -179,13 +211,14 @@ class AnnotatedVideo:
         image = annotate_frame(frame, map_size, tracked, raw)
         if self._writer is None:
             self._size = (image.shape[1], image.shape[0])
-            self.path.parent.mkdir(parents=True, exist_ok=True)
+            pending = PendingFile(self.path)
             writer = cv2.VideoWriter(
-                str(self.path), cv2.VideoWriter.fourcc(*FOURCC), self.fps, self._size
+                str(pending.temp), cv2.VideoWriter.fourcc(*FOURCC), self.fps, self._size
             )
             if not writer.isOpened():
+                pending.discard()
                 raise OSError(f"{self.path}: OpenCV cannot open an {FOURCC} video for writing")
-            self._writer = writer
+            self._writer, self._pending = writer, pending
         if (image.shape[1], image.shape[0]) != self._size:
             image = np.asarray(
                 cv2.resize(image, self._size, interpolation=cv2.INTER_AREA), np.uint8
@@ -194,7 +227,19 @@ class AnnotatedVideo:
         self.frames_written += 1
 
     def close(self) -> None:
-        """Finish the file (idempotent)."""
+        """Finish the file and rename it into place (idempotent)."""
         if self._writer is not None:
             self._writer.release()
             self._writer = None
+        if self._pending is not None:
+            self._pending.commit()
+            self._pending = None
+
+    def discard(self) -> None:
+        """Stop writing and remove the unfinished file; ``path`` stays as it was."""
+        if self._writer is not None:
+            self._writer.release()
+            self._writer = None
+        if self._pending is not None:
+            self._pending.discard()
+            self._pending = None
