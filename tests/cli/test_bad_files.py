@@ -46,7 +46,10 @@ DAMAGE: dict[str, tuple[Callable[[Path], Path], str]] = {
     "corrupt png": (_corrupt_png, "cannot decode the probability map"),
     "missing map": (_missing_map, "probability map is missing"),
     "mismatched map sizes": (_mismatched_map, "map is 200x100 but 00005_1_avg.png is 800x288"),
-    "frame of another size": (_frame_of_another_size, "maps are 400x144 but the clip's first"),
+    "frame of another size": (
+        _frame_of_another_size,
+        "maps are 400x144 but the clip's are 800x288",
+    ),
 }
 
 

@@ -24,8 +24,17 @@ def test_nonfinite_weight_leaves_the_cache(tmp_path: Path) -> None:
     library = sorted((REPO / "libroneld" / "src").glob("*.c"))
     exe = tmp_path / "cache_nonfinite_weight"
     subprocess.run(
-        [cc, "-std=c99", "-O1", f"-I{REPO / 'libroneld' / 'include'}", *map(str, library),
-         str(SOURCE), "-lm", "-o", str(exe)],
+        [
+            cc,
+            "-std=c99",
+            "-O1",
+            f"-I{REPO / 'libroneld' / 'include'}",
+            *map(str, library),
+            str(SOURCE),
+            "-lm",
+            "-o",
+            str(exe),
+        ],
         check=True,
     )
     run = subprocess.run([str(exe)], capture_output=True, text=True)

@@ -70,9 +70,7 @@ def test_a_missing_vcan_falls_back_with_one_line_and_completes(
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--scenario", "no_such_drive"], "unknown scenario 'no_such_drive'; choose one of: smoke"),
         (["--clip", "/no/such/clip"], "/no/such/clip: not a directory"),
-        (["--tlc", "0"], "tlc_threshold_s must be positive"),
         (["--camera", "/no/such/camera.toml"], "cannot read the calibration file"),
     ],
 )
@@ -80,6 +78,20 @@ def test_bad_input_exits_1_with_a_message(
     argv: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:
     assert main([*argv, "--out", str(tmp_path)]) == 1
+    assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--scenario", "no_such_drive"], "unknown scenario 'no_such_drive'; choose one of: smoke"),
+        (["--tlc", "0"], "argument --tlc: must be positive, got 0"),
+    ],
+)
+def test_usage_errors_exit_2_with_a_message(
+    argv: list[str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    assert main([*argv, "--out", str(tmp_path)]) == 2
     assert message in capsys.readouterr().err
 
 
