@@ -18,8 +18,6 @@ import cv2
 import numpy as np
 import pytest
 
-from pyroneld import atomic
-
 #: File-size limit of the failing runs: a small lanes.json fits, the clip's does not.
 LIMIT_BYTES = 1500
 
@@ -34,6 +32,8 @@ def _leftovers(folder: Path) -> list[str]:
 
 
 def test_write_text_keeps_the_old_file_when_the_write_fails(tmp_path: Path) -> None:
+    from pyroneld import atomic
+
     target = tmp_path / "out.json"
     atomic.write_text(target, '{"good": true}\n')
     code = (
@@ -62,6 +62,8 @@ def test_write_text_keeps_the_old_file_when_the_write_fails(tmp_path: Path) -> N
 
 
 def test_a_new_file_gets_the_usual_permissions(tmp_path: Path) -> None:
+    from pyroneld import atomic
+
     mask = os.umask(0o022)
     try:
         path = atomic.write_text(tmp_path / "a.txt", "x")
