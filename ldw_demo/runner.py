@@ -32,6 +32,7 @@ from ldw_demo.records import FrameRecord, WarningRecord, record_cycle, warning_r
 from ldw_demo.rules import RuleConfig
 from ldw_demo.sources import Segment
 from ldw_demo.summary import SegmentSummary, evaluate_segment
+from pyroneld import atomic
 from pyroneld.config import Preset
 
 if TYPE_CHECKING:
@@ -156,7 +157,7 @@ def run(
         plot_report(collected.records, [s.name for s in segments], out / REPORT_NAME)
     write_calibration(segments[-1].calibration, out / CAMERA_NAME)
     summary = _summary(segments, options, input_info, can_info, collected, summaries, out)
-    (out / SUMMARY_NAME).write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
+    atomic.write_text(out / SUMMARY_NAME, json.dumps(summary, indent=1) + "\n")
     return RunResult(collected.records, collected.warnings, summaries, summary, out)
 
 

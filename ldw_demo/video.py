@@ -4,7 +4,8 @@ Each frame is the camera image scaled to the maps' resolution (the tracked lanes
 pixels) with the two ego lanes drawn in the colour of their side's status, and a panel below:
 the lane as a bar with the vehicle's tyres at the estimated offset (and the true offset as a
 tick on synthetic drives), DLC and TLC per side, warning lamps, the system state, speed and turn
-signal. Written with OpenCV's VideoWriter (MPEG-4 Part 2, plays everywhere).
+signal. Written with OpenCV's VideoWriter (MPEG-4 Part 2, plays everywhere) into a temporary
+file that :meth:`VideoWriter.close` renames into place, so a failed run leaves no half video.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from numpy.typing import NDArray
 
 from ldw_demo.pipeline import Cycle
 from ldw_demo.rules import SideStatus, SystemState
-from pyroneld.video import Mp4Writer
+from pyroneld.video import Mp4Writer, drawable_text
 
 Image = NDArray[np.uint8]
 
@@ -50,7 +51,11 @@ def _fmt(value: float | None, unit: str, fmt: str = "+.2f") -> str:
 
 
 class VideoWriter(Mp4Writer):
-    """Writes the overlay frames to ``path`` at ``fps`` (opened with the first frame)."""
+    """Writes the overlay frames to ``path`` at ``fps`` (opened with the first frame).
+
+    The frames go to a temporary file beside ``path``; :meth:`close` renames it to ``path``,
+    :meth:`discard` (and leaving a ``with`` block by an exception) removes it.
+    """
 
     def __init__(self, path: str | Path, fps: float, track_width: float) -> None:
         super().__init__(path, fps)
@@ -95,7 +100,8 @@ GAUGE_TEXT_OFFSET = (-110, 34)
 
 
 def _text(panel: Image, text: str, org: tuple[int, int], scale: float = TEXT_SCALE) -> None:
-    cv2.putText(panel, text, org, FONT, scale, WHITE, 1, cv2.LINE_AA)
+    # drawable_text: a clip folder's name may not be valid UTF-8 (surrogates crash putText)
+    cv2.putText(panel, drawable_text(text), org, FONT, scale, WHITE, 1, cv2.LINE_AA)
 
 
 def _draw_panel(panel: Image, cycle: Cycle, title: str, track_width: float) -> None:

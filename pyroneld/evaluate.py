@@ -9,6 +9,10 @@ A frame with a bad file is skipped for every method and reported with the file's
 the run goes on. With ``metrics`` holding :data:`METRIC_CULANE_F1`, every frame is also
 scored with CULane's F1 over all lanes in image pixels (:mod:`pyroneld.culane_f1`, the
 lanes from :mod:`pyroneld.image_lanes`).
+A clip whose task fails as a whole (an exception, or its worker process
+killed by a signal, which breaks the pool) is reported and its frames counted as skipped;
+the other clips' results are kept: after a broken pool the clips without a result are run
+again, each in a fresh worker of its own, so one crashing clip cannot take the others down.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import multiprocessing
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -232,6 +237,44 @@ def parse_metrics(text: str) -> tuple[str, ...]:
     return tuple(name for name in METRICS if name in names)
 
 
+def _failed_clip(clip: Path, methods: Sequence[MethodSpec], reason: str) -> ClipOutcome:
+    """The outcome of a clip whose task failed: no frame processed, every frame counted."""
+    try:
+        total = len(frame_names(clip))
+    except culane.ClipFormatError:
+        total = 0
+    return ClipOutcome(
+        clip=clip,
+        metrics={spec.label: LaneMetric() for spec in methods},
+        f1={spec.label: CulaneF1() for spec in methods},
+        frames_total=total,
+        issues=[
+            f"{clip}: the clip could not be evaluated ({reason}); its {total} frames "
+            "are counted as skipped"
+        ],
+    )
+
+
+def _reason(error: BaseException) -> str:
+    return f"{type(error).__name__}: {error}"
+
+
+def _run_isolated(
+    clip: Path,
+    methods: Sequence[MethodSpec],
+    context: multiprocessing.context.BaseContext,
+    metrics: Sequence[str],
+) -> ClipOutcome:
+    """One clip in a fresh single-worker pool (after a broken pool: find the crashing clip)."""
+    with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
+        try:
+            return pool.submit(evaluate_clip, clip, list(methods), None, tuple(metrics)).result()
+        except BrokenProcessPool:
+            return _failed_clip(clip, methods, "its worker process died (a crash or a signal)")
+        except Exception as error:  # the task's own exception, reported per clip
+            return _failed_clip(clip, methods, _reason(error))
+
+
 def _pool_jobs(jobs: int | None, clips: int) -> int:
     """Worker count: ``jobs`` (default: every core), at most one per clip."""
     wanted = jobs if jobs is not None else (os.cpu_count() or 1)
@@ -285,18 +328,35 @@ def evaluate_dataset(
     with tqdm(total=total, desc="eval", unit="frame", disable=not progress) as bar:
         if workers == 1:
             for i, clip in enumerate(clips):
-                outcomes[i] = evaluate_clip(clip, methods, on_progress=bar.update, metrics=wanted)
+                try:
+                    outcomes[i] = evaluate_clip(
+                        clip, methods, on_progress=bar.update, metrics=wanted
+                    )
+                except Exception as error:  # reported per clip; the other clips go on
+                    outcomes[i] = _failed_clip(clip, methods, _reason(error))
         else:
             context = multiprocessing.get_context(POOL_START_METHOD)
+            orphans: list[int] = []
             with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
                 futures: dict[Future[ClipOutcome], int] = {
                     pool.submit(evaluate_clip, clip, list(methods), None, wanted): i
                     for i, clip in enumerate(clips)
                 }
                 for future in as_completed(futures):
-                    outcome = future.result()
-                    outcomes[futures[future]] = outcome
+                    i = futures[future]
+                    try:
+                        outcome = future.result()
+                    except BrokenProcessPool:  # some worker died: which clip is not known
+                        orphans.append(i)
+                        continue
+                    except Exception as error:
+                        outcome = _failed_clip(clips[i], methods, _reason(error))
+                    outcomes[i] = outcome
                     bar.update(outcome.frames_total)
+            for i in sorted(orphans):
+                outcome = _run_isolated(clips[i], methods, context, wanted)
+                outcomes[i] = outcome
+                bar.update(outcome.frames_total)
     done = [outcome for outcome in outcomes if outcome is not None]
     merged = {
         spec.label: LaneMetric.merged(outcome.metrics[spec.label] for outcome in done)

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
+from pyroneld import atomic
 from pyroneld._optional import require
 from pyroneld.metrics import CURVE_THRESHOLDS
 
@@ -70,5 +71,6 @@ def plot_accuracy(
     axes.legend(fontsize="small")
     figure.tight_layout()
     out = Path(path)
-    figure.savefig(out, format="png")
+    with atomic.atomic_path(out) as temp:  # a failed save leaves no half PNG
+        figure.savefig(temp, format="png")
     return out

@@ -86,12 +86,14 @@ static void cache_age(roneld_tracker_t *t)
     }
 }
 
-/* 2.9: removal below the floor. */
+/* 2.9: removal below the floor; written so that a NaN or infinite weight
+ * (which no comparison with the floor would catch) is removed as well. */
 static void cache_drop_weak(roneld_tracker_t *t)
 {
     uint32_t j = 0U;
     while (j < t->n_tracks) {
-        if (t->tracks[j].weight < t->cfg.weight_floor) {
+        float w = t->tracks[j].weight;
+        if (!(w >= t->cfg.weight_floor) || !(w <= FLT_MAX)) {
             cache_remove(t, j);
         } else {
             ++j;

@@ -352,9 +352,9 @@ C = [
     # ------------------------------------------------------------ 2.9 cache
     Mutant(
         "C01",
-        "weight floor: <= instead of <",
-        "if (t->tracks[j].weight < cfg->weight_floor) {",
-        "if (t->tracks[j].weight <= cfg->weight_floor) {",
+        "weight floor: a weight equal to the floor is removed too",
+        "if (!(w >= t->cfg.weight_floor) || !(w <= FLT_MAX)) {",
+        "if (!(w > t->cfg.weight_floor) || !(w <= FLT_MAX)) {",
     ),
     Mutant(
         "C02",
