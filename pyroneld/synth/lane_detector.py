@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from pyroneld.detections import CULANE_NUM_SLOTS, DetectedFrame
-from pyroneld.synth.camera import CameraModel
+from pyroneld.camera import CameraModel
 from pyroneld.synth.scenario import Scenario
 from pyroneld.synth.truth import FrameTruth
 
