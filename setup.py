@@ -32,8 +32,12 @@ setup(
     libraries=[
         (
             "roneld",
-            {"sources": LIB_SOURCES, "include_dirs": INCLUDE, "cflags": LIB_CFLAGS,
-             "macros": LIB_MACROS},
+            {
+                "sources": LIB_SOURCES,
+                "include_dirs": INCLUDE,
+                "cflags": LIB_CFLAGS,
+                "macros": LIB_MACROS,
+            },
         )
     ],
     ext_modules=cythonize(

@@ -13,7 +13,7 @@ The application needs the ``ldw`` extra (python-can, cantools and the tools' Ope
 Matplotlib, tqdm); without it, importing any part of it says so in one message.
 """
 
-from pyroneld._optional import require
+from pyroneld.optional import require
 
 __version__ = "0.1.0"
 

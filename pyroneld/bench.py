@@ -35,8 +35,8 @@ import numpy as np
 import numpy.typing as npt
 
 from pyroneld import _core, atomic, culane
-from pyroneld._optional import require
 from pyroneld.config import Preset
+from pyroneld.optional import require
 from pyroneld.tracker import Tracker
 from pyroneld.tracking import ClipReader
 

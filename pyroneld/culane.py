@@ -26,7 +26,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld._optional import require
+from pyroneld.optional import require
 
 cv2 = require("cv2", "io")
 Image = require("PIL.Image", "io")

@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld._optional import require
+from pyroneld.optional import require
 
 __all__ = [
     "CULANE_F1_IMAGE_SIZE",
@@ -72,6 +72,8 @@ LaneLike = npt.ArrayLike
 
 #: Pixel coordinates must fit OpenCV's 32-bit points.
 _INT32_LIMIT = 2.0**31
+
+
 def _require_cv2() -> Any:
     return require("cv2", "metrics")
 

@@ -29,12 +29,12 @@ import numpy as np
 import numpy.typing as npt
 
 from pyroneld import culane
-from pyroneld._optional import require
 from pyroneld.culane_f1 import CulaneF1
 from pyroneld.errors import InvalidInputError
 from pyroneld.image_lanes import map_to_image, raw_output_lanes
 from pyroneld.methods import MethodSpec
 from pyroneld.metrics import LaneMetric
+from pyroneld.optional import require
 from pyroneld.tracking import ClipFrame, ClipReader, frame_names
 
 tqdm = require("tqdm", "tools").tqdm

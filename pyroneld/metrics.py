@@ -25,9 +25,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld._optional import require
 from pyroneld.culane import ImageSize
 from pyroneld.culane_f1 import CulaneF1, FrameF1, culane_f1, culane_frame_f1
+from pyroneld.optional import require
 
 cv2 = require("cv2", "metrics")
 linear_sum_assignment = require("scipy.optimize", "metrics").linear_sum_assignment

@@ -15,8 +15,8 @@ import numpy as np
 import numpy.typing as npt
 
 from pyroneld import atomic
-from pyroneld._optional import require
 from pyroneld.metrics import CURVE_THRESHOLDS
+from pyroneld.optional import require
 
 FigureCanvasAgg = require("matplotlib.backends.backend_agg", "tools").FigureCanvasAgg
 Figure = require("matplotlib.figure", "tools").Figure

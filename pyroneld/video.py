@@ -22,9 +22,9 @@ from typing import Any, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld._optional import require
 from pyroneld.atomic import PendingFile
 from pyroneld.culane import CULANE_CAMERA_SIZE, ClipFormatError, Frame, ImageSize, read_image
+from pyroneld.optional import require
 
 cv2 = require("cv2", "video")
 

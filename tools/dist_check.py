@@ -41,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 import pyroneld
-from pyroneld._optional import MissingDependencyError
+from pyroneld.optional import MissingDependencyError
 
 where = Path(pyroneld.__file__).resolve()
 assert "site-packages" in where.parts, f"pyroneld imported from {where}, not the fresh venv"

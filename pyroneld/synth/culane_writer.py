@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from pyroneld._optional import require
+from pyroneld.optional import require
 from pyroneld.synth.scenario import Scenario
 from pyroneld.synth.truth import FrameTruth
 

@@ -26,8 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld.detections import CULANE_NUM_SLOTS, DetectedFrame
 from pyroneld.camera import CameraModel
+from pyroneld.detections import CULANE_NUM_SLOTS, DetectedFrame
 from pyroneld.synth.scenario import Scenario
 from pyroneld.synth.truth import FrameTruth
 

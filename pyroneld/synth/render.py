@@ -26,8 +26,8 @@ import numpy as np
 from numpy.lib.stride_tricks import as_strided
 from numpy.typing import DTypeLike, NDArray
 
-from pyroneld._optional import require
 from pyroneld.camera import CameraModel
+from pyroneld.optional import require
 from pyroneld.synth.road import MarkingKind, MarkingStyle
 from pyroneld.synth.scene import MarkingRows
 

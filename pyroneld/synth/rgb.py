@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from pyroneld._optional import require
 from pyroneld.camera import CameraModel
+from pyroneld.optional import require
 from pyroneld.synth.road import MarkingKind, Road
 from pyroneld.synth.scene import ProjectedMarking, world_to_vehicle
 from pyroneld.synth.vehicle import VehicleState

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import DTypeLike, NDArray
 
-from pyroneld._optional import require
 from pyroneld.camera import CameraModel
+from pyroneld.optional import require
 from pyroneld.synth.nuisances import MarkingMiss
 from pyroneld.synth.simulator import Simulator, SynthFrame
 from pyroneld.synth.truth import FrameTruth, lane_position

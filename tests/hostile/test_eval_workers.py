@@ -48,10 +48,10 @@ def test_an_exception_in_one_clip_is_reported_not_raised(
         kit.make_clip(root / name, kit.NAMES[:2])
     real = evaluate.evaluate_clip
 
-    def failing(clip, methods, on_progress=None):  # type: ignore[no-untyped-def]
+    def failing(clip, methods, on_progress=None, **kwargs):  # type: ignore[no-untyped-def]
         if clip.name == "a":
             raise MemoryError("simulated")
-        return real(clip, methods, on_progress=on_progress)
+        return real(clip, methods, on_progress=on_progress, **kwargs)
 
     monkeypatch.setattr(evaluate, "evaluate_clip", failing)
     result = evaluate.evaluate_dataset(root, parse_methods("roneldv2"), jobs=1, progress=False)

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 import tomllib
 
-from pyroneld._optional import MissingDependencyError, require
+from pyroneld.optional import MissingDependencyError, require
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -81,7 +81,7 @@ def test_a_module_of_an_extra_names_it(module: str, extra: str) -> None:
     done = run_without(OPTIONAL, f"import {module}")
     assert done.returncode == 1
     last = done.stderr.strip().splitlines()[-1]
-    assert last.startswith("pyroneld._optional.MissingDependencyError:"), done.stderr
+    assert last.startswith("pyroneld.optional.MissingDependencyError:"), done.stderr
     assert f"pip install 'pyroneld[{extra}]'" in last
 
 
