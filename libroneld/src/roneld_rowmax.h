@@ -13,8 +13,20 @@
 #include <stdint.h>
 #include <string.h>
 
-/* Largest of n contiguous bytes (0 for n == 0). */
-static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
+/* RONELD_USE_DSP: 1 takes the Armv7E-M SIMD kernels below (Cortex-M4/M7
+ * DSP extension, 4 bytes per instruction), 0 the portable loops. On by
+ * default where the compiler says the instructions exist; -DRONELD_USE_DSP=0
+ * forces the portable C, which is the reference the kernels must equal. */
+#ifndef RONELD_USE_DSP
+#if defined(__ARM_FEATURE_SIMD32) && (__ARM_FEATURE_SIMD32 == 1)
+#define RONELD_USE_DSP 1
+#else
+#define RONELD_USE_DSP 0
+#endif
+#endif
+
+/* Largest of n contiguous bytes (0 for n == 0): the portable reference. */
+static inline uint8_t roneld_rowmax_u8_ref(const uint8_t *p, uint32_t n)
 {
     uint8_t m = 0U;
     for (uint32_t i = 0U; i < n; ++i) {
@@ -22,6 +34,76 @@ static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
     }
     return m;
 }
+
+#if RONELD_USE_DSP
+/* Bytes per step of the word loop: four words, loaded by one LDM. */
+#define RONELD_DSP_BLOCK 16U
+
+/* Byte-wise maximum of two words: USUB8 sets GE[i] where a[i] >= b[i] and
+ * SEL takes a's byte there, b's elsewhere (the CMSIS __USUB8 and __SEL). One
+ * asm statement, so nothing can come between the flags and their use. */
+static inline uint32_t roneld_dsp_max8(uint32_t a, uint32_t b)
+{
+    uint32_t d;
+    __asm__("usub8 %0, %1, %2\n\t"
+            "sel %0, %1, %2"
+            : "=&r"(d)
+            : "r"(a), "r"(b)
+            : "cc");
+    return d;
+}
+
+/* Largest byte of a word. */
+static inline uint8_t roneld_dsp_fold8(uint32_t m)
+{
+    uint32_t h = roneld_dsp_max8(m, m >> 16U);
+    h = roneld_dsp_max8(h, h >> 8U);
+    return (uint8_t)(h & 0xFFU);
+}
+
+/* Largest of n contiguous bytes: bytes up to a word boundary, then 16 bytes
+ * per step as four aligned words (memcpy from a 4-aligned address compiles
+ * to LDR/LDM), then the tail. Equals roneld_rowmax_u8_ref. */
+static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
+{
+    uint32_t i = 0U;
+    uint8_t m = 0U;
+    while (i < n && ((uintptr_t)&p[i] & 3U) != 0U) {
+        m = p[i] > m ? p[i] : m;
+        ++i;
+    }
+    uint32_t acc = 0U;
+    const uint8_t *a = (const uint8_t *)__builtin_assume_aligned(&p[i], 4U);
+    uint32_t blocks = (n - i) / RONELD_DSP_BLOCK;
+    for (uint32_t b = 0U; b < blocks; ++b) {
+        uint32_t w[4];
+        (void)memcpy(w, a, sizeof(w));
+        a += RONELD_DSP_BLOCK;
+        acc = roneld_dsp_max8(acc, w[0]);
+        acc = roneld_dsp_max8(acc, w[1]);
+        acc = roneld_dsp_max8(acc, w[2]);
+        acc = roneld_dsp_max8(acc, w[3]);
+    }
+    i += blocks * RONELD_DSP_BLOCK;
+    for (; i + 4U <= n; i += 4U) {
+        uint32_t w;
+        (void)memcpy(&w, a, sizeof(w));
+        a += 4U;
+        acc = roneld_dsp_max8(acc, w);
+    }
+    for (; i < n; ++i) {
+        m = p[i] > m ? p[i] : m;
+    }
+    uint8_t f = roneld_dsp_fold8(acc);
+    return f > m ? f : m;
+}
+#else
+/* Largest of n contiguous bytes (0 for n == 0). */
+static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
+{
+    return roneld_rowmax_u8_ref(p, n);
+}
+#endif
 
 /* Largest of n bytes `stride` apart (0 for n == 0). */
 static inline uint8_t roneld_rowmax_u8_strided(const uint8_t *p, uint32_t n, size_t stride)
