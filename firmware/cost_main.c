@@ -8,10 +8,18 @@
  * depend on the board's clock. The frames are the synthetic ones of the host
  * worst-case check (tools/testsupport/synth_maps.c), made on the target at the
  * CULane sample's map size. Without -icount the numbers are meaningless.
+ *
+ * Per kind it prints the whole roneld_process() frame, the threshold pass
+ * alone (roneld_threshold() on the same maps: the one read of every element)
+ * and the same frames as float32 (value / 255). The float maps (5.5 MB) do
+ * not fit the 4 MiB RAM of the image; they live in the boards' 16 MiB PSRAM
+ * (QEMU hw/arm/mps2.c: 0x21000000 on the AN386, 0x60000000 on the AN500),
+ * outside the linker map.
  */
 #include <stdint.h>
 
 #include "roneld.h"
+#include "roneld_stages.h"
 #include "semihost.h"
 #include "synth_maps.h"
 
@@ -22,6 +30,10 @@
 #define COST_WARMUP_CACHE  40U /* scattered lanes: 40 frames fill the 32-lane cache */
 #define COST_MEASURED      3U
 #define COST_CAL_LOOPS     1000000U /* calibration: 2 instructions per iteration */
+#ifndef COST_F32_BASE
+#define COST_F32_BASE 0x21000000U /* PSRAM of the AN386, 16 MiB (mk/firmware.mk sets it) */
+#endif
+#define COST_F32_SENTINEL  0x5A5AA5A5U
 #define SYST_CSR           (*(volatile uint32_t *)0xE000E010U) /* ARMv7-M ARM B3.3.3 */
 #define SYST_RVR           (*(volatile uint32_t *)0xE000E014U)
 #define SYST_CVR           (*(volatile uint32_t *)0xE000E018U)
@@ -56,10 +68,92 @@ static uint32_t cost_calibrate(void)
     return cost_elapsed(start, cost_ticks());
 }
 
-int main(void)
+/* Frame statistics of one measured quantity. */
+typedef struct cost_stat_s {
+    float sum;
+    float worst;
+} cost_stat_t;
+
+static void cost_add(cost_stat_t *s, float insns)
+{
+    s->sum += insns;
+    s->worst = (insns > s->worst) ? insns : s->worst;
+}
+
+static void cost_print(const char *dtype, const char *kind, const char *what, const cost_stat_t *s)
+{
+    sh_puts("m7-cost: ");
+    sh_puts(dtype);
+    sh_puts(kind);
+    sh_puts(" 4x351x976 ");
+    sh_puts(what);
+    sh_puts(": mean ");
+    sh_put_int((int32_t)(s->sum / (float)COST_MEASURED));
+    sh_puts(" max ");
+    sh_put_int((int32_t)s->worst);
+}
+
+/* The float copy of cost_maps (value / 255) into the PSRAM. */
+static void cost_to_f32(float *dst)
+{
+    for (uint32_t i = 0U; i < COST_K * COST_H * COST_W; i++) {
+        dst[i] = (float)cost_maps[i] / 255.0f;
+    }
+}
+
+/* Frames of every kind, as uint8 (f32 == 0) or float32 maps. */
+static int cost_run(float per_tick, int f32)
 {
     roneld_config_t cfg;
     roneld_maps_t maps;
+    float *fmaps = (float *)COST_F32_BASE;
+    if (f32 != 0) {
+        (void)roneld_maps_chw(&maps, RONELD_DTYPE_F32, fmaps, COST_K, COST_H, COST_W);
+    } else {
+        (void)roneld_maps_chw(&maps, RONELD_DTYPE_U8, cost_maps, COST_K, COST_H, COST_W);
+    }
+    const char *dtype = (f32 != 0) ? "f32 " : "";
+    for (uint32_t kind = 0U; kind < (uint32_t)SYNTH_KIND_COUNT; kind++) {
+        uint32_t warmup =
+            (kind == (uint32_t)SYNTH_SCATTERED_LANES) ? COST_WARMUP_CACHE : COST_WARMUP;
+        cost_stat_t total = {0.0f, 0.0f};
+        cost_stat_t thr = {0.0f, 0.0f};
+        (void)roneld_config_default(&cfg, RONELD_PRESET_RONELDV2);
+        (void)roneld_init(&cost_tracker, &cfg);
+        for (uint32_t i = 0U; i < warmup + COST_MEASURED; i++) {
+            synth_frame(cost_maps, COST_K, COST_H, COST_W, (synth_kind_t)kind, i, 1U);
+            if (f32 != 0) {
+                cost_to_f32(fmaps);
+            }
+            float t;
+            uint32_t start = cost_ticks();
+            roneld_status_t st = roneld_threshold(&maps, &t, NULL);
+            float insns_thr = (float)cost_elapsed(start, cost_ticks()) * per_tick;
+            start = cost_ticks();
+            roneld_status_t st2 = roneld_process(&cost_tracker, &maps, &cost_result);
+            float insns = (float)cost_elapsed(start, cost_ticks()) * per_tick;
+            if (st != RONELD_OK || st2 != RONELD_OK) {
+                sh_puts("m7-cost: roneld_process failed\n");
+                return 1;
+            }
+            if (i >= warmup) {
+                cost_add(&total, insns);
+                cost_add(&thr, insns_thr);
+            }
+        }
+        const char *name = synth_kind_name((synth_kind_t)kind);
+        cost_print(dtype, name, "instructions per frame", &total);
+        sh_puts(" tracks ");
+        sh_put_int((int32_t)cost_result.n_tracked);
+        sh_puts("\n");
+        cost_print(dtype, name, "threshold pass", &thr);
+        sh_puts("\n");
+    }
+    return 0;
+}
+
+int main(void)
+{
     SYST_RVR = SYST_MASK;
     SYST_CVR = 0U;
     SYST_CSR = SYST_ENABLE_CPUCLK;
@@ -73,37 +167,14 @@ int main(void)
     sh_puts("m7-cost: instructions per SysTick tick ");
     sh_put_float(per_tick, 3U);
     sh_puts("\n");
-    (void)roneld_maps_chw(&maps, RONELD_DTYPE_U8, cost_maps, COST_K, COST_H, COST_W);
-    for (uint32_t kind = 0U; kind < (uint32_t)SYNTH_KIND_COUNT; kind++) {
-        uint32_t warmup =
-            (kind == (uint32_t)SYNTH_SCATTERED_LANES) ? COST_WARMUP_CACHE : COST_WARMUP;
-        float worst = 0.0f;
-        float sum = 0.0f;
-        (void)roneld_config_default(&cfg, RONELD_PRESET_RONELDV2);
-        (void)roneld_init(&cost_tracker, &cfg);
-        for (uint32_t i = 0U; i < warmup + COST_MEASURED; i++) {
-            synth_frame(cost_maps, COST_K, COST_H, COST_W, (synth_kind_t)kind, i, 1U);
-            uint32_t start = cost_ticks();
-            roneld_status_t st = roneld_process(&cost_tracker, &maps, &cost_result);
-            float insns = (float)cost_elapsed(start, cost_ticks()) * per_tick;
-            if (st != RONELD_OK) {
-                sh_puts("m7-cost: roneld_process failed\n");
-                return 1;
-            }
-            if (i >= warmup) {
-                sum += insns;
-                worst = (insns > worst) ? insns : worst;
-            }
-        }
-        sh_puts("m7-cost: ");
-        sh_puts(synth_kind_name((synth_kind_t)kind));
-        sh_puts(" 4x351x976 instructions per frame: mean ");
-        sh_put_int((int32_t)(sum / (float)COST_MEASURED));
-        sh_puts(" max ");
-        sh_put_int((int32_t)worst);
-        sh_puts(" tracks ");
-        sh_put_int((int32_t)cost_result.n_tracked);
-        sh_puts("\n");
+    if (cost_run(per_tick, 0) != 0) {
+        return 1;
     }
-    return 0;
+    volatile uint32_t *probe = (volatile uint32_t *)COST_F32_BASE;
+    *probe = COST_F32_SENTINEL;
+    if (*probe != COST_F32_SENTINEL) {
+        sh_puts("m7-cost: no PSRAM, float32 frames skipped\n");
+        return 0;
+    }
+    return cost_run(per_tick, 1);
 }

@@ -18,6 +18,7 @@
 #include "golden.h"
 #include "golden_run.h"
 #include "roneld.h"
+#include "roneld_stages.h"
 #include "semihost.h"
 #include "stack_meter.h"
 
@@ -141,6 +142,49 @@ static void test_frame(uint32_t run, uint32_t frame, const golden_frame_t *g,
     test_lane(run, frame, &g->lanes[1], &w->lanes[1]);
 }
 
+/* Row maximum at every alignment: 1 x 2 x w maps (the threshold pass reads
+ * both rows as one 2w-byte segment) at byte offsets 0..7 of a buffer, with
+ * the one 255 at every position over a background <= 100, so T == 85 only if
+ * the scan saw that byte (the SIMD scan's head, word and tail loops). */
+#define TEST_EDGE_OFFSETS 8U
+#define TEST_EDGE_MAX_W   40U
+static uint8_t test_edge_buf[TEST_EDGE_OFFSETS + 2U * TEST_EDGE_MAX_W];
+
+static uint32_t test_scan_edges(void)
+{
+    uint32_t cases = 0U;
+    for (uint32_t off = 0U; off < TEST_EDGE_OFFSETS; off++) {
+        for (uint32_t w = 1U; w <= TEST_EDGE_MAX_W; w++) {
+            for (uint32_t j = 0U; j < 2U * w; j++) {
+                for (uint32_t i = 0U; i < sizeof(test_edge_buf); i++) {
+                    test_edge_buf[i] = (uint8_t)((i * 37U + w * 11U + off) % 101U);
+                }
+                test_edge_buf[off + j] = 255U;
+                roneld_maps_t maps;
+                float t = 0.0f;
+                float raw = 0.0f;
+                roneld_status_t st = roneld_maps_chw(&maps, RONELD_DTYPE_U8,
+                                                     &test_edge_buf[off], 1U, 2U, w);
+                if (st == RONELD_OK) {
+                    st = roneld_threshold(&maps, &t, &raw);
+                }
+                if ((st != RONELD_OK) || (raw != 85.0f)) {
+                    sh_puts("scan edge: offset ");
+                    sh_put_int((int32_t)off);
+                    sh_puts(" width ");
+                    sh_put_int((int32_t)w);
+                    sh_puts(" position ");
+                    sh_put_int((int32_t)j);
+                    sh_puts(" wrong threshold\n");
+                    test_mismatches++;
+                }
+                cases++;
+            }
+        }
+    }
+    return cases;
+}
+
 /* Process one frame with the stack painted; returns the status, updates *deepest. */
 static roneld_status_t test_process(const roneld_maps_t *maps, uint32_t *deepest)
     __attribute__((noinline));
@@ -182,6 +226,10 @@ int main(void)
                                   golden_height, golden_width, golden_scratch);
         test_int(p, 0U, "bad-argument probe status", st, golden_probes[p].status);
     }
+    uint32_t edge_cases = test_scan_edges();
+    sh_puts("scan edges: ");
+    sh_put_int((int32_t)edge_cases);
+    sh_puts(" row maxima at offsets 0-7\n");
     sh_puts("golden: ");
     sh_put_int((int32_t)golden_run_count);
     sh_puts(" runs x ");

@@ -5,6 +5,8 @@
 #   make test-m7          golden frames on QEMU mps2-an500 (Cortex-M7) and mps2-an386 (Cortex-M4F);
 #                         skips with a message when arm-none-eabi-gcc or qemu-system-arm is missing
 #   make m7-cost          instructions per frame counted by QEMU (-icount) on the Cortex-M7 image
+#                         (COST_ARCH=cortex-m4f: the M4F image), uint8 and float32, whole frame and
+#                         threshold pass
 # The host side of the golden data (tools/embedded/golden_gen.c) is built here too. Fuzzing,
 # static analysis and the worst-case check have their own fragments (fuzz.mk, analysis.mk,
 # worst_case.mk).
@@ -24,6 +26,10 @@ FW_CPU_cortex-m4f := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 FW_CPU_cortex-m7 := -mcpu=cortex-m7 -mthumb -mfpu=fpv5-sp-d16 -mfloat-abi=hard
 FW_BOARD_cortex-m4f := mps2-an386
 FW_BOARD_cortex-m7 := mps2-an500
+# The boards' 16 MiB PSRAM (QEMU hw/arm/mps2.c), outside the linker map: m7-cost keeps its
+# float32 maps (5.5 MB) there.
+FW_PSRAM_cortex-m4f := 0x21000000U
+FW_PSRAM_cortex-m7 := 0x60000000U
 FW_OPT := -Os -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su
 FW_LDFLAGS := -T firmware/mps2.ld -nostartfiles -nostdlib -Wl,--gc-sections
 FW_LDLIBS := -lm -lc -lgcc
@@ -60,7 +66,8 @@ build/$(1)/libroneld.a: $$(patsubst libroneld/src/%.c,build/$(1)/obj/%.o,$$(LIB_
 
 build/$(1)/harness/%.o: firmware/%.c $$(FW_HARNESS_HDRS) $$(LIB_HDRS) | fw-require-arm
 	@mkdir -p $$(@D)
-	$$(ARM_CC) $$(FW_CPU_$(1)) $$(STRICT_CFLAGS) -Os -ffunction-sections -fdata-sections $$(FW_INC) -c $$< -o $$@
+	$$(ARM_CC) $$(FW_CPU_$(1)) $$(STRICT_CFLAGS) -Os -ffunction-sections -fdata-sections $$(FW_INC) \
+	  -DCOST_F32_BASE=$$(FW_PSRAM_$(1)) -c $$< -o $$@
 
 build/$(1)/harness/%.o: tools/embedded/%.c $$(LIB_HDRS) | fw-require-arm
 	@mkdir -p $$(@D)
@@ -135,7 +142,9 @@ endif
 
 # Instructions per frame on the Cortex-M7 image: QEMU's -icount shift=0 runs one
 # instruction per virtual ns (docs/EMBEDDED.md, "Per-frame cost on a Cortex-M7").
-m7-cost: fw-require-arm build/cortex-m7/cost.elf
+# COST_ARCH=cortex-m4f runs the same frames on the Cortex-M4F image.
+COST_ARCH ?= cortex-m7
+m7-cost: fw-require-arm build/$(COST_ARCH)/cost.elf
 	@command -v $(QEMU_ARM) >/dev/null || { echo "m7-cost: $(QEMU_ARM) not found"; exit 1; }
-	timeout 600 $(QEMU_ARM) -M $(FW_BOARD_cortex-m7) $(QEMU_ARGS) -icount shift=0 \
-	  -kernel build/cortex-m7/cost.elf </dev/null
+	timeout 1200 $(QEMU_ARM) -M $(FW_BOARD_$(COST_ARCH)) $(QEMU_ARGS) -icount shift=0 \
+	  -kernel build/$(COST_ARCH)/cost.elf </dev/null

@@ -36,21 +36,60 @@ static inline uint8_t roneld_rowmax_u8_ref(const uint8_t *p, uint32_t n)
 }
 
 #if RONELD_USE_DSP
-/* Bytes per step of the word loop: four words, loaded by one LDM. */
-#define RONELD_DSP_BLOCK 16U
+/* Bytes per step of the word loop (roneld_dsp_block_max8). */
+#define RONELD_DSP_BLOCK 32U
 
 /* Byte-wise maximum of two words: USUB8 sets GE[i] where a[i] >= b[i] and
  * SEL takes a's byte there, b's elsewhere (the CMSIS __USUB8 and __SEL). One
- * asm statement, so nothing can come between the flags and their use. */
+ * asm statement, so nothing can come between the flags and their use (no
+ * compiler-generated instruction writes the GE flags anyway). */
 static inline uint32_t roneld_dsp_max8(uint32_t a, uint32_t b)
 {
-    uint32_t d;
-    __asm__("usub8 %0, %1, %2\n\t"
-            "sel %0, %1, %2"
-            : "=&r"(d)
-            : "r"(a), "r"(b)
-            : "cc");
-    return d;
+    uint32_t m = a;
+    uint32_t t;
+    __asm__("usub8 %[t], %[m], %[b]\n\t"
+            "sel %[m], %[m], %[b]"
+            : [m] "+r"(m), [t] "=&r"(t)
+            : [b] "r"(b));
+    return m;
+}
+
+/* One step of the word loop: *acc = byte-wise max of *acc and the 32 bytes
+ * at the 4-aligned address a (four post-incremented LDRDs, each followed by
+ * USUB8 + SEL twice: 20 instructions); returns a + 32. In asm because the
+ * compiler at -Os neither pairs the loads nor keeps the words in registers.
+ * LDRD needs the word alignment that roneld_rowmax_u8 establishes. */
+static inline const uint8_t *roneld_dsp_block_max8(const uint8_t *a, uint32_t *acc)
+{
+    uint32_t m = *acc;
+    uint32_t w0;
+    uint32_t w1;
+    uint32_t t;
+    __asm__("ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "usub8 %[t], %[m], %[w0]\n\t"
+            "sel %[m], %[m], %[w0]\n\t"
+            "usub8 %[t], %[m], %[w1]\n\t"
+            "sel %[m], %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "usub8 %[t], %[m], %[w0]\n\t"
+            "sel %[m], %[m], %[w0]\n\t"
+            "usub8 %[t], %[m], %[w1]\n\t"
+            "sel %[m], %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "usub8 %[t], %[m], %[w0]\n\t"
+            "sel %[m], %[m], %[w0]\n\t"
+            "usub8 %[t], %[m], %[w1]\n\t"
+            "sel %[m], %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "usub8 %[t], %[m], %[w0]\n\t"
+            "sel %[m], %[m], %[w0]\n\t"
+            "usub8 %[t], %[m], %[w1]\n\t"
+            "sel %[m], %[m], %[w1]"
+            : [m] "+r"(m), [p] "+r"(a), [w0] "=&r"(w0), [w1] "=&r"(w1), [t] "=&r"(t)
+            :
+            : "memory");
+    *acc = m;
+    return a;
 }
 
 /* Largest byte of a word. */
@@ -61,9 +100,9 @@ static inline uint8_t roneld_dsp_fold8(uint32_t m)
     return (uint8_t)(h & 0xFFU);
 }
 
-/* Largest of n contiguous bytes: bytes up to a word boundary, then 16 bytes
- * per step as four aligned words (memcpy from a 4-aligned address compiles
- * to LDR/LDM), then the tail. Equals roneld_rowmax_u8_ref. */
+/* Largest of n contiguous bytes: bytes up to a word boundary, then 32 bytes
+ * per step (roneld_dsp_block_max8), then words (memcpy from a 4-aligned
+ * address compiles to one LDR), then the tail bytes. Equals roneld_rowmax_u8_ref. */
 static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
 {
     uint32_t i = 0U;
@@ -76,13 +115,7 @@ static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
     const uint8_t *a = (const uint8_t *)__builtin_assume_aligned(&p[i], 4U);
     uint32_t blocks = (n - i) / RONELD_DSP_BLOCK;
     for (uint32_t b = 0U; b < blocks; ++b) {
-        uint32_t w[4];
-        (void)memcpy(w, a, sizeof(w));
-        a += RONELD_DSP_BLOCK;
-        acc = roneld_dsp_max8(acc, w[0]);
-        acc = roneld_dsp_max8(acc, w[1]);
-        acc = roneld_dsp_max8(acc, w[2]);
-        acc = roneld_dsp_max8(acc, w[3]);
+        a = roneld_dsp_block_max8(a, &acc);
     }
     i += blocks * RONELD_DSP_BLOCK;
     for (; i + 4U <= n; i += 4U) {
