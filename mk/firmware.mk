@@ -30,6 +30,9 @@ FW_BOARD_cortex-m7 := mps2-an500
 # float32 maps (5.5 MB) there.
 FW_PSRAM_cortex-m4f := 0x21000000U
 FW_PSRAM_cortex-m7 := 0x60000000U
+# FW_LIB_DEFS=-DRONELD_USE_DSP=0 builds the portable scan instead of the Armv7E-M SIMD one
+# (the objects do not depend on it: rm -rf build/cortex-m*/obj first).
+FW_LIB_DEFS ?=
 FW_OPT := -Os -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su
 FW_LDFLAGS := -T firmware/mps2.ld -nostartfiles -nostdlib -Wl,--gc-sections
 FW_LDLIBS := -lm -lc -lgcc
@@ -58,7 +61,7 @@ fw-require-arm:
 define FW_ARCH_RULES
 build/$(1)/obj/%.o: libroneld/src/%.c $$(LIB_HDRS) | fw-require-arm
 	@mkdir -p $$(@D)
-	$$(ARM_CC) $$(FW_CPU_$(1)) $$(STRICT_CFLAGS) $$(FW_OPT) $$(LIB_CPPFLAGS) -c $$< -o $$@
+	$$(ARM_CC) $$(FW_CPU_$(1)) $$(STRICT_CFLAGS) $$(FW_OPT) $$(FW_LIB_DEFS) $$(LIB_CPPFLAGS) -c $$< -o $$@
 
 build/$(1)/libroneld.a: $$(patsubst libroneld/src/%.c,build/$(1)/obj/%.o,$$(LIB_SRCS))
 	@rm -f $$@

@@ -153,8 +153,8 @@ static inline uint8_t roneld_rowmax_u8_strided(const uint8_t *p, uint32_t n, siz
  * `mask` applied (0 for n == 0). For non-negative floats the order of the
  * bit patterns is the numeric order; mask 0x7FFFFFFF clears the sign so that
  * -0.0 counts as 0, mask 0xFFFFFFFF keeps it so that any negative value, NaN
- * or infinity shows up as a pattern above that of 1.0f. */
-static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32_t mask)
+ * or infinity shows up as a pattern above that of 1.0f. The portable reference. */
+static inline uint32_t roneld_rowmax_f32_bits_ref(const float *p, uint32_t n, uint32_t mask)
 {
     uint32_t m = 0U;
     for (uint32_t i = 0U; i < n; ++i) {
@@ -165,5 +165,75 @@ static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32
     }
     return m;
 }
+
+#if RONELD_USE_DSP
+/* Floats per step of the Cortex-M float loop (roneld_dsp_block_max32). */
+#define RONELD_DSP_F32_BLOCK 8U
+
+/* *acc = the largest of *acc and the 8 words at p (4-aligned, as every
+ * float is) as unsigned integers: per word CMP, IT HI, MOVHI (3 instructions,
+ * against 6 to 7 of the compiled loop); returns p + 8. */
+static inline const float *roneld_dsp_block_max32(const float *p, uint32_t *acc)
+{
+    uint32_t m = *acc;
+    uint32_t w0;
+    uint32_t w1;
+    __asm__("ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "cmp %[w0], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w0]\n\t"
+            "cmp %[w1], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "cmp %[w0], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w0]\n\t"
+            "cmp %[w1], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "cmp %[w0], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w0]\n\t"
+            "cmp %[w1], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "cmp %[w0], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w0]\n\t"
+            "cmp %[w1], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w1]"
+            : [m] "+r"(m), [p] "+r"(p), [w0] "=&r"(w0), [w1] "=&r"(w1)
+            :
+            : "cc", "memory");
+    *acc = m;
+    return p;
+}
+
+/* roneld_rowmax_f32_bits_ref; the mask that keeps every bit (the threshold
+ * pass) takes the 8-word asm step, others the portable loop. */
+static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32_t mask)
+{
+    if (mask != 0xFFFFFFFFU) {
+        return roneld_rowmax_f32_bits_ref(p, n, mask);
+    }
+    uint32_t m = 0U;
+    const float *a = p;
+    uint32_t blocks = n / RONELD_DSP_F32_BLOCK;
+    for (uint32_t b = 0U; b < blocks; ++b) {
+        a = roneld_dsp_block_max32(a, &m);
+    }
+    uint32_t t = roneld_rowmax_f32_bits_ref(a, n - blocks * RONELD_DSP_F32_BLOCK, mask);
+    return t > m ? t : m;
+}
+#else
+static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32_t mask)
+{
+    return roneld_rowmax_f32_bits_ref(p, n, mask);
+}
+#endif
 
 #endif /* RONELD_ROWMAX_H */
