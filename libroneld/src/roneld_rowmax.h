@@ -13,8 +13,20 @@
 #include <stdint.h>
 #include <string.h>
 
-/* Largest of n contiguous bytes (0 for n == 0). */
-static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
+/* RONELD_USE_DSP: 1 takes the Armv7E-M SIMD kernels below (Cortex-M4/M7
+ * DSP extension, 4 bytes per instruction), 0 the portable loops. On by
+ * default where the compiler says the instructions exist; -DRONELD_USE_DSP=0
+ * forces the portable C, which is the reference the kernels must equal. */
+#ifndef RONELD_USE_DSP
+#if defined(__ARM_FEATURE_SIMD32) && (__ARM_FEATURE_SIMD32 == 1)
+#define RONELD_USE_DSP 1
+#else
+#define RONELD_USE_DSP 0
+#endif
+#endif
+
+/* Largest of n contiguous bytes (0 for n == 0): the portable reference. */
+static inline uint8_t roneld_rowmax_u8_ref(const uint8_t *p, uint32_t n)
 {
     uint8_t m = 0U;
     for (uint32_t i = 0U; i < n; ++i) {
@@ -22,6 +34,109 @@ static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
     }
     return m;
 }
+
+#if RONELD_USE_DSP
+/* Bytes per step of the word loop (roneld_dsp_block_max8). */
+#define RONELD_DSP_BLOCK 32U
+
+/* Byte-wise maximum of two words: USUB8 sets GE[i] where a[i] >= b[i] and
+ * SEL takes a's byte there, b's elsewhere (the CMSIS __USUB8 and __SEL). One
+ * asm statement, so nothing can come between the flags and their use (no
+ * compiler-generated instruction writes the GE flags anyway). */
+static inline uint32_t roneld_dsp_max8(uint32_t a, uint32_t b)
+{
+    uint32_t m = a;
+    uint32_t t;
+    __asm__("usub8 %[t], %[m], %[b]\n\t"
+            "sel %[m], %[m], %[b]"
+            : [m] "+r"(m), [t] "=&r"(t)
+            : [b] "r"(b));
+    return m;
+}
+
+/* One step of the word loop: *acc = byte-wise max of *acc and the 32 bytes
+ * at the 4-aligned address a (four post-incremented LDRDs, each followed by
+ * USUB8 + SEL twice: 20 instructions); returns a + 32. In asm because the
+ * compiler at -Os neither pairs the loads nor keeps the words in registers.
+ * LDRD needs the word alignment that roneld_rowmax_u8 establishes. */
+static inline const uint8_t *roneld_dsp_block_max8(const uint8_t *a, uint32_t *acc)
+{
+    uint32_t m = *acc;
+    uint32_t w0;
+    uint32_t w1;
+    uint32_t t;
+    __asm__("ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "usub8 %[t], %[m], %[w0]\n\t"
+            "sel %[m], %[m], %[w0]\n\t"
+            "usub8 %[t], %[m], %[w1]\n\t"
+            "sel %[m], %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "usub8 %[t], %[m], %[w0]\n\t"
+            "sel %[m], %[m], %[w0]\n\t"
+            "usub8 %[t], %[m], %[w1]\n\t"
+            "sel %[m], %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "usub8 %[t], %[m], %[w0]\n\t"
+            "sel %[m], %[m], %[w0]\n\t"
+            "usub8 %[t], %[m], %[w1]\n\t"
+            "sel %[m], %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "usub8 %[t], %[m], %[w0]\n\t"
+            "sel %[m], %[m], %[w0]\n\t"
+            "usub8 %[t], %[m], %[w1]\n\t"
+            "sel %[m], %[m], %[w1]"
+            : [m] "+r"(m), [p] "+r"(a), [w0] "=&r"(w0), [w1] "=&r"(w1), [t] "=&r"(t)
+            :
+            : "memory");
+    *acc = m;
+    return a;
+}
+
+/* Largest byte of a word. */
+static inline uint8_t roneld_dsp_fold8(uint32_t m)
+{
+    uint32_t h = roneld_dsp_max8(m, m >> 16U);
+    h = roneld_dsp_max8(h, h >> 8U);
+    return (uint8_t)(h & 0xFFU);
+}
+
+/* Largest of n contiguous bytes: bytes up to a word boundary, then 32 bytes
+ * per step (roneld_dsp_block_max8), then words (memcpy from a 4-aligned
+ * address compiles to one LDR), then the tail bytes. Equals roneld_rowmax_u8_ref. */
+static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
+{
+    uint32_t i = 0U;
+    uint8_t m = 0U;
+    while (i < n && ((uintptr_t)&p[i] & 3U) != 0U) {
+        m = p[i] > m ? p[i] : m;
+        ++i;
+    }
+    uint32_t acc = 0U;
+    const uint8_t *a = (const uint8_t *)__builtin_assume_aligned(&p[i], 4U);
+    uint32_t blocks = (n - i) / RONELD_DSP_BLOCK;
+    for (uint32_t b = 0U; b < blocks; ++b) {
+        a = roneld_dsp_block_max8(a, &acc);
+    }
+    i += blocks * RONELD_DSP_BLOCK;
+    for (; i + 4U <= n; i += 4U) {
+        uint32_t w;
+        (void)memcpy(&w, a, sizeof(w));
+        a += 4U;
+        acc = roneld_dsp_max8(acc, w);
+    }
+    for (; i < n; ++i) {
+        m = p[i] > m ? p[i] : m;
+    }
+    uint8_t f = roneld_dsp_fold8(acc);
+    return f > m ? f : m;
+}
+#else
+/* Largest of n contiguous bytes (0 for n == 0). */
+static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
+{
+    return roneld_rowmax_u8_ref(p, n);
+}
+#endif
 
 /* Largest of n bytes `stride` apart (0 for n == 0). */
 static inline uint8_t roneld_rowmax_u8_strided(const uint8_t *p, uint32_t n, size_t stride)
@@ -38,8 +153,8 @@ static inline uint8_t roneld_rowmax_u8_strided(const uint8_t *p, uint32_t n, siz
  * `mask` applied (0 for n == 0). For non-negative floats the order of the
  * bit patterns is the numeric order; mask 0x7FFFFFFF clears the sign so that
  * -0.0 counts as 0, mask 0xFFFFFFFF keeps it so that any negative value, NaN
- * or infinity shows up as a pattern above that of 1.0f. */
-static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32_t mask)
+ * or infinity shows up as a pattern above that of 1.0f. The portable reference. */
+static inline uint32_t roneld_rowmax_f32_bits_ref(const float *p, uint32_t n, uint32_t mask)
 {
     uint32_t m = 0U;
     for (uint32_t i = 0U; i < n; ++i) {
@@ -50,5 +165,75 @@ static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32
     }
     return m;
 }
+
+#if RONELD_USE_DSP
+/* Floats per step of the Cortex-M float loop (roneld_dsp_block_max32). */
+#define RONELD_DSP_F32_BLOCK 8U
+
+/* *acc = the largest of *acc and the 8 words at p (4-aligned, as every
+ * float is) as unsigned integers: per word CMP, IT HI, MOVHI (3 instructions,
+ * against 6 to 7 of the compiled loop); returns p + 8. */
+static inline const float *roneld_dsp_block_max32(const float *p, uint32_t *acc)
+{
+    uint32_t m = *acc;
+    uint32_t w0;
+    uint32_t w1;
+    __asm__("ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "cmp %[w0], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w0]\n\t"
+            "cmp %[w1], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "cmp %[w0], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w0]\n\t"
+            "cmp %[w1], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "cmp %[w0], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w0]\n\t"
+            "cmp %[w1], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w1]\n\t"
+            "ldrd %[w0], %[w1], [%[p]], #8\n\t"
+            "cmp %[w0], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w0]\n\t"
+            "cmp %[w1], %[m]\n\t"
+            "it hi\n\t"
+            "movhi %[m], %[w1]"
+            : [m] "+r"(m), [p] "+r"(p), [w0] "=&r"(w0), [w1] "=&r"(w1)
+            :
+            : "cc", "memory");
+    *acc = m;
+    return p;
+}
+
+/* roneld_rowmax_f32_bits_ref; the mask that keeps every bit (the threshold
+ * pass) takes the 8-word asm step, others the portable loop. */
+static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32_t mask)
+{
+    if (mask != 0xFFFFFFFFU) {
+        return roneld_rowmax_f32_bits_ref(p, n, mask);
+    }
+    uint32_t m = 0U;
+    const float *a = p;
+    uint32_t blocks = n / RONELD_DSP_F32_BLOCK;
+    for (uint32_t b = 0U; b < blocks; ++b) {
+        a = roneld_dsp_block_max32(a, &m);
+    }
+    uint32_t t = roneld_rowmax_f32_bits_ref(a, n - blocks * RONELD_DSP_F32_BLOCK, mask);
+    return t > m ? t : m;
+}
+#else
+static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32_t mask)
+{
+    return roneld_rowmax_f32_bits_ref(p, n, mask);
+}
+#endif
 
 #endif /* RONELD_ROWMAX_H */
