@@ -117,6 +117,13 @@ def lane_build(maps, uint32_t map, float threshold_raw, config, str layout="chw"
 
 def lane_distance(float a1, float b1, float a2, float b2, float height):
     """Spec 2.6: RMS horizontal distance of two lines over rows [0, height]."""
+    for name, v in (("a1", a1), ("b1", b1), ("a2", a2), ("b2", b2), ("height", height)):
+        if not (-FLT_MAX <= v <= FLT_MAX):
+            raise errors.ArgumentError(f"lane_distance: {name} must be a finite number; got {v}",
+                                       Status.ERR_ARG)
+    if not (height >= 0):
+        raise errors.ArgumentError(f"lane_distance: height must be >= 0 rows; got {height}",
+                                   Status.ERR_ARG)
     return roneld_lane_distance_f32(a1, b1, a2, b2, height)
 
 

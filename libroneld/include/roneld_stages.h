@@ -66,8 +66,10 @@ roneld_status_t roneld_fit_line_f32(const float *x, const float *y, const float 
 
 /*
  * 2.3: coefficient of determination r^2 = cov(x,y)^2 / (var x var y) with
- * population moments; 1 when either variance is 0.
- * Returns RONELD_OK, RONELD_ERR_NULL or RONELD_ERR_ARG (n < 1).
+ * population moments; 1 when either variance is 0. Coordinates whose moments
+ * would overflow are scaled first, so any finite input gives a value in [0, 1].
+ * Returns RONELD_OK, RONELD_ERR_NULL or RONELD_ERR_ARG (n < 1, a coordinate
+ * not finite).
  */
 roneld_status_t roneld_r2_f32(const float *x, const float *y, uint32_t n, float *r2);
 
@@ -116,7 +118,8 @@ roneld_status_t roneld_lane_build(const roneld_maps_t *maps, uint32_t map, float
 
 /*
  * 2.6: RMS horizontal distance between lines x = a1*y + b1 and x = a2*y + b2
- * over rows [0, height]: sqrt(da^2 h^2 / 3 + da db h + db^2).
+ * over rows [0, height]: sqrt(da^2 h^2 / 3 + da db h + db^2). NaN when an
+ * argument is NaN (so no comparison with a match distance succeeds).
  */
 float roneld_lane_distance_f32(float a1, float b1, float a2, float b2, float height);
 

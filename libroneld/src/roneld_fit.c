@@ -59,6 +59,42 @@ roneld_status_t roneld_fit_line_f32(const float *x, const float *y, const float 
     return RONELD_OK;
 }
 
+/* r^2 of points scaled into [-1, 1] (r^2 does not change with scale), for
+ * coordinates so large that the plain moments overflow; the correlation is
+ * formed before squaring so no product leaves the float range. */
+static float fit_r2_scaled(const float *x, const float *y, uint32_t n)
+{
+    float sx = 0.0f;
+    float sy = 0.0f;
+    for (uint32_t i = 0U; i < n; ++i) {
+        sx = fmaxf(sx, fabsf(x[i]));
+        sy = fmaxf(sy, fabsf(y[i]));
+    }
+    float mx = 0.0f;
+    float my = 0.0f;
+    for (uint32_t i = 0U; i < n; ++i) {
+        mx += x[i] / sx;
+        my += y[i] / sy;
+    }
+    mx /= (float)n;
+    my /= (float)n;
+    float vx = 0.0f;
+    float vy = 0.0f;
+    float cxy = 0.0f;
+    for (uint32_t i = 0U; i < n; ++i) {
+        float dx = x[i] / sx - mx;
+        float dy = y[i] / sy - my;
+        vx += dx * dx;
+        vy += dy * dy;
+        cxy += dx * dy;
+    }
+    if (!(vx > 0.0f) || !(vy > 0.0f)) {
+        return 1.0f;
+    }
+    float r = cxy / sqrtf(vx) / sqrtf(vy);
+    return fminf(r * r, 1.0f);
+}
+
 roneld_status_t roneld_r2_f32(const float *x, const float *y, uint32_t n, float *r2)
 {
     if (x == NULL || y == NULL || r2 == NULL) {
@@ -66,6 +102,11 @@ roneld_status_t roneld_r2_f32(const float *x, const float *y, uint32_t n, float 
     }
     if (n < 1U) {
         return RONELD_ERR_ARG;
+    }
+    for (uint32_t i = 0U; i < n; ++i) {
+        if (!(fabsf(x[i]) <= FLT_MAX) || !(fabsf(y[i]) <= FLT_MAX)) {
+            return RONELD_ERR_ARG;
+        }
     }
     float mx = 0.0f;
     float my = 0.0f;
@@ -90,7 +131,9 @@ roneld_status_t roneld_r2_f32(const float *x, const float *y, uint32_t n, float 
         *r2 = 1.0f;
         return RONELD_OK;
     }
-    *r2 = (cxy * cxy) / (vx * vy);
+    float q = (cxy * cxy) / (vx * vy);
+    /* finite coordinates whose moments overflow (sums or products beyond FLT_MAX) */
+    *r2 = q <= FLT_MAX ? q : fit_r2_scaled(x, y, n);
     return RONELD_OK;
 }
 

@@ -26,8 +26,8 @@ static uint8_t lane_is_curve(const roneld_work_t *w, uint32_t n)
     if (n < RONELD_MIN_CURVE) {
         return 0U;
     }
-    float r2_all;
-    float r2_low;
+    float r2_all = 1.0f;
+    float r2_low = 1.0f;
     (void)roneld_r2_f32(w->x, w->y, n, &r2_all);
     (void)roneld_r2_f32(w->x + RONELD_CURVE_TOP_SKIP, w->y + RONELD_CURVE_TOP_SKIP,
                         n - RONELD_CURVE_TOP_SKIP, &r2_low);

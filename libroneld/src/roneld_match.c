@@ -14,7 +14,8 @@ float roneld_lane_distance_f32(float a1, float b1, float a2, float b2, float hei
     float db = b1 - b2;
     float h = height;
     float m = da * da * h * h / 3.0f + da * db * h + db * db;
-    return m > 0.0f ? sqrtf(m) : 0.0f;
+    /* a NaN argument gives NaN, never the perfect match 0 */
+    return m > 0.0f ? sqrtf(m) : (isnan(m) ? m : 0.0f);
 }
 
 /* Each detection's closest tracked lane within the match distance (ties: the
