@@ -27,6 +27,7 @@ from pyroneld._core import (
 from pyroneld.config import TrackerConfig
 from pyroneld.errors import (
     ArgumentError,
+    ConcurrentUseError,
     ConfigError,
     GeometryError,
     InvalidInputError,
@@ -48,6 +49,7 @@ __all__ = [
     "MAX_POINTS",
     "MAX_TRACKS",
     "MAX_WIDTH",
+    "ConcurrentUseError",
     "ConfigError",
     "GeometryError",
     "InvalidInputError",

@@ -18,6 +18,7 @@ TRACKER_SIZE: int
 PRESET_RONELDV2: int
 PRESET_RONELD: int
 POLYLINE_ROW_STEP: float
+POLYLINE_MAX_POINTS: int
 
 class Status(enum.IntEnum):
     OK = 0

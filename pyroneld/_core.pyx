@@ -7,6 +7,7 @@
 # cython: language_level=3
 
 from libc.stdint cimport uint8_t, uint32_t
+from libc.float cimport FLT_MAX
 from libc.string cimport memset
 
 from pyroneld._roneld cimport *
@@ -26,6 +27,8 @@ TRACKER_SIZE = sizeof(roneld_tracker_t)
 PRESET_RONELDV2 = RONELD_PRESET_RONELDV2
 PRESET_RONELD = RONELD_PRESET_RONELD
 POLYLINE_ROW_STEP = RONELD_POLYLINE_ROW_STEP
+#: Most points Lane.polyline() returns (a row every 1/64 px of the tallest map).
+POLYLINE_MAX_POINTS = 64 * RONELD_MAX_HEIGHT + 3
 
 class Status(enum.IntEnum):
     """roneld_status_t of libroneld/include/roneld.h: 0 for success, negative for errors.
@@ -199,7 +202,9 @@ cdef object _as_maps_array(object maps, str layout):
         if s < 0 or s % item != 0:
             usable = False
     if not usable:
-        arr = np.ascontiguousarray(arr)  # the only case where the maps are copied
+        # the only case where the maps are copied; np.ascontiguousarray would hand
+        # back a misaligned but C-contiguous array as it is, so copy explicitly
+        arr = np.array(arr, dtype=dt, order="C", copy=True)
     return arr
 
 
@@ -405,12 +410,19 @@ cdef class Lane:
         with more than 9 points is the monotone cubic (PCHIP) curve through its
         points. Rows are sampled every ``row_step`` rows, both ends included.
         """
-        if not (row_step > 0):
-            raise errors.ArgumentError(f"row_step must be a positive number of rows; got {row_step}",
-                                       Status.ERR_ARG)
+        if not (0 < row_step < float("inf")):
+            raise errors.ArgumentError(f"row_step out of range: must be a positive, finite number "
+                                       f"of rows; got {row_step}", Status.ERR_ARG)
+        cdef double span = <double>self._l.bottom_y - <double>self._l.top_y
+        cdef double need = span / <double>row_step + 3.0
+        if not (need <= POLYLINE_MAX_POINTS):
+            raise errors.ArgumentError(
+                f"row_step={row_step} out of range: over rows {self._l.top_y:g}..{self._l.bottom_y:g} needs "
+                f"{need:.3g} points; at most {POLYLINE_MAX_POINTS} (use a larger row_step)",
+                Status.ERR_ARG)
         cdef float[:, ::1] buf
         cdef size_t count = 0
-        cdef size_t cap = <size_t>((self._l.bottom_y - self._l.top_y) / row_step) + 3
+        cdef size_t cap = <size_t>need
         out = np.empty((cap, 2), dtype=np.float32)
         buf = out
         cdef roneld_status_t st
@@ -512,14 +524,31 @@ cdef class _TrackerCore:
     """Owns a roneld_tracker_t by value (no allocation); see pyroneld.Tracker."""
     cdef roneld_tracker_t _t
     cdef readonly object config
+    # set while a call works on _t without the GIL; tested and set with the GIL
+    # held, so a second thread's call sees it and raises instead of racing
+    cdef bint _busy
 
     def __cinit__(self):
         memset(&self._t, 0, sizeof(roneld_tracker_t))
+        self._busy = False
+
+    cdef int _enter(self, str what) except -1:
+        if self._busy:
+            raise errors.ConcurrentUseError(
+                f"Tracker.{what}() called while another thread's call on the same tracker "
+                f"is running; a Tracker is one clip's state: give each thread its own",
+                Status.ERR_STATE)
+        self._busy = True
+        return 0
 
     def _init(self, config):
         cdef roneld_config_t c
         _config_from(config, &c)
-        _check(roneld_init(&self._t, &c), "init")
+        self._enter("__init__")
+        try:
+            _check(roneld_init(&self._t, &c), "init")
+        finally:
+            self._busy = False
         self.config = config
 
     def update(self, maps, str layout="chw"):
@@ -536,8 +565,12 @@ cdef class _TrackerCore:
         cdef _Maps mp = _make_maps(maps, layout)
         cdef Result res = Result.__new__(Result)
         cdef roneld_status_t st
-        with nogil:
-            st = roneld_process(&self._t, &mp.m, &res._r)
+        self._enter("update")
+        try:
+            with nogil:
+                st = roneld_process(&self._t, &mp.m, &res._r)
+        finally:
+            self._busy = False
         if st != RONELD_OK:
             if st == RONELD_ERR_GEOMETRY:
                 _check(st, f"maps of {mp.m.height}x{mp.m.width} (rows x columns) but this clip's "
@@ -571,8 +604,12 @@ cdef class _TrackerCore:
         m.map_stride, m.row_stride, m.col_stride = map_stride, row_stride, col_stride
         cdef Result res = Result.__new__(Result)
         cdef roneld_status_t st
-        with nogil:
-            st = roneld_process(&self._t, &m, &res._r)
+        self._enter("update_raw")
+        try:
+            with nogil:
+                st = roneld_process(&self._t, &m, &res._r)
+        finally:
+            self._busy = False
         _check(st, f"buffer of {m.length} {dtype!r} elements, K={count} H={height} W={width}, "
                    f"strides ({map_stride}, {row_stride}, {col_stride}); dtype must be 'uint8' "
                    f"or 'float32'")
@@ -580,7 +617,11 @@ cdef class _TrackerCore:
 
     def reset(self):
         """Forget every tracked lane and the curve mode (start of a new clip)."""
-        _check(roneld_reset(&self._t), "reset")
+        self._enter("reset")
+        try:
+            _check(roneld_reset(&self._t), "reset")
+        finally:
+            self._busy = False
 
     @property
     def frame(self):
@@ -591,11 +632,15 @@ cdef class _TrackerCore:
     def tracks(self):
         """The lane cache, oldest first, as a list of Lane (extent = own points)."""
         cdef roneld_lane_t l
-        cdef uint32_t n = roneld_tracker_track_count(&self._t)
-        out = []
-        for i in range(n):
-            _check(roneld_tracker_track(&self._t, i, &l), "tracks")
-            out.append(_lane_from(&l))
+        self._enter("tracks")
+        try:
+            n = roneld_tracker_track_count(&self._t)
+            out = []
+            for i in range(n):
+                _check(roneld_tracker_track(&self._t, i, &l), "tracks")
+                out.append(_lane_from(&l))
+        finally:
+            self._busy = False
         return out
 
 

@@ -8,8 +8,11 @@ and C cannot drift apart; this module only adds names, types and messages.
 from __future__ import annotations
 
 import dataclasses
+import numbers
 from dataclasses import dataclass
 from typing import Any, Literal
+
+import numpy as np
 
 from pyroneld import _core
 from pyroneld.errors import ConfigError
@@ -40,6 +43,46 @@ _RANGES: dict[str, str] = {
     "ego_maps": f"pairs of map indices 0..{_core.MAX_MAPS - 1} or None",
     "cache_capacity": f"1..{_core.MAX_TRACKS} (RONELD_MAX_TRACKS)",
 }
+_FLAGS = ("use_variance", "use_subpixel", "use_sigma_match", "use_merge", "use_row_walk")
+for _flag in _FLAGS:
+    _RANGES[_flag] = "True or False"
+_REALS = (
+    "alpha",
+    "match_sigma",
+    "match_width_ratio",
+    "center_ratio",
+    "lane_ratio",
+    "weight_floor",
+    "ego_psi",
+    "search_limit_ratio",
+)
+_FIELD_NAMES = (*_REALS, "weighting", *_FLAGS, "ego_maps", "cache_capacity")
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+
+
+def _type_error(name: str, value: Any) -> str | None:
+    """Why ``value`` cannot be setting ``name`` without coercion, or None."""
+    if name in _FLAGS:
+        return None if isinstance(value, (bool, np.bool_)) else "must be a bool"
+    if name in _REALS:
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+            return "must be a real number"
+        return None
+    if name == "weighting":
+        return None if isinstance(value, str) else "must be a string"
+    if name == "cache_capacity":
+        return None if _is_int(value) else "must be an int"
+    if name == "ego_maps":
+        if not isinstance(value, (tuple, list)) or len(value) != 2:
+            return "must be a pair (left, right)"
+        for v in value:
+            if v is not None and not (_is_int(v) and 0 <= v < _core.MAX_MAPS):
+                return f"each must be None or a map index 0..{_core.MAX_MAPS - 1}"
+        return None
+    return None
 
 
 @dataclass(frozen=True)
@@ -103,7 +146,24 @@ class TrackerConfig:
         return new
 
     def validate(self) -> None:
-        """Raise :class:`ConfigError` naming every setting the C library rejects."""
+        """Raise :class:`ConfigError` naming every setting of the wrong type or out of range.
+
+        Types are checked first and strictly, so nothing is coerced on the way
+        to C: a flag must be a bool (not 0.5), a count an int (not 2.9), a
+        real-valued setting an int or float (not the string "0.5"), ego_maps a
+        pair of map indices or None. Ranges are then the C library's check.
+        """
+        wrong = [
+            (name, why)
+            for name in _FIELD_NAMES
+            if (why := _type_error(name, getattr(self, name))) is not None
+        ]
+        if wrong:
+            details = "; ".join(
+                f"{name}={getattr(self, name)!r} ({why}; valid: {_RANGES[name]})"
+                for name, why in wrong
+            )
+            raise ConfigError(f"invalid tracker setting: {details}", _core.Status.ERR_CONFIG)
         bad = _core.config_field_errors(self.as_dict())
         if bad:
             details = "; ".join(

@@ -58,6 +58,14 @@ class StateError(RoneldError, RuntimeError):
     """The tracker was never initialised (or its memory was overwritten)."""
 
 
+class ConcurrentUseError(StateError):
+    """A Tracker was called from a second thread while a call was still running in another.
+
+    A tracker is one clip's state; two threads updating it at once would
+    interleave two clips' frames. Give each thread its own Tracker.
+    """
+
+
 class NullPointerError(RoneldError):
     """A NULL pointer reached the C library (a bug in the wrapper, never user input)."""
 

@@ -37,7 +37,13 @@ class Tracker(_TrackerCore):
         self, preset: Preset = "roneldv2", *, config: TrackerConfig | None = None, **knobs: Any
     ) -> None:
         base = config if config is not None else TrackerConfig.preset(preset)
-        self._init(base.replace(**knobs) if knobs else base)
+        if not isinstance(base, TrackerConfig):
+            raise TypeError(f"config must be a TrackerConfig; got {type(base).__name__}")
+        if knobs:
+            base = base.replace(**knobs)  # validates
+        else:
+            base.validate()
+        self._init(base)
 
     def __repr__(self) -> str:
         return f"Tracker(frame={self.frame}, config={self.config!r})"
