@@ -34,6 +34,9 @@ SEND_TIMEOUT_S = 0.01
 OPEN_ERRORS: tuple[type[BaseException], ...] = (OSError, can.CanError, ValueError, ImportError)
 # Errors of a send: python-can wraps them in CanError (CanOperationError); OSError for the rest.
 SEND_ERRORS: tuple[type[BaseException], ...] = (can.CanError, OSError)
+# A backend can raise anything else too (python-can's socketcand interface opened without its
+# host: TypeError); opening and shutting down the bus, and a send, catch every Exception so a
+# finished run's outputs never depend on what a driver raises. KeyboardInterrupt still stops.
 
 
 @dataclass
@@ -91,6 +94,8 @@ class CanOutput:
         self._clock = clock
         self._bus: can.BusABC | None = None
         self._logger: can.io.generic.MessageWriter | None = None
+        #: "Type: message" of an exception the bus's shutdown() raised, else None.
+        self.shutdown_error: str | None = None
 
     @property
     def fell_back(self) -> bool:
@@ -104,8 +109,12 @@ class CanOutput:
         else:
             self._bus = self._open()
         if self.log_path is not None:
-            self.log_path.parent.mkdir(parents=True, exist_ok=True)
-            self._logger = can.Logger(str(self.log_path))
+            try:
+                self.log_path.parent.mkdir(parents=True, exist_ok=True)
+                self._logger = can.Logger(str(self.log_path))
+            except BaseException:
+                self._shutdown()  # the `with` body never runs, so __exit__ would not
+                raise
         return self
 
     def __exit__(
@@ -114,17 +123,34 @@ class CanOutput:
         exc: BaseException | None,
         tb: TracebackType | None,
     ) -> None:
-        if self._logger is not None:
-            self._logger.stop()
-            self._logger = None
-        if self._bus is not None and self._given_bus is None:
-            self._bus.shutdown()
-        self._bus = None
+        try:
+            if self._logger is not None:
+                self._logger.stop()
+                self._logger = None
+        finally:
+            self._shutdown()
+
+    def _shutdown(self) -> None:
+        """Shut down the bus this object opened; a failure is one line and shutdown_error."""
+        bus, self._bus = self._bus, None
+        if bus is None or self._given_bus is not None:
+            return
+        try:
+            bus.shutdown()
+        except Exception as error:  # noqa: BLE001 - any driver error; the run is complete
+            self.shutdown_error = f"{type(error).__name__}: {error}"
+            print(
+                f"ldw-demo: shutting down CAN interface {self.interface_used!r} channel "
+                f"{self.channel_used!r} failed ({self.shutdown_error}); the run's frames were "
+                f"sent and logged",
+                file=self._warn if self._warn is not None else sys.stderr,
+                flush=True,
+            )
 
     def _open(self) -> can.BusABC:
         try:
             return can.Bus(interface=self.interface, channel=self.channel)
-        except OPEN_ERRORS as error:
+        except Exception as error:  # noqa: BLE001 - OPEN_ERRORS and whatever a backend raises
             if not self._fallback:
                 raise
             line = fallback_message(self.interface, self.channel, error)
@@ -143,7 +169,7 @@ class CanOutput:
         msg.is_rx = False
         try:
             self._bus.send(msg, timeout=SEND_TIMEOUT_S)
-        except SEND_ERRORS as error:
+        except Exception as error:  # noqa: BLE001 - SEND_ERRORS and whatever a backend raises
             self.counts.failed += 1
             text = f"{type(error).__name__}: {error}"
             if self.counts.first_error is None:

@@ -141,7 +141,8 @@ def run(
             )
         )
         _drive(segments, pipeline, _Outputs(can_out, video), options, cycle_s, bar, collected)
-        can_info = _can_info(can_out, options, out, cycle_s)
+    # after the bus is shut down, so a failing shutdown is reported, never a lost run
+    can_info = _can_info(can_out, options, out, cycle_s)
     summaries = [
         evaluate_segment(
             seg,
@@ -220,6 +221,7 @@ def _can_info(can_out: CanOutput, options: RunOptions, out: Path, cycle_s: float
         "frames_failed": counts.failed,
         "first_failure": counts.first_error,
         "last_failure": counts.last_error,
+        "shutdown_error": can_out.shutdown_error,
         "log": str(out / CAN_LOG_NAME),
         "dbc": "ldw_demo/ldw.dbc",
         "cycle_time_ms": cycle_s * 1000.0,
