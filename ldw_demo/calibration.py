@@ -61,6 +61,10 @@ UNIT_HEIGHT_M = 1.0
 # Accepted vehicle and paint widths (m): pyroneld.vehicle.VehicleParams' track range, and
 # up to 0.5 m of paint (MUTCD 3A.05 wide lines are 8 in.; road-works lines wider still).
 TRACK_WIDTH_RANGE_M = (0.5, 3.0)
+# Plausible camera mounts and images: a car's or truck's windscreen camera, a camera image a
+# frame buffer can hold; values beyond these are typos or hostile files, not cameras.
+MAX_MOUNT_HEIGHT_M = 10.0
+MAX_IMAGE_SIDE_PX = 16384
 MARKING_WIDTH_RANGE_M = (0.0, 0.5)
 
 _CAMERA_KEYS = {
@@ -150,6 +154,8 @@ def _read(path: Path) -> dict[str, Any]:
         text = path.read_text(encoding="utf-8")
     except OSError as error:
         raise CalibrationError(f"{path}: cannot read the calibration file ({error})") from None
+    except UnicodeDecodeError as error:
+        raise CalibrationError(f"{path}: not UTF-8 text ({error})") from None
     if suffix == ".toml":
         try:
             import tomllib
@@ -159,11 +165,15 @@ def _read(path: Path) -> dict[str, Any]:
             ) from None
         try:
             return tomllib.loads(text)
+        except RecursionError:
+            raise CalibrationError(f"{path}: nested too deeply") from None
         except tomllib.TOMLDecodeError as error:
             raise CalibrationError(f"{path}: not valid TOML ({error})") from None
     if suffix == ".json":
         try:
             data = json.loads(text)
+        except RecursionError:
+            raise CalibrationError(f"{path}: nested too deeply") from None
         except json.JSONDecodeError as error:
             raise CalibrationError(f"{path}: not valid JSON ({error})") from None
         if not isinstance(data, dict):
@@ -173,9 +183,22 @@ def _read(path: Path) -> dict[str, Any]:
 
 
 def _number(path: Path, section: str, key: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise CalibrationError(f"{path}: [{section}] {key} must be a number, got {value!r}")
+    # an int beyond the float range (10**400) is not a usable number either
+    usable = not isinstance(value, bool) and (
+        (isinstance(value, float) and math.isfinite(value))
+        or (isinstance(value, int) and abs(value) <= _MAX_INT)
+    )
+    if not usable:
+        shown = (
+            f"an integer of {len(str(abs(value)))} digits"
+            if isinstance(value, int)
+            else repr(value)
+        )
+        raise CalibrationError(f"{path}: [{section}] {key} must be a number, got {shown}")
     return float(value)
+
+
+_MAX_INT = 10**15
 
 
 def parse_calibration(data: dict[str, Any], path: Path = Path("<calibration>")) -> Calibration:
@@ -216,6 +239,17 @@ def parse_calibration(data: dict[str, Any], path: Path = Path("<calibration>")) 
     width, height = num("image_width_px"), num("image_height_px")
     if not (width.is_integer() and height.is_integer()):
         raise CalibrationError(f"{path}: [camera] image size must be whole pixels")
+    # the lower bounds (a positive size, a camera above the road) are CameraModel's checks
+    if width > MAX_IMAGE_SIDE_PX or height > MAX_IMAGE_SIDE_PX:
+        raise CalibrationError(
+            f"{path}: [camera] image_width_px and image_height_px must be at most "
+            f"{MAX_IMAGE_SIDE_PX} px, got {width:g}x{height:g}"
+        )
+    if "mount_height_m" in cam and num("mount_height_m") > MAX_MOUNT_HEIGHT_M:
+        raise CalibrationError(
+            f"{path}: [camera] mount_height_m must be at most {MAX_MOUNT_HEIGHT_M:g} m, "
+            f"got {num('mount_height_m')}"
+        )
     try:
         camera = CameraModel(
             width=int(width),

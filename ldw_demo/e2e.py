@@ -48,6 +48,8 @@ class E2EStatus(Enum):
     REPEATED = "repeated"
     WRONG_SEQUENCE = "wrong_sequence"
     NOT_PROTECTED = "not_protected"
+    WRONG_LENGTH = "wrong_length"  # the data length is not the DBC's (a wrong DLC)
+    UNKNOWN_ID = "unknown_id"  # not a message of the DBC
 
     @property
     def passed(self) -> bool:
@@ -139,9 +141,14 @@ class E2EReceiver:
         self._last.clear()
 
     def check(self, frame_id: int, data: bytes) -> E2EStatus:
-        msg = self.db.get_message_by_frame_id(frame_id)
+        try:
+            msg = self.db.get_message_by_frame_id(frame_id)
+        except KeyError:
+            return E2EStatus.UNKNOWN_ID
         if msg.autosar is None or msg.autosar.e2e is None:
             return E2EStatus.NOT_PROTECTED
+        if len(data) != msg.length:
+            return E2EStatus.WRONG_LENGTH
         if not check_profile2_crc(bytes(data), msg):
             return E2EStatus.WRONG_CRC
         decoded = msg.decode(bytes(data), decode_choices=False)

@@ -25,7 +25,15 @@ from pathlib import Path
 if __package__ in (None, ""):  # run as a script in the guest: make `vcan_vm` importable
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from vcan_vm.job import CANDUMP, CAPTURE_FILES, PYTHON_CAN, GuestResult, Job, StepResult  # noqa: E402
+from vcan_vm.job import (  # noqa: E402
+    CANDUMP,
+    CAPTURE_FILES,
+    PYTHON_CAN,
+    GuestResult,
+    Job,
+    JobError,
+    StepResult,
+)
 from vcan_vm.procnet import interface_counter, receivers_on  # noqa: E402
 
 #: How often the waits poll /proc and the capture files (s); a latency, not a limit.
@@ -192,7 +200,17 @@ def main(argv: list[str]) -> int:
     if len(argv) != 2:
         print("usage: guest_runner.py JOB.json", file=sys.stderr)
         return 2
-    job = Job.read(Path(argv[1]))
+    try:
+        job = Job.read(Path(argv[1]))
+    except JobError as error:
+        # result.json still reaches the host: next to the job file, its results folder
+        result = GuestResult(kernel_release=os.uname().release, error=f"JobError: {error}")
+        say(f"FAILED: {result.error}")
+        try:
+            result.write(Path(argv[1]).parent)
+        except OSError:
+            pass
+        return 2
     result = GuestResult(kernel_release=os.uname().release, uptime_start_s=uptime_s())
     say(f"kernel {result.kernel_release}, started at uptime {result.uptime_start_s:.1f} s")
     try:

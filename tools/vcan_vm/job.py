@@ -8,7 +8,7 @@ every path in them means the same file on both sides.
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -56,9 +56,69 @@ class Job:
 
     @staticmethod
     def read(path: Path) -> Job:
-        raw: dict[str, Any] = json.loads(path.read_text())
-        raw["timeouts"] = Timeouts(**raw.get("timeouts", {}))
-        return Job(**raw)
+        """The job of ``path``; :class:`JobError` names what is missing or of the wrong type."""
+        try:
+            raw = json.loads(path.read_bytes())
+        except (OSError, ValueError, RecursionError) as error:
+            raise JobError(
+                f"{path}: cannot read the job ({type(error).__name__}: {error})"
+            ) from None
+        return Job.from_dict(raw, path)
+
+    @staticmethod
+    def from_dict(raw: Any, path: Path | str = "<job>") -> Job:
+        if not isinstance(raw, dict):
+            raise JobError(f"{path}: the job must be a JSON object")
+        known = {f.name for f in fields(Job)}
+        unknown = sorted(set(raw) - known)
+        missing = sorted(
+            f.name for f in fields(Job) if f.name not in raw and f.name not in ("env", "timeouts")
+        )
+        if unknown or missing:
+            raise JobError(f"{path}: unknown keys {unknown}, missing keys {missing}")
+        for key in ("results_dir", "channel", "python", "receiver_script"):
+            if not isinstance(raw[key], str) or not raw[key] or "\0" in raw[key]:
+                raise JobError(f"{path}: {key} must be a non-empty string, got {raw[key]!r}")
+        if not _is_argv(raw["command"]):
+            raise JobError(f"{path}: command must be a non-empty list of strings")
+        if not isinstance(raw["setup"], list) or not all(_is_argv(a) for a in raw["setup"]):
+            raise JobError(f"{path}: setup must be a list of non-empty lists of strings")
+        env = raw.get("env", {})
+        if not isinstance(env, dict) or not all(
+            isinstance(k, str) and isinstance(v, str) and k and "=" not in k and "\0" not in k + v
+            for k, v in env.items()
+        ):
+            raise JobError(f"{path}: env must map variable names to strings")
+        limits = raw.get("timeouts", {})
+        names = {f.name for f in fields(Timeouts)}
+        if not isinstance(limits, dict) or set(limits) - names:
+            raise JobError(f"{path}: timeouts must be an object with keys from {sorted(names)}")
+        for key, value in limits.items():
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, int | float)
+                or not 0 < value <= MAX_TIMEOUT_S
+            ):
+                raise JobError(
+                    f"{path}: timeouts.{key} must be in (0, {MAX_TIMEOUT_S:g}] s, got {value!r}"
+                )
+        return Job(**{**raw, "env": dict(env), "timeouts": Timeouts(**limits)})
+
+
+#: Longest any guest-side limit may be (s): a VM run is bounded by the host's own timeout.
+MAX_TIMEOUT_S = 3600.0
+
+
+class JobError(ValueError):
+    """job.json cannot be used (unreadable, not JSON, a key missing or of the wrong type)."""
+
+
+def _is_argv(value: Any) -> bool:
+    return (
+        isinstance(value, list)
+        and len(value) > 0
+        and all(isinstance(a, str) and "\0" not in a for a in value)
+    )
 
 
 @dataclass
