@@ -130,8 +130,8 @@ C = [
     Mutant(
         "F02",
         "r instead of r^2 in the curve test",
-        "*r2 = (cxy * cxy) / (vx * vy);",
-        "*r2 = fabsf(cxy) / sqrtf(vx * vy);",
+        "float q = (cxy * cxy) / (vx * vy);",
+        "float q = fabsf(cxy) / sqrtf(vx * vy);",
     ),
     Mutant(
         "F03",
