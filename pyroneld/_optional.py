@@ -6,7 +6,7 @@ into extras named after what they are for (pyproject.toml, ``[project.optional-d
 ``io``       OpenCV and Pillow: CULane clips, probability-map PNGs, video files
 ``metrics``  ``io`` plus SciPy: the papers' lane-IoU metric (masks, Hungarian matching)
 ``tools``    ``metrics`` plus Matplotlib and tqdm: ``pyroneld track/eval/bench``, plots, synth
-``video``    OpenCV: annotated MP4 output
+``video``    OpenCV and PyAV: annotated MP4 output (H.264)
 ``ldw``      ``tools`` plus python-can and cantools: the ``ldw-demo`` application
 ``test``     all of the above plus the test and packaging tools
 

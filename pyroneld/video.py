@@ -4,14 +4,20 @@ Tracked lanes (the tracker's ``lane.polyline()``), the raw network lanes (the or
 prob2lines baseline, :func:`pyroneld.baseline.original_lanes`) and the ground truth
 (``.lines.txt``) in distinct colours, with a legend. Tracked and raw lanes are in map
 pixels and are scaled to camera pixels (CULane maps are the camera frame resized:
-spec section 5); ground truth is already in camera pixels. Written with OpenCV's
-``VideoWriter`` (MPEG-4 part 2, ``mp4v``, which the opencv-python wheels always carry).
+spec section 5); ground truth is already in camera pixels.
+
+:class:`Mp4Writer` is the one MP4 writer of the package (the LDW demo's overlay video builds on
+it too). It writes H.264 (yuv420p) with PyAV, which browsers and code hosts' previews play;
+when PyAV is not installed it says so in one line and writes MPEG-4 Part 2 (``mp4v``) with
+OpenCV's ``VideoWriter`` instead, which every opencv-python build carries.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Sequence
+from fractions import Fraction
 from pathlib import Path
 from types import TracebackType
 from typing import Any, TypeVar
@@ -19,14 +25,15 @@ from typing import Any, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld._optional import require
+from pyroneld._optional import MissingDependencyError, require
 from pyroneld.culane import CULANE_CAMERA_SIZE, Frame, ImageSize
 
 cv2 = require("cv2", "video")
 
 __all__ = [
     "DEFAULT_FPS",
-    "FOURCC",
+    "FALLBACK_FOURCC",
+    "H264_CODEC",
     "RAW_COLOUR",
     "TRACKED_COLOUR",
     "TRUTH_COLOUR",
@@ -35,18 +42,23 @@ __all__ = [
     "annotate_frame",
 ]
 
-#: Codec of the MP4 container: MPEG-4 part 2, encodable by every opencv-python build.
-FOURCC = "mp4v"
+#: The codec written with PyAV: H.264 in 4:2:0 (what browsers decode), default quality.
+H264_CODEC = "h264"
+H264_PIXEL_FORMAT = "yuv420p"
+#: The codec written with OpenCV when PyAV is missing: MPEG-4 Part 2, in every opencv-python.
+FALLBACK_FOURCC = "mp4v"
 #: Playback rate. The CULane sample keeps every 30th frame of its 30 fps drive, so the
 #: clip's real rate is 1 fps; a faster default makes it watchable.
 DEFAULT_FPS = 5.0
-#: Colours in OpenCV's BGR order: tracked lanes red, raw network lanes yellow, truth green.
-TRACKED_COLOUR = (0, 0, 255)
-RAW_COLOUR = (0, 220, 255)
-TRUTH_COLOUR = (0, 200, 0)
+#: Colours in OpenCV's BGR order, from the Okabe-Ito palette, which readers with any common
+#: colour-vision deficiency tell apart: tracked lanes orange (230, 159, 0), raw network lanes
+#: reddish purple (204, 121, 167), ground truth sky blue (86, 180, 233).
+TRACKED_COLOUR = (0, 159, 230)
+RAW_COLOUR = (167, 121, 204)
+TRUTH_COLOUR = (233, 180, 86)
 #: Tracked-lane thickness in camera pixels per 1000 px of frame width (4 px on CULane's
 #: 1640). The raw lanes are drawn twice and the truth three times as thick, under it, so
-#: coinciding lanes show as nested stripes: green, then yellow, then red.
+#: coinciding lanes show as nested stripes: blue, then purple, then orange.
 _THICKNESS_PER_1000_PX = 2.5
 _RAW_THICKNESS_FACTOR = 2
 _TRUTH_THICKNESS_FACTOR = 3
@@ -134,12 +146,23 @@ def annotate_frame(
 _Writer = TypeVar("_Writer", bound="Mp4Writer")
 
 
+def _load_av() -> Any:
+    """PyAV, or None (after one line on stderr) when the ``video`` extra's PyAV is missing."""
+    try:
+        return require("av", "video")
+    except MissingDependencyError as error:
+        print(f"pyroneld: {error}; writing MPEG-4 Part 2 ({FALLBACK_FOURCC}) instead", file=sys.stderr)
+        return None
+
+
 class Mp4Writer:
     """An MP4 being written image by image (BGR uint8); use as a context manager.
 
-    The file is opened with the first image (its folder is created) and has that image's size;
-    later images of another size are resized to it. ``pyroneld track --video`` builds on it
-    (:class:`AnnotatedVideo`), and so does the LDW demo's overlay video.
+    The file is opened with the first image (its folder is created) and has that image's size
+    (rounded up to even numbers with black, as 4:2:0 needs); later images of another size are
+    resized to it. H.264 with PyAV, or ``mp4v`` with OpenCV when PyAV is not installed (see the
+    module docstring). ``pyroneld track --video`` builds on it (:class:`AnnotatedVideo`), and so
+    does the LDW demo's overlay video.
 
     Parameters
     ----------
@@ -152,6 +175,8 @@ class Mp4Writer:
     ----------
     frames_written : int
         Images written so far.
+    codec : str or None
+        ``"h264"`` or ``"mp4v"``, once the first image is written.
     """
 
     def __init__(self, path: str | os.PathLike[str], fps: float = DEFAULT_FPS) -> None:
@@ -160,8 +185,12 @@ class Mp4Writer:
         self.path = Path(path)
         self.fps = fps
         self.frames_written = 0
-        self._writer: Any = None  # cv2.VideoWriter once the first frame is written
-        self._size: tuple[int, int] | None = None
+        self.codec: str | None = None
+        self._av: Any = None  # the PyAV module when writing H.264
+        self._container: Any = None  # av container, or a cv2.VideoWriter, once opened
+        self._stream: Any = None  # the av video stream (None with OpenCV)
+        self._size: tuple[int, int] | None = None  # the images' (width, height)
+        self._padded: tuple[int, int] | None = None  # the video's (width, height), even
 
     def __enter__(self: _Writer) -> _Writer:
         return self
@@ -174,29 +203,57 @@ class Mp4Writer:
     ) -> None:
         self.close()
 
+    def _open(self, width: int, height: int) -> None:
+        self._size = (width, height)
+        self._padded = (width + width % 2, height + height % 2)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        av = self._av = _load_av()
+        if av is not None:
+            container = av.open(str(self.path), mode="w")
+            stream = container.add_stream(H264_CODEC, rate=Fraction(self.fps).limit_denominator(1001))
+            stream.width, stream.height = self._padded
+            stream.pix_fmt = H264_PIXEL_FORMAT
+            self._container, self._stream, self.codec = container, stream, H264_CODEC
+            return
+        writer = cv2.VideoWriter(
+            str(self.path), cv2.VideoWriter.fourcc(*FALLBACK_FOURCC), self.fps, self._padded
+        )
+        if not writer.isOpened():
+            raise OSError(f"{self.path}: OpenCV cannot open an {FALLBACK_FOURCC} video for writing")
+        self._container, self.codec = writer, FALLBACK_FOURCC
+
     def write_image(self, image: Image) -> None:
         """Append one BGR image."""
-        if self._writer is None:
-            self._size = (image.shape[1], image.shape[0])
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            writer = cv2.VideoWriter(
-                str(self.path), cv2.VideoWriter.fourcc(*FOURCC), self.fps, self._size
-            )
-            if not writer.isOpened():
-                raise OSError(f"{self.path}: OpenCV cannot open an {FOURCC} video for writing")
-            self._writer = writer
+        if self._container is None:
+            self._open(image.shape[1], image.shape[0])
+        assert self._size is not None and self._padded is not None
         if (image.shape[1], image.shape[0]) != self._size:
             image = np.asarray(
                 cv2.resize(image, self._size, interpolation=cv2.INTER_AREA), np.uint8
             )
-        self._writer.write(image)
+        if self._padded != self._size:
+            padded = np.zeros((self._padded[1], self._padded[0], 3), np.uint8)
+            padded[: image.shape[0], : image.shape[1]] = image
+            image = padded
+        if self._stream is None:
+            self._container.write(image)
+        else:
+            frame = self._av.VideoFrame.from_ndarray(np.ascontiguousarray(image), format="bgr24")
+            for packet in self._stream.encode(frame):
+                self._container.mux(packet)
         self.frames_written += 1
 
     def close(self) -> None:
         """Finish the file (idempotent)."""
-        if self._writer is not None:
-            self._writer.release()
-            self._writer = None
+        if self._container is None:
+            return
+        if self._stream is None:
+            self._container.release()
+        else:
+            for packet in self._stream.encode():  # flush the encoder's delayed frames
+                self._container.mux(packet)
+            self._container.close()
+        self._container = self._stream = None
 
 
 class AnnotatedVideo(Mp4Writer):
