@@ -1,8 +1,9 @@
 """The ``pyroneld`` command: track a clip, evaluate methods on a dataset, benchmark the core.
 
-``pyroneld track CLIP_DIR --out lanes.json [--preset P] [--video out.mp4]``
-    Run a tracker over a clip in frame order; write ``{frame: [[[x, y], ...], ...]}``
-    (map pixels, left lane first) and optionally an annotated MP4.
+``pyroneld track CLIP_DIR --out lanes.json [--preset P] [--video out.mp4] [--lines-out DIR]``
+    Run a tracker over a clip in frame order; write lanes.json (every lane with its side and
+    CULane slot, map pixels, the map and image sizes: :func:`pyroneld.tracking.write_lanes_json`),
+    optionally an annotated MP4 (H.264) and CULane ``.lines.txt`` files in image pixels.
 ``pyroneld eval DATA_DIR [--methods original,roneld,roneldv2] [--ablate KNOB=V1,V2 ...]``
     The papers' tables (accuracy at IoU 0.3 / 0.4 / 0.5 and precision) over every clip
     under DATA_DIR, printed and saved as CSV, JSON and PNG plots in ``--out``;
@@ -27,7 +28,13 @@ from pyroneld.config import PRESETS
 from pyroneld.errors import InvalidInputError
 from pyroneld.methods import all_methods
 from pyroneld.tracker import Tracker
-from pyroneld.tracking import ClipReader, tracked_lanes, write_lanes_json
+from pyroneld.tracking import (
+    ClipReader,
+    TrackedFrame,
+    slotted_lanes,
+    write_culane_lines,
+    write_lanes_json,
+)
 from pyroneld.video import DEFAULT_FPS, AnnotatedVideo
 
 __all__ = ["EXIT_NOTHING_PROCESSED", "EXIT_OK", "EXIT_USAGE", "build_parser", "main"]
@@ -99,6 +106,11 @@ def build_parser() -> argparse.ArgumentParser:
     track.add_argument("--out", required=True, metavar="LANES_JSON", help="lanes output file")
     track.add_argument("--preset", choices=presets, default="roneldv2", help="tracker preset")
     track.add_argument("--video", metavar="MP4", help="also write an annotated MP4")
+    track.add_argument(
+        "--lines-out",
+        metavar="DIR",
+        help="also write CULane FRAME.lines.txt files (image pixels) into DIR",
+    )
     track.add_argument(
         "--fps", type=_positive_float, default=DEFAULT_FPS, help="MP4 frame rate (%(default)s)"
     )
@@ -173,7 +185,7 @@ def _track(args: argparse.Namespace) -> int:
         _warn(f"{reader.clip_dir}: no probability maps (*_avg.png) in this folder")
         return EXIT_NOTHING_PROCESSED
     tracker = Tracker(preset=args.preset)
-    lanes = {}
+    lanes: dict[str, TrackedFrame] = {}
     video = AnnotatedVideo(args.video, fps=args.fps) if args.video else None
     try:
         for item in reader:
@@ -182,10 +194,13 @@ def _track(args: argparse.Namespace) -> int:
             except InvalidInputError as error:
                 reader.reject(item, error)
                 continue
-            lanes[item.frame.name] = tracked_lanes(result)
+            tracked = TrackedFrame(
+                tuple(slotted_lanes(result)), item.map_size, item.frame.camera_size
+            )
+            lanes[item.frame.name] = tracked
             if video is not None:
                 raw = original_lanes(item.maps, item.frame.exist, item.frame.camera_size)
-                video.add(item.frame, item.map_size, lanes[item.frame.name], raw)
+                video.add(item.frame, item.map_size, [lane.points for lane in tracked.lanes], raw)
     finally:
         if video is not None:
             video.close()
@@ -193,13 +208,16 @@ def _track(args: argparse.Namespace) -> int:
     if not lanes:
         _warn(f"{reader.clip_dir}: no frame could be processed")
         return EXIT_NOTHING_PROCESSED
-    out = write_lanes_json(args.out, lanes)
+    out = write_lanes_json(args.out, lanes, preset=args.preset)
     print(
         f"{out}: {len(lanes)} frames tracked ({args.preset}), "
         f"{len(reader.issues)} skipped for a bad file"
     )
     if video is not None:
-        print(f"{video.path}: {video.frames_written} annotated frames")
+        print(f"{video.path}: {video.frames_written} annotated frames ({video.codec})")
+    if args.lines_out:
+        files = write_culane_lines(args.lines_out, lanes)
+        print(f"{args.lines_out}: {len(files)} CULane .lines.txt files (image pixels)")
     return EXIT_OK
 
 

@@ -5,9 +5,15 @@ decodes each frame's maps, and skips a frame whose files are missing, corrupt or
 different size, recording one message per skipped frame that names the file. Dataset runs
 (:mod:`pyroneld.evaluate`), ``pyroneld track`` and the benchmark all read clips through it.
 
-:func:`tracked_lanes` turns a tracker result into the lanes the metric and ``lanes.json``
-use (left lane first, ``lane.polyline()`` in map pixels), and :func:`write_lanes_json`
-writes ``{frame: [[[x, y], ...], ...]}``.
+:func:`tracked_lanes` turns a tracker result into the lanes the metric uses (left lane first,
+``lane.polyline()`` in map pixels). :func:`slotted_lanes` gives each lane its CULane slot too,
+and the two outputs of ``pyroneld track`` are written over such lists of lanes (today the ego
+pair; every tracked lane once the tracker reports more):
+
+- :func:`write_lanes_json`: ``lanes.json``, schema :data:`LANES_SCHEMA` (see its docstring),
+  in map pixels with the map and image sizes recorded;
+- :func:`write_culane_lines`: one CULane ``.lines.txt`` per frame in image pixels, lanes in slot
+  order, which the CULane evaluators (and :func:`pyroneld.detections.read_culane_lines`) read.
 """
 
 from __future__ import annotations
@@ -23,15 +29,22 @@ import numpy.typing as npt
 
 from pyroneld import culane
 from pyroneld._core import Result
+from pyroneld.detections import CULANE_LINES_SUFFIX, CULANE_SLOT_NAMES
 from pyroneld.errors import InvalidInputError
 
 __all__ = [
+    "EGO_SLOTS",
     "JSON_DECIMALS",
+    "LANES_SCHEMA",
     "ClipFrame",
     "ClipReader",
+    "SlottedLane",
+    "TrackedFrame",
     "frame_names",
     "lanes_as_lists",
+    "slotted_lanes",
     "tracked_lanes",
+    "write_culane_lines",
     "write_lanes_json",
 ]
 
@@ -40,6 +53,14 @@ MAP_SUFFIX = "_avg.png"
 #: Decimals kept for lane coordinates in ``lanes.json``: 1/1000 px, far below the metric's
 #: rounding to whole pixels (spec section 4).
 JSON_DECIMALS = 3
+
+#: Schema of ``lanes.json``; the number changes whenever a reader would need to.
+LANES_SCHEMA = "pyroneld.lanes/2"
+#: CULane slots of the tracker's ego pair (``result.lanes[0]`` left, ``[1]`` right), indices
+#: into :data:`pyroneld.detections.CULANE_SLOT_NAMES`.
+EGO_SLOTS = (1, 2)
+#: Decimals kept for image-pixel coordinates in ``.lines.txt`` files.
+LINES_DECIMALS = 2
 
 LanePoints = npt.NDArray[np.floating]
 
@@ -162,6 +183,59 @@ def tracked_lanes(result: Result) -> list[LanePoints]:
     return [lane.polyline() for lane in result.lanes if lane is not None]
 
 
+@dataclass(frozen=True, eq=False)
+class SlottedLane:
+    """One tracked lane: its CULane slot and its polyline in map pixels.
+
+    Attributes
+    ----------
+    slot : int
+        0 far-left, 1 ego-left, 2 ego-right, 3 far-right
+        (:data:`pyroneld.detections.CULANE_SLOT_NAMES`).
+    points : numpy.ndarray
+        (N, 2) (x, y) map pixels, as ``lane.polyline()`` gives them.
+    """
+
+    slot: int
+    points: LanePoints
+
+    @property
+    def side(self) -> str:
+        """``"left"`` or ``"right"`` of the vehicle."""
+        return "left" if self.slot < len(CULANE_SLOT_NAMES) // 2 else "right"
+
+    @property
+    def slot_name(self) -> str:
+        """E.g. ``"ego-left"``."""
+        return CULANE_SLOT_NAMES[self.slot]
+
+
+@dataclass(frozen=True, eq=False)
+class TrackedFrame:
+    """A frame's tracked lanes (left to right) and the sizes that place them in the image."""
+
+    lanes: tuple[SlottedLane, ...]
+    map_size: culane.ImageSize
+    image_size: culane.ImageSize
+
+
+def slotted_lanes(result: Result) -> list[SlottedLane]:
+    """A tracker result's present lanes with their slots, left to right."""
+    return [
+        SlottedLane(slot, lane.polyline())
+        for slot, lane in zip(EGO_SLOTS, result.lanes, strict=True)
+        if lane is not None
+    ]
+
+
+def _image_points(lane: SlottedLane, frame: TrackedFrame) -> npt.NDArray[np.float64]:
+    scale = (
+        frame.image_size.width / frame.map_size.width,
+        frame.image_size.height / frame.map_size.height,
+    )
+    return np.asarray(lane.points, dtype=np.float64).reshape(-1, 2) * np.asarray(scale)
+
+
 def lanes_as_lists(lanes: Sequence[LanePoints]) -> list[list[list[float]]]:
     """Lanes as nested lists ``[[[x, y], ...], ...]`` rounded to :data:`JSON_DECIMALS`."""
     return [
@@ -170,17 +244,37 @@ def lanes_as_lists(lanes: Sequence[LanePoints]) -> list[list[list[float]]]:
     ]
 
 
+def _size(size: culane.ImageSize) -> dict[str, int]:
+    return {"width": int(size.width), "height": int(size.height)}
+
+
 def write_lanes_json(
-    path: str | os.PathLike[str], lanes: Mapping[str, Sequence[LanePoints]]
+    path: str | os.PathLike[str], frames: Mapping[str, TrackedFrame], **meta: object
 ) -> Path:
-    """Write ``{frame: [[[x, y], ...], ...]}`` (map pixels, left lane first) to ``path``.
+    """Write ``lanes.json``: every frame's lanes, each with its side and slot, in map pixels.
+
+    The file is one JSON object::
+
+        {"schema": "pyroneld.lanes/2",
+         "coordinates": "map pixels: x right, y down, origin top left of the map",
+         ...meta (e.g. "preset")...,
+         "frames": {"00000": {"map_size": {"width": 820, "height": 295},
+                              "image_size": {"width": 1640, "height": 590},
+                              "lanes": [{"slot": 1, "slot_name": "ego-left", "side": "left",
+                                         "points": [[x, y], ...]}, ...]}, ...}}
+
+    A point in image pixels is ``(x * image.width / map.width, y * image.height / map.height)``
+    (CULane's maps are the camera frame resized). Lanes run left to right; a lane that is not
+    tracked is absent, and the others keep their slots.
 
     Parameters
     ----------
     path : path-like
         The output file; its folder is created.
-    lanes : mapping
-        Frame stem -> that frame's lanes (as from :func:`tracked_lanes`).
+    frames : mapping
+        Frame stem -> :class:`TrackedFrame`.
+    **meta
+        Further top-level entries (JSON-serialisable).
 
     Returns
     -------
@@ -189,10 +283,57 @@ def write_lanes_json(
     """
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
+    head = {
+        "schema": LANES_SCHEMA,
+        "coordinates": "map pixels: x right, y down, origin top left of the map",
+        **meta,
+    }
     # one frame per line: readable, and still a plain JSON object
-    rows = [
-        f"{json.dumps(name)}: {json.dumps(lanes_as_lists(frame_lanes))}"
-        for name, frame_lanes in lanes.items()
-    ]
-    out.write_text("{\n" + ",\n".join(rows) + "\n}\n", encoding="utf-8")
+    rows = []
+    for name, frame in frames.items():
+        entry = {
+            "map_size": _size(frame.map_size),
+            "image_size": _size(frame.image_size),
+            "lanes": [
+                {
+                    "slot": lane.slot,
+                    "slot_name": lane.slot_name,
+                    "side": lane.side,
+                    "points": lanes_as_lists([lane.points])[0],
+                }
+                for lane in frame.lanes
+            ],
+        }
+        rows.append(f"{json.dumps(name)}: {json.dumps(entry)}")
+    text = json.dumps(head, indent=1)[:-2] + ',\n "frames": {\n' + ",\n".join(rows) + "\n}}\n"
+    out.write_text(text, encoding="utf-8")
     return out
+
+
+def write_culane_lines(directory: str | os.PathLike[str], frames: Mapping[str, TrackedFrame]) -> list[Path]:
+    """Write one CULane ``.lines.txt`` per frame into ``directory`` (created), in image pixels.
+
+    Each file holds one lane per line, ``x y x y ...`` bottom to top, the lanes in slot order
+    with empty slots skipped, as SCNN's ``prob2lines`` writes them: the CULane evaluators read
+    it, and :func:`pyroneld.detections.read_culane_lines` with the frame's existence flags
+    gives the slots back. A frame without lanes gets an empty file (the evaluators count its
+    ground-truth lanes as missed).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, in frame order.
+    """
+    root = Path(directory)
+    written = []
+    for name, frame in frames.items():
+        lines = []
+        for lane in sorted(frame.lanes, key=lambda item: item.slot):
+            points = _image_points(lane, frame)
+            points = points[np.argsort(-points[:, 1], kind="stable")]
+            lines.append(" ".join(f"{x:.{LINES_DECIMALS}f} {y:.{LINES_DECIMALS}f}" for x, y in points))
+        file = root / (name + CULANE_LINES_SUFFIX)
+        file.parent.mkdir(parents=True, exist_ok=True)
+        file.write_text("".join(line + "\n" for line in lines), encoding="utf-8")
+        written.append(file)
+    return written

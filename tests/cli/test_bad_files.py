@@ -91,7 +91,7 @@ def test_track_skips_the_bad_frame_and_goes_on(
     captured = capsys.readouterr()
     assert str(bad_path) in captured.err and message in captured.err
     assert "1 skipped for a bad file" in captured.out
-    assert list(json.loads(out.read_text())) == list(kit.STANDARD_TRUTH)
+    assert list(json.loads(out.read_text())["frames"]) == list(kit.STANDARD_TRUTH)
 
 
 def test_a_malformed_text_file_names_the_file(

@@ -1,4 +1,5 @@
-"""``pyroneld track``: lanes.json in map pixels, left lane first, and the annotated MP4."""
+"""``pyroneld track``: lanes.json (map pixels, every lane's side and slot, the sizes), CULane
+``.lines.txt`` export in image pixels, and the annotated MP4 (H.264, or mp4v without PyAV)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ import numpy as np
 import pytest
 
 from pyroneld.cli import main
+from pyroneld.detections import read_culane_lines
+from pyroneld.tracking import LANES_SCHEMA
 from pyroneld.video import RAW_COLOUR, TRACKED_COLOUR, TRUTH_COLOUR
 
 #: Polyline points lie on the ridge's centre line to within this (px): the maps are 8-bit
@@ -29,12 +32,20 @@ def test_lanes_json_holds_each_frame_left_lane_first(
     clip = make_clip(tmp_path / "clip")
     out = tmp_path / "lanes.json"
     assert main(["track", str(clip), "--out", str(out), "--no-progress"]) == 0
-    lanes = json.loads(out.read_text())
+    doc = json.loads(out.read_text())
+    assert doc["schema"] == LANES_SCHEMA and doc["preset"] == "roneldv2"
+    lanes = doc["frames"]
     assert list(lanes) == list(kit.STANDARD_TRUTH)  # every frame, in frame order
-    for name, frame_lanes in lanes.items():
-        assert len(frame_lanes) == 2, name
+    for name, entry in lanes.items():
+        assert entry["map_size"] == {"width": kit.MAP_W, "height": kit.MAP_H}
+        assert entry["image_size"] == {"width": kit.CAMERA_W, "height": kit.CAMERA_H}
+        frame_lanes = entry["lanes"]
+        assert [(lane["side"], lane["slot"], lane["slot_name"]) for lane in frame_lanes] == [
+            ("left", 1, "ego-left"),
+            ("right", 2, "ego-right"),
+        ], name
         for lane, line in zip(frame_lanes, (kit.LEFT, kit.RIGHT), strict=True):
-            points = np.asarray(lane, dtype=np.float64)
+            points = np.asarray(lane["points"], dtype=np.float64)
             assert points.ndim == 2 and points.shape[1] == 2 and len(points) >= 2
             # map pixels (not camera pixels): on the known line, inside the map
             np.testing.assert_allclose(points[:, 0], line.x_at(points[:, 1]), atol=ON_LINE_PX)
@@ -45,8 +56,40 @@ def test_the_roneld_preset_also_tracks(tmp_path: Path, make_clip, kit: ModuleTyp
     clip = make_clip(tmp_path / "clip")
     out = tmp_path / "lanes.json"
     assert main(["track", str(clip), "--out", str(out), "--preset", "roneld"]) == 0
-    first = np.asarray(json.loads(out.read_text())["00000"][0])
+    first = np.asarray(json.loads(out.read_text())["frames"]["00000"]["lanes"][0]["points"])
     np.testing.assert_allclose(first[:, 0], kit.LEFT.x_at(first[:, 1]), atol=ON_LINE_PX)
+
+
+def test_culane_lines_export_reads_back_in_image_pixels(
+    tmp_path: Path, make_clip, kit: ModuleType
+) -> None:
+    clip = make_clip(tmp_path / "clip")
+    out, lines_dir = tmp_path / "lanes.json", tmp_path / "lines"
+    args = ["track", str(clip), "--out", str(out), "--lines-out", str(lines_dir)]
+    assert main(args + ["--no-progress"]) == 0
+    frames = json.loads(out.read_text())["frames"]
+    assert sorted(p.name for p in lines_dir.iterdir()) == [
+        f"{name}.lines.txt" for name in kit.STANDARD_TRUTH
+    ]
+    for name, entry in frames.items():
+        # both ego slots present: the existence flags give the slots back (SCNN's convention)
+        detected = read_culane_lines(
+            lines_dir / f"{name}.lines.txt", exist=[False, True, True, False]
+        )
+        assert detected.name == name and detected.slots == (1, 2)
+        for lane, line, points in zip(
+            entry["lanes"], (kit.LEFT, kit.RIGHT), detected.lanes, strict=True
+        ):
+            in_map = np.asarray(lane["points"])
+            # the same points, scaled to the camera image (2 decimals), bottom to top
+            expected = in_map[np.argsort(-in_map[:, 1], kind="stable")] * kit.CAMERA_SCALE
+            np.testing.assert_allclose(points, expected, atol=0.01)
+            # in image pixels: on the known line scaled to the camera frame
+            np.testing.assert_allclose(
+                points[:, 0] / kit.CAMERA_SCALE,
+                line.x_at(points[:, 1] / kit.CAMERA_SCALE),
+                atol=ON_LINE_PX,
+            )
 
 
 def _near(pixel: np.ndarray, colour: tuple[int, int, int]) -> bool:
