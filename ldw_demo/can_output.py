@@ -7,6 +7,11 @@ one line on stderr says so and how to create vcan0, and python-can's virtual bus
 so the run still completes. A send that fails mid-run (interface down, transmit buffer full) is
 counted, the run goes on, and the next cycle simply sends again. Every frame that was sent is
 also written, in candump's log format, with python-can's ``can.Logger`` (a ``.log`` file).
+
+A frame is stamped by the output's clock when it is sent. A run paced in real time uses the
+wall clock; one that is not (it computes cycles as fast as it can) uses a
+:class:`SimulatedClock`, which stamps cycle ``k`` at ``t0 + k x cycle``, so the log carries the
+DBC's ``GenMsgCycleTime`` and a replay (``can.MessageSync``) reproduces it.
 """
 
 from __future__ import annotations
@@ -34,6 +39,28 @@ SEND_TIMEOUT_S = 0.01
 OPEN_ERRORS: tuple[type[BaseException], ...] = (OSError, can.CanError, ValueError, ImportError)
 # Errors of a send: python-can wraps them in CanError (CanOperationError); OSError for the rest.
 SEND_ERRORS: tuple[type[BaseException], ...] = (can.CanError, OSError)
+
+
+class SimulatedClock:
+    """The time of the simulated cycle: ``t0 + cycle x cycle_s`` (s, on the Unix epoch).
+
+    ``t0``: the first cycle's time (default: the wall clock when made). Call :meth:`advance`
+    once per cycle; every frame of one cycle carries the same stamp.
+    """
+
+    def __init__(self, cycle_s: float, t0: float | None = None) -> None:
+        if not cycle_s > 0.0:
+            raise ValueError(f"cycle time must be positive, got {cycle_s} s")
+        self.cycle_s = cycle_s
+        self.t0 = time.time() if t0 is None else t0
+        self.cycle = 0
+
+    def __call__(self) -> float:
+        return self.t0 + self.cycle * self.cycle_s
+
+    def advance(self) -> None:
+        """On to the next cycle."""
+        self.cycle += 1
 
 
 @dataclass
@@ -64,7 +91,8 @@ class CanOutput:
 
     ``bus``: an already open bus to use instead of opening one (tests, embedding); it is not
     shut down on exit. ``fallback``: open python-can's virtual bus when the real one fails
-    (otherwise the error propagates). ``warn``: where the fallback line goes.
+    (otherwise the error propagates). ``warn``: where the fallback line goes. ``clock``: what
+    stamps each frame (s): the wall clock, or a :class:`SimulatedClock`.
     """
 
     def __init__(

@@ -25,7 +25,7 @@ from tqdm import tqdm
 
 from ldw_demo import __version__
 from ldw_demo.calibration import write_calibration
-from ldw_demo.can_output import DEFAULT_CHANNEL, DEFAULT_INTERFACE, CanOutput
+from ldw_demo.can_output import DEFAULT_CHANNEL, DEFAULT_INTERFACE, CanOutput, SimulatedClock
 from ldw_demo.codec import LdwCodec
 from ldw_demo.pipeline import LdwPipeline
 from ldw_demo.records import FrameRecord, WarningRecord, record_cycle, warning_records
@@ -86,6 +86,7 @@ class _Outputs:
 
     can_out: CanOutput
     video: VideoWriter | None
+    clock: SimulatedClock | None  # stamps the frames when not paced in real time
 
 
 @dataclass
@@ -119,10 +120,18 @@ def run(
     )
     cycle_s = codec.cycle_time_s
     collected = _Collected()
+    # Paced in real time, frames carry the wall clock; otherwise the simulated cycle's time.
+    clock = None if options.realtime else SimulatedClock(cycle_s)
     # The bus, the video and the progress bar are closed however the loop ends.
     with contextlib.ExitStack() as stack:
         can_out = stack.enter_context(
-            CanOutput(options.interface, options.channel, out / CAN_LOG_NAME, bus=bus)
+            CanOutput(
+                options.interface,
+                options.channel,
+                out / CAN_LOG_NAME,
+                bus=bus,
+                clock=time.time if clock is None else clock,
+            )
         )
         video = None
         if options.video:
@@ -139,7 +148,7 @@ def run(
                 desc="ldw-demo",
             )
         )
-        _drive(segments, pipeline, _Outputs(can_out, video), options, cycle_s, bar, collected)
+        _drive(segments, pipeline, _Outputs(can_out, video, clock), options, cycle_s, bar, collected)
         can_info = _can_info(can_out, options, out, cycle_s)
     summaries = [
         evaluate_segment(
@@ -200,6 +209,8 @@ def _drive(
             collected.warnings.extend(warning_records(cycle, k))
             if outputs.video is not None:
                 outputs.video.write(cycle, fr.image(), seg.name)
+            if outputs.clock is not None:
+                outputs.clock.advance()
             n_cycle += 1
             bar.update(1)
         t_offset += seg.n_frames / seg.fps
@@ -222,6 +233,7 @@ def _can_info(can_out: CanOutput, options: RunOptions, out: Path, cycle_s: float
         "log": str(out / CAN_LOG_NAME),
         "dbc": "ldw_demo/ldw.dbc",
         "cycle_time_ms": cycle_s * 1000.0,
+        "timestamps": "wall clock" if options.realtime else "simulated: t0 + cycle x cycle time",
     }
 
 
