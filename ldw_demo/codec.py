@@ -3,9 +3,15 @@
 :class:`LdwCodec` loads the DBC shipped with the package, keeps one E2E Profile 2 counter per
 message (+1 per frame built, as AUTOSAR's E2E_P02Protect does, whether or not the frame then
 reaches the bus) and turns a cycle's values into ``can.Message`` objects: ``LDW_Status`` and
-one ``LDW_LaneLeft`` / ``LDW_LaneRight`` per side. Values outside a signal's range are
-saturated to it; a missing TLC (not departing) and any TLC beyond the signal's last step are
-sent as the DBC's ``NoCrossing`` value.
+one ``LDW_LaneLeft`` / ``LDW_LaneRight`` per side. Signal names carry their message's name as
+a prefix (``LDW_Status_DLCLeft``), so the DBC merges into a vehicle database without clashes.
+
+Values outside a signal's range are saturated to it; a TLC beyond the signal's last step is
+sent as the DBC's ``NoCrossing`` value. "Not available" has one path: a side whose quality is
+``Unavailable`` (0) has all its estimates dropped, and every estimate that is None is sent as
+its signal's reserved ``NotAvailable`` raw value (the DBC's value tables); so is the lane
+position (offset, width) when both sides are unavailable. A TLC of None with the side available
+means not departing: ``NoCrossing``.
 """
 
 from __future__ import annotations
@@ -25,8 +31,17 @@ from ldw_demo.rules import SystemState
 DBC_NAME = "ldw.dbc"
 STATUS_MESSAGE = "LDW_Status"
 LANE_MESSAGES = {"left": "LDW_LaneLeft", "right": "LDW_LaneRight"}
-# The DBC's name of the TLC value meaning "no crossing predicted" (VAL_ of TLCLeft/TLCRight).
+# The DBC's name of the TLC value meaning "no crossing predicted" (VAL_ of the TLC signals).
 NO_CROSSING = "NoCrossing"
+# The DBC's name of every physical signal's reserved raw value: no estimate.
+NOT_AVAILABLE = "NotAvailable"
+# The quality level of an unavailable side (VAL_ of the Quality signals).
+QUALITY_UNAVAILABLE = 0
+
+
+def signal_name(message: str, signal: str) -> str:
+    """The DBC's name of ``signal`` in ``message``: ``LDW_Status`` + ``DLCLeft``."""
+    return f"{message}_{signal}"
 
 
 def load_database() -> cantools.database.can.Database:
@@ -67,6 +82,11 @@ class LaneValues:
     view_range: float | None
 
 
+def _estimate(value: float | None, available: bool) -> float | None:
+    """The value to send for an estimate: None (NotAvailable) when the side is unavailable."""
+    return float(value) if value is not None and available else None
+
+
 def _saturate(sig: Signal, value: float) -> float:
     lo = sig.minimum if sig.minimum is not None else value
     hi = sig.maximum if sig.maximum is not None else value
@@ -98,21 +118,28 @@ class LdwCodec:
         counter = self._counters[msg.frame_id]
         self._counters[msg.frame_id] = (counter + 1) % e2e.COUNTER_MODULO
         signals: dict[str, Any] = {e2e.crc_signal(msg): 0, e2e.counter_signal(msg): counter}
-        for name, value in values.items():
+        for short, value in values.items():
+            name = signal_name(msg.name, short)
             sig = msg.get_signal_by_name(name)
+            if value is None:
+                value = NOT_AVAILABLE
+                if sig.choices is None or NOT_AVAILABLE not in {str(c) for c in sig.choices.values()}:
+                    raise KeyError(f"{name} has no {NOT_AVAILABLE} value in {DBC_NAME}")
             signals[name] = _saturate(sig, value) if isinstance(value, float) else value
         payload = e2e.protect(msg, msg.encode(signals, strict=True))
         return can.Message(arbitration_id=msg.frame_id, data=payload, is_extended_id=False)
 
-    def _tlc(self, msg: Message, name: str, tlc: float | None) -> float | str:
-        sig = msg.get_signal_by_name(name)
-        last_value = (sig.maximum or 0.0) - sig.scale  # the step below NoCrossing
+    def _tlc(self, msg: Message, short: str, tlc: float | None) -> float | str:
+        sig = msg.get_signal_by_name(signal_name(msg.name, short))
+        last_value = sig.maximum or 0.0  # NotAvailable and NoCrossing are the raw steps above
         if tlc is None or tlc > last_value + sig.scale / 2.0:
             return NO_CROSSING
         return max(float(tlc), 0.0)
 
     def status_frame(self, v: StatusValues) -> can.Message:
         msg = self.status
+        left = v.quality_left != QUALITY_UNAVAILABLE
+        right = v.quality_right != QUALITY_UNAVAILABLE
         return self._frame(
             msg,
             {
@@ -121,31 +148,33 @@ class LdwCodec:
                 "WarningRight": int(v.warning_right),
                 "QualityLeft": int(v.quality_left),
                 "QualityRight": int(v.quality_right),
-                "DLCLeft": float(v.dlc_left or 0.0),
-                "DLCRight": float(v.dlc_right or 0.0),
-                "TLCLeft": self._tlc(msg, "TLCLeft", v.tlc_left),
-                "TLCRight": self._tlc(msg, "TLCRight", v.tlc_right),
-                "LateralOffset": float(v.lateral_offset or 0.0),
-                "LaneWidth": float(v.lane_width or 0.0),
+                "DLCLeft": _estimate(v.dlc_left, left),
+                "DLCRight": _estimate(v.dlc_right, right),
+                "TLCLeft": self._tlc(msg, "TLCLeft", v.tlc_left) if left else None,
+                "TLCRight": self._tlc(msg, "TLCRight", v.tlc_right) if right else None,
+                "LateralOffset": _estimate(v.lateral_offset, left or right),
+                "LaneWidth": _estimate(v.lane_width, left or right),
             },
         )
 
     def lane_frame(self, side: str, v: LaneValues) -> can.Message:
+        available = v.quality != QUALITY_UNAVAILABLE
         return self._frame(
             self.lanes[side],
             {
                 "Quality": int(v.quality),
                 "Seen": int(v.seen),
-                "C0": float(v.c0 or 0.0),
-                "C1": float(v.c1 or 0.0),
-                "C2": float(v.c2 or 0.0),
-                "ViewRange": float(v.view_range or 0.0),
+                "C0": _estimate(v.c0, available),
+                "C1": _estimate(v.c1, available),
+                "C2": _estimate(v.c2, available),
+                "ViewRange": _estimate(v.view_range, available),
             },
         )
 
     # ------------------------------------------------------------------ decoding
     def decode(self, frame: can.Message) -> dict[str, Any]:
-        """Signals of a received frame (choices as names); KeyError for an unknown id."""
+        """Signals of a received frame by their DBC names (choices as names, e.g.
+        ``"NotAvailable"``); KeyError for an unknown id."""
         msg = self.db.get_message_by_frame_id(frame.arbitration_id)
         decoded = msg.decode(bytes(frame.data))
         if not isinstance(decoded, dict):

@@ -16,7 +16,7 @@ import can
 import cantools
 import pytest
 
-from ldw_demo.codec import NO_CROSSING, LaneValues, LdwCodec, StatusValues
+from ldw_demo.codec import NO_CROSSING, NOT_AVAILABLE, LaneValues, LdwCodec, StatusValues
 from ldw_demo.e2e import E2EReceiver, E2EStatus
 from ldw_demo.rules import SystemState
 from ldw_demo.runner import RunResult
@@ -70,9 +70,9 @@ def test_dbc_messages_cycle_times_and_data_ids() -> None:
     status = db.get_message_by_name("LDW_Status")
     for signal in ("WarningLeft", "WarningRight", "SystemState", "DLCLeft", "DLCRight",
                    "TLCLeft", "TLCRight", "LateralOffset", "LaneWidth", "QualityLeft",
-                   "QualityRight", "LDW_Status_CRC", "LDW_Status_Counter"):  # fmt: skip
-        status.get_signal_by_name(signal)
-    states = status.get_signal_by_name("SystemState").choices
+                   "QualityRight", "CRC", "Counter"):  # fmt: skip
+        status.get_signal_by_name(f"LDW_Status_{signal}")
+    states = status.get_signal_by_name("LDW_Status_SystemState").choices
     assert states is not None
     assert {str(v) for v in states.values()} == {
         "Off", "Standby", "Active", "Unavailable", "Fault"
@@ -101,12 +101,14 @@ def test_every_sent_frame_decodes_and_passes_e2e(
             assert counter == (counters[frame.arbitration_id] + 1) % 16
         counters[frame.arbitration_id] = counter
         if frame.arbitration_id == db.get_message_by_name("LDW_Status").frame_id:
-            assert str(decoded["SystemState"]) in {"Active", "Standby", "Unavailable"}
+            assert str(decoded["LDW_Status_SystemState"]) in {"Active", "Standby", "Unavailable"}
     # The package's own receiver agrees, frame by frame.
     assert len(check_log(log)) == len(frames)
     # The warning the drive must give is on the bus.
     status_id = db.get_message_by_name("LDW_Status").frame_id
-    warned = [_decode(db, f)["WarningRight"] for f in frames if f.arbitration_id == status_id]
+    warned = [
+        _decode(db, f)["LDW_Status_WarningRight"] for f in frames if f.arbitration_id == status_id
+    ]
     assert any(str(w) == "Warning" for w in warned)
 
 
@@ -171,19 +173,105 @@ def test_the_frame_checker_names_the_bad_frame() -> None:
 
 def test_signal_values_round_trip_within_resolution_and_saturate() -> None:
     codec = LdwCodec()
-    v = StatusValues(SystemState.STANDBY, True, False, 1, 0, 0.473, -3.9, 0.87, 12.0, -0.31, 3.58)
+    v = StatusValues(SystemState.STANDBY, True, False, 1, 2, 0.473, -3.9, 0.87, 12.0, -0.31, 3.58)
     got = codec.decode(codec.status_frame(v))
+    got = {name.removeprefix("LDW_Status_"): value for name, value in got.items()}
     assert str(got["SystemState"]) == "Standby"
     assert str(got["WarningLeft"]) == "Warning" and str(got["WarningRight"]) == "NoWarning"
-    assert str(got["QualityLeft"]) == "Low" and str(got["QualityRight"]) == "Unavailable"
+    assert str(got["QualityLeft"]) == "Low" and str(got["QualityRight"]) == "Medium"
     assert got["DLCLeft"] == pytest.approx(0.47, abs=0.005 + 1e-9)
-    assert got["DLCRight"] == pytest.approx(-2.56)  # saturated to the signal range
+    assert got["DLCRight"] == pytest.approx(-2.55)  # saturated to the range, not NotAvailable
     assert got["TLCLeft"] == pytest.approx(0.9, abs=0.05 + 1e-9)
     assert str(got["TLCRight"]) == NO_CROSSING  # beyond 3 s
     assert got["LateralOffset"] == pytest.approx(-0.31, abs=0.01 + 1e-9)
     assert got["LaneWidth"] == pytest.approx(3.58, abs=0.0125 + 1e-9)
     lane = codec.decode(codec.lane_frame("left", LaneValues(1.83, -0.012, 1.0 / 600, 3, True, 31)))
+    lane = {name.removeprefix("LDW_LaneLeft_"): value for name, value in lane.items()}
     assert lane["C0"] == pytest.approx(1.83, abs=0.0025 + 1e-9)
     assert lane["C1"] == pytest.approx(-0.012, abs=0.000125 + 1e-9)
     assert lane["C2"] == pytest.approx(1.0 / 600, abs=2.5e-6 + 1e-12)
     assert lane["ViewRange"] == 31 and str(lane["Seen"]) == "Detected"
+    # the far ends of the ranges stay clear of the reserved raw values
+    far = LaneValues(-99.0, -9.0, -1.0, 3, True, 500.0)
+    lane = codec.decode(codec.lane_frame("right", far))
+    assert lane["LDW_LaneRight_C0"] == pytest.approx(-10.235)
+    assert lane["LDW_LaneRight_C1"] == pytest.approx(-0.51175)
+    assert lane["LDW_LaneRight_C2"] == pytest.approx(-0.010235)
+    assert lane["LDW_LaneRight_ViewRange"] == 126
+
+
+def _physical_signals(db: cantools.database.can.Database) -> list[tuple[str, str]]:
+    """(message, signal) of every signal with a unit: the physical quantities."""
+    return [(m.name, s.name) for m in db.messages for s in m.signals if s.unit]
+
+
+def test_every_physical_signal_reserves_a_not_available_raw_value() -> None:
+    db = _db()
+    physical = _physical_signals(db)
+    assert len(physical) == 6 + 2 * 4  # DLC x2, TLC x2, offset, width; C0, C1, C2, view range
+    for message, name in physical:
+        sig = db.get_message_by_name(message).get_signal_by_name(name)
+        assert name.startswith(message + "_")
+        assert sig.choices is not None, name
+        raws = [raw for raw, text in sig.choices.items() if str(text) == NOT_AVAILABLE]
+        assert len(raws) == 1, name
+        # the reserved raw value is outside the physical range the encoder saturates to
+        physical_value = raws[0] * sig.scale + sig.offset
+        assert not (sig.minimum - 1e-9 <= physical_value <= sig.maximum + 1e-9), name
+
+
+def test_signal_names_are_unique_across_messages_and_the_bus_type_is_can() -> None:
+    db = _db()
+    names = [s.name for m in db.messages for s in m.signals]
+    assert len(names) == len(set(names))
+    assert db.dbc is not None
+    assert db.dbc.attributes["BusType"].value == "CAN"
+
+
+def test_an_unavailable_side_sends_not_available() -> None:
+    codec = LdwCodec()
+    # the right side unavailable (quality 0) though estimates were given; the left side fine
+    v = StatusValues(SystemState.ACTIVE, False, False, 3, 0, 0.4, 0.6, None, 1.2, 0.1, 3.5)
+    got = codec.decode(codec.status_frame(v))
+    assert got["LDW_Status_DLCLeft"] == pytest.approx(0.4)
+    assert str(got["LDW_Status_TLCLeft"]) == NO_CROSSING  # available, not departing
+    assert str(got["LDW_Status_DLCRight"]) == NOT_AVAILABLE
+    assert str(got["LDW_Status_TLCRight"]) == NOT_AVAILABLE
+    assert got["LDW_Status_LaneWidth"] == pytest.approx(3.5)  # one side still seen
+    # no lane at all: every estimate NotAvailable
+    none = StatusValues(SystemState.UNAVAILABLE, False, False, 0, 0, *[None] * 6)
+    got = codec.decode(codec.status_frame(none))
+    for short in ("DLCLeft", "DLCRight", "TLCLeft", "TLCRight", "LateralOffset", "LaneWidth"):
+        assert str(got[f"LDW_Status_{short}"]) == NOT_AVAILABLE, short
+    # a lane message: quality 0 or no estimate gives NotAvailable, whatever the numbers
+    for values in (LaneValues(1.8, 0.01, 0.001, 0, True, 40.0), LaneValues(*[None] * 3, 2, False, None)):
+        got = codec.decode(codec.lane_frame("left", values))
+        for short in ("C0", "C1", "C2", "ViewRange"):
+            assert str(got[f"LDW_LaneLeft_{short}"]) == NOT_AVAILABLE, short
+    # raw values, as a receiver without value tables sees them
+    frame = codec.lane_frame("left", LaneValues(None, None, None, 0, False, None))
+    raw = codec.db.decode_message(frame.arbitration_id, bytes(frame.data), decode_choices=False, scaling=False)
+    assert (raw["LDW_LaneLeft_C0"], raw["LDW_LaneLeft_C1"], raw["LDW_LaneLeft_C2"]) == (-2048,) * 3
+    assert raw["LDW_LaneLeft_ViewRange"] == 127
+
+
+def test_a_plain_cantools_user_checks_e2e_from_the_attributes(
+    scenario_run: Callable[[str], RunResult],
+) -> None:
+    """What docs/LDW.md shows: the E2E parameters read as DBC attributes with cantools alone."""
+    from cantools.autosar.end_to_end import compute_profile2_crc
+
+    db = _db()
+    frames = list(can.LogReader(str(scenario_run("smoke").out_dir / "ldw_can.log")))
+    previous: dict[int, int] = {}
+    for frame in frames:
+        attrs = db.get_message_by_frame_id(frame.arbitration_id).dbc.attributes
+        assert attrs["E2E_Profile"].value == "P02"
+        data_ids = [int(tok, 16) for tok in attrs["E2E_DataIDList"].value.split()]
+        max_delta = attrs["E2E_MaxDeltaCounter"].value
+        data = bytes(frame.data)
+        counter = data[1] & 0x0F
+        assert data[0] == compute_profile2_crc(data, data_ids[counter])
+        if frame.arbitration_id in previous:
+            assert 1 <= (counter - previous[frame.arbitration_id]) % 16 <= max_delta
+        previous[frame.arbitration_id] = counter
