@@ -4,7 +4,8 @@ Three panels over the whole run (segments one after the other, their boundaries 
 lateral offset, the DLC of both sides with the ISO 17361 latest warning line, and the rate of
 departure towards the left marking; estimates as solid lines, ground truth (synthetic runs)
 dashed; the time each side warns is shaded (left red, right blue), and a strip at the foot of
-the first panel marks the turn signal (green) and standby below the speed gate (grey).
+the first panel marks the turn signal (green) and standby below the speed gate (grey). The
+legends stand right of the panels, outside the data.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import numpy as np  # noqa: E402
 from ldw_demo.records import FrameRecord  # noqa: E402
 from ldw_demo.rules import LATEST_WARNING_LINE_M  # noqa: E402
 
-FIGSIZE_IN = (13.0, 9.0)
+FIGSIZE_IN = (15.0, 9.0)  # the legends take the right 2 inches
 DPI = 110
 SHADE_ALPHA = 0.25
 STRIP_HEIGHT = 0.06  # share of the panel height
@@ -107,7 +108,7 @@ def plot_report(
         )
     for ax in axes:
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper right", fontsize=7, ncol=3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, borderaxespad=0.0)
     fig.tight_layout()
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -3,8 +3,10 @@
 Each frame is the camera image scaled to the maps' resolution (the tracked lanes are in map
 pixels) with the two ego lanes drawn in the colour of their side's status, and a panel below:
 the lane as a bar with the vehicle's tyres at the estimated offset (and the true offset as a
-tick on synthetic drives), DLC and TLC per side, warning lamps, the system state, speed and turn
-signal. Written with OpenCV's VideoWriter (MPEG-4 Part 2, plays everywhere).
+tick on synthetic drives), with a legend; a marking beyond the gauge's range is an arrowhead at
+its end, so nothing is drawn over the lamps. DLC and TLC per side, warning lamps, the system
+state, speed and turn signal. Written by :class:`pyroneld.video.Mp4Writer` (H.264 with PyAV,
+else MPEG-4 Part 2).
 """
 
 from __future__ import annotations
@@ -92,6 +94,10 @@ GAUGE_INSET = 120  # from each side of the panel
 GAUGE_ROW = 85
 MARK_HALF_HEIGHT, VEHICLE_HALF_HEIGHT, TRUTH_HALF_HEIGHT = 22, 10, 14
 GAUGE_TEXT_OFFSET = (-110, 34)
+ARROW_HALF_HEIGHT, ARROW_LENGTH = 8, 12  # a marking beyond the gauge's range
+# The legend, right-aligned on the first text row: a swatch then the name, per item.
+LEGEND_SWATCH = (14, 10)  # width, height (px)
+LEGEND_GAP = 14
 
 
 def _text(panel: Image, text: str, org: tuple[int, int], scale: float = TEXT_SCALE) -> None:
@@ -140,10 +146,14 @@ def _draw_panel(panel: Image, cycle: Cycle, title: str, track_width: float) -> N
         return round(mid - y_left_m * scale)
 
     cv2.line(panel, (g0, gy), (g1, gy), GREY, 1, cv2.LINE_AA)
+    _draw_legend(panel, cycle.frame.truth is not None)
     if lane is None:
         return
     half = lane.lane_width / 2.0
     for mark in (half - lane.offset, -half - lane.offset):
+        if abs(mark) > GAUGE_HALF_RANGE_M:
+            _draw_beyond(panel, g0 if mark > 0 else g1, -1 if mark > 0 else 1, gy)
+            continue
         top, bottom = (px(mark), gy - MARK_HALF_HEIGHT), (px(mark), gy + MARK_HALF_HEIGHT)
         cv2.line(panel, top, bottom, WHITE, 3, cv2.LINE_AA)
     half_track = track_width / 2.0
@@ -164,3 +174,25 @@ def _draw_panel(panel: Image, cycle: Cycle, title: str, track_width: float) -> N
         cv2.line(
             panel, (x, gy - TRUTH_HALF_HEIGHT), (x, gy + TRUTH_HALF_HEIGHT), ORANGE, 2, cv2.LINE_AA
         )
+
+
+def _draw_beyond(panel: Image, x: int, direction: int, gy: int) -> None:
+    """A marking beyond the gauge: an arrowhead at gauge end ``x`` pointing outwards."""
+    tip = (x + direction * ARROW_LENGTH, gy)
+    base = [(x, gy - ARROW_HALF_HEIGHT), (x, gy + ARROW_HALF_HEIGHT)]
+    cv2.fillPoly(panel, [np.array([tip, *base], np.int32)], WHITE, cv2.LINE_AA)
+
+
+def _draw_legend(panel: Image, with_truth: bool) -> None:
+    """What the gauge's marks mean, right-aligned on the first text row."""
+    items = [("marking", WHITE), ("vehicle", BLUE)] + ([("true centre", ORANGE)] if with_truth else [])
+    sw, sh = LEGEND_SWATCH
+    widths = [
+        sw + MARGIN // 2 + cv2.getTextSize(name, FONT, SMALL_TEXT_SCALE, 1)[0][0] for name, _ in items
+    ]
+    x = panel.shape[1] - MARGIN - sum(widths) - LEGEND_GAP * (len(items) - 1)
+    y = TEXT_ROWS[0]
+    for (name, colour), width in zip(items, widths, strict=True):
+        cv2.rectangle(panel, (x, y - sh), (x + sw, y), colour, cv2.FILLED)
+        _text(panel, name, (x + sw + MARGIN // 2, y), SMALL_TEXT_SCALE)
+        x += width + LEGEND_GAP
