@@ -45,6 +45,10 @@ __all__ = [
 #: The codec written with PyAV: H.264 in 4:2:0 (what browsers decode), default quality.
 H264_CODEC = "h264"
 H264_PIXEL_FORMAT = "yuv420p"
+#: x264's "veryfast" preset: about as fast as mp4v and smaller than the default "medium" preset
+#: on these overlays (LDW smoke drive, 976x472, 121 frames: 140 KB at 43 frames/s against
+#: 166 KB at 13 frames/s; mp4v 892 KB at 49 frames/s), at the default quality (CRF 23).
+H264_OPTIONS = {"preset": "veryfast"}
 #: The codec written with OpenCV when PyAV is missing: MPEG-4 Part 2, in every opencv-python.
 FALLBACK_FOURCC = "mp4v"
 #: Playback rate. The CULane sample keeps every 30th frame of its 30 fps drive, so the
@@ -213,6 +217,8 @@ class Mp4Writer:
             stream = container.add_stream(H264_CODEC, rate=Fraction(self.fps).limit_denominator(1001))
             stream.width, stream.height = self._padded
             stream.pix_fmt = H264_PIXEL_FORMAT
+            if stream.codec_context.name == "libx264":  # other H.264 encoders lack the preset
+                stream.options = dict(H264_OPTIONS)
             self._container, self._stream, self.codec = container, stream, H264_CODEC
             return
         writer = cv2.VideoWriter(
