@@ -4,17 +4,23 @@ Tracked lanes (the tracker's ``lane.polyline()``), the raw network lanes (the or
 prob2lines baseline, :func:`pyroneld.baseline.original_lanes`) and the ground truth
 (``.lines.txt``) in distinct colours, with a legend. Tracked and raw lanes are in map
 pixels and are scaled to camera pixels (CULane maps are the camera frame resized:
-spec section 5); ground truth is already in camera pixels. Written with OpenCV's
-``VideoWriter`` (MPEG-4 part 2, ``mp4v``, which the opencv-python wheels always carry),
-into a temporary file renamed to the destination when the video is closed
-(:class:`pyroneld.atomic.PendingFile`): a run that fails half-way leaves no half video.
+spec section 5); ground truth is already in camera pixels.
+
+:class:`Mp4Writer` is the one MP4 writer of the package (the LDW demo's overlay video builds on
+it too). It writes H.264 (yuv420p) with PyAV, which browsers and code hosts' previews play;
+when PyAV is not installed it says so in one line and writes MPEG-4 Part 2 (``mp4v``) with
+OpenCV's ``VideoWriter`` instead, which every opencv-python build carries. It writes into a temporary file renamed to the
+destination when the video is closed (:class:`pyroneld.atomic.PendingFile`): a run that
+fails half-way leaves no half video.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import sys
 from collections.abc import Sequence
+from fractions import Fraction
 from pathlib import Path
 from types import TracebackType
 from typing import Any, TypeVar
@@ -24,13 +30,14 @@ import numpy.typing as npt
 
 from pyroneld.atomic import PendingFile
 from pyroneld.culane import CULANE_CAMERA_SIZE, ClipFormatError, Frame, ImageSize, read_image
-from pyroneld.optional import require
+from pyroneld.optional import MissingDependencyError, require
 
 cv2 = require("cv2", "video")
 
 __all__ = [
     "DEFAULT_FPS",
-    "FOURCC",
+    "FALLBACK_FOURCC",
+    "H264_CODEC",
     "MAX_FPS",
     "RAW_COLOUR",
     "TRACKED_COLOUR",
@@ -41,21 +48,30 @@ __all__ = [
     "drawable_text",
 ]
 
-#: Codec of the MP4 container: MPEG-4 part 2, encodable by every opencv-python build.
-FOURCC = "mp4v"
+#: The codec written with PyAV: H.264 in 4:2:0 (what browsers decode), default quality.
+H264_CODEC = "h264"
+H264_PIXEL_FORMAT = "yuv420p"
+#: x264's "veryfast" preset: about as fast as mp4v and smaller than the default "medium" preset
+#: on these overlays (LDW smoke drive, 976x472, 121 frames: 140 KB at 43 frames/s against
+#: 166 KB at 13 frames/s; mp4v 892 KB at 49 frames/s), at the default quality (CRF 23).
+H264_OPTIONS = {"preset": "veryfast"}
+#: The codec written with OpenCV when PyAV is missing: MPEG-4 Part 2, in every opencv-python.
+FALLBACK_FOURCC = "mp4v"
 #: Playback rate. The CULane sample keeps every 30th frame of its 30 fps drive, so the
 #: clip's real rate is 1 fps; a faster default makes it watchable.
 DEFAULT_FPS = 5.0
 #: Highest playback rate accepted: far above any camera, and well inside what the encoder
 #: takes (an infinite rate hangs OpenCV's writer, 1e9 fps cannot be opened).
 MAX_FPS = 1000.0
-#: Colours in OpenCV's BGR order: tracked lanes red, raw network lanes yellow, truth green.
-TRACKED_COLOUR = (0, 0, 255)
-RAW_COLOUR = (0, 220, 255)
-TRUTH_COLOUR = (0, 200, 0)
+#: Colours in OpenCV's BGR order, from the Okabe-Ito palette, which readers with any common
+#: colour-vision deficiency tell apart: tracked lanes orange (230, 159, 0), raw network lanes
+#: reddish purple (204, 121, 167), ground truth sky blue (86, 180, 233).
+TRACKED_COLOUR = (0, 159, 230)
+RAW_COLOUR = (167, 121, 204)
+TRUTH_COLOUR = (233, 180, 86)
 #: Tracked-lane thickness in camera pixels per 1000 px of frame width (4 px on CULane's
 #: 1640). The raw lanes are drawn twice and the truth three times as thick, under it, so
-#: coinciding lanes show as nested stripes: green, then yellow, then red.
+#: coinciding lanes show as nested stripes: blue, then purple, then orange.
 _THICKNESS_PER_1000_PX = 2.5
 _RAW_THICKNESS_FACTOR = 2
 _TRUTH_THICKNESS_FACTOR = 3
@@ -160,12 +176,25 @@ def annotate_frame(
 _Writer = TypeVar("_Writer", bound="Mp4Writer")
 
 
+def _load_av() -> Any:
+    """PyAV, or None (after one line on stderr) when the ``video`` extra's PyAV is missing."""
+    try:
+        return require("av", "video")
+    except MissingDependencyError as error:
+        print(
+            f"pyroneld: {error}; writing MPEG-4 Part 2 ({FALLBACK_FOURCC}) instead", file=sys.stderr
+        )
+        return None
+
+
 class Mp4Writer:
     """An MP4 being written image by image (BGR uint8); use as a context manager.
 
-    The file is opened with the first image (its folder is created) and has that image's size;
-    later images of another size are resized to it. ``pyroneld track --video`` builds on it
-    (:class:`AnnotatedVideo`), and so does the LDW demo's overlay video.
+    The file is opened with the first image (its folder is created) and has that image's size
+    (rounded up to even numbers with black, as 4:2:0 needs); later images of another size are
+    resized to it. H.264 with PyAV, or ``mp4v`` with OpenCV when PyAV is not installed (see the
+    module docstring). ``pyroneld track --video`` builds on it (:class:`AnnotatedVideo`), and so
+    does the LDW demo's overlay video.
 
     Parameters
     ----------
@@ -185,6 +214,8 @@ class Mp4Writer:
     resized to it. It is written to a temporary file in the destination's folder and
     renamed to ``path`` by :meth:`close`; :meth:`discard` (or leaving the ``with`` block
     by an exception) removes it instead.
+    codec : str or None
+        ``"h264"`` or ``"mp4v"``, once the first image is written.
     """
 
     def __init__(self, path: str | os.PathLike[str], fps: float = DEFAULT_FPS) -> None:
@@ -193,9 +224,13 @@ class Mp4Writer:
         self.path = Path(path)
         self.fps = fps
         self.frames_written = 0
-        self._writer: Any = None  # cv2.VideoWriter once the first frame is written
-        self._pending: PendingFile | None = None
-        self._size: tuple[int, int] | None = None
+        self.codec: str | None = None
+        self._av: Any = None  # the PyAV module when writing H.264
+        self._container: Any = None  # av container, or a cv2.VideoWriter, once opened
+        self._stream: Any = None  # the av video stream (None with OpenCV)
+        self._size: tuple[int, int] | None = None  # the images' (width, height)
+        self._padded: tuple[int, int] | None = None  # the video's (width, height), even
+        self._pending: PendingFile | None = None  # the temporary file until close()
 
     def __enter__(self: _Writer) -> _Writer:
         return self
@@ -211,39 +246,76 @@ class Mp4Writer:
         else:
             self.discard()
 
+    def _open(self, width: int, height: int) -> None:
+        self._size = (width, height)
+        self._padded = (width + width % 2, height + height % 2)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        pending = self._pending = PendingFile(self.path)
+        av = self._av = _load_av()
+        if av is not None:
+            container = av.open(str(pending.temp), mode="w", format="mp4")
+            stream = container.add_stream(
+                H264_CODEC, rate=Fraction(self.fps).limit_denominator(1001)
+            )
+            stream.width, stream.height = self._padded
+            stream.pix_fmt = H264_PIXEL_FORMAT
+            if stream.codec_context.name == "libx264":  # other H.264 encoders lack the preset
+                stream.options = dict(H264_OPTIONS)
+            self._container, self._stream, self.codec = container, stream, H264_CODEC
+            return
+        writer = cv2.VideoWriter(
+            str(pending.temp), cv2.VideoWriter.fourcc(*FALLBACK_FOURCC), self.fps, self._padded
+        )
+        if not writer.isOpened():
+            pending.discard()
+            self._pending = None
+            raise OSError(f"{self.path}: OpenCV cannot open an {FALLBACK_FOURCC} video for writing")
+        self._container, self.codec = writer, FALLBACK_FOURCC
+
     def write_image(self, image: Image) -> None:
         """Append one BGR image."""
-        if self._writer is None:
-            self._size = (image.shape[1], image.shape[0])
-            pending = PendingFile(self.path)
-            writer = cv2.VideoWriter(
-                str(pending.temp), cv2.VideoWriter.fourcc(*FOURCC), self.fps, self._size
-            )
-            if not writer.isOpened():
-                pending.discard()
-                raise OSError(f"{self.path}: OpenCV cannot open an {FOURCC} video for writing")
-            self._writer, self._pending = writer, pending
+        if self._container is None:
+            self._open(image.shape[1], image.shape[0])
+        assert self._size is not None and self._padded is not None
         if (image.shape[1], image.shape[0]) != self._size:
             image = np.asarray(
                 cv2.resize(image, self._size, interpolation=cv2.INTER_AREA), np.uint8
             )
-        self._writer.write(image)
+        if self._padded != self._size:
+            padded = np.zeros((self._padded[1], self._padded[0], 3), np.uint8)
+            padded[: image.shape[0], : image.shape[1]] = image
+            image = padded
+        if self._stream is None:
+            self._container.write(image)
+        else:
+            frame = self._av.VideoFrame.from_ndarray(np.ascontiguousarray(image), format="bgr24")
+            for packet in self._stream.encode(frame):
+                self._container.mux(packet)
         self.frames_written += 1
 
     def close(self) -> None:
         """Finish the file and rename it into place (idempotent)."""
-        if self._writer is not None:
-            self._writer.release()
-            self._writer = None
+        if self._container is None:
+            return
+        if self._stream is None:
+            self._container.release()
+        else:
+            for packet in self._stream.encode():  # flush the encoder's delayed frames
+                self._container.mux(packet)
+            self._container.close()
+        self._container = self._stream = None
         if self._pending is not None:
             self._pending.commit()
             self._pending = None
 
     def discard(self) -> None:
         """Stop writing and remove the unfinished file; ``path`` stays as it was."""
-        if self._writer is not None:
-            self._writer.release()
-            self._writer = None
+        if self._container is not None:
+            if self._stream is None:
+                self._container.release()
+            else:
+                self._container.close()
+        self._container = self._stream = None
         if self._pending is not None:
             self._pending.discard()
             self._pending = None
