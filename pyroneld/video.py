@@ -9,9 +9,9 @@ spec section 5); ground truth is already in camera pixels.
 :class:`Mp4Writer` is the one MP4 writer of the package (the LDW demo's overlay video builds on
 it too). It writes H.264 (yuv420p) with PyAV, which browsers and code hosts' previews play;
 when PyAV is not installed it says so in one line and writes MPEG-4 Part 2 (``mp4v``) with
-OpenCV's ``VideoWriter`` instead, which every opencv-python build carries. It writes into a temporary file renamed to the
-destination when the video is closed (:class:`pyroneld.atomic.PendingFile`): a run that
-fails half-way leaves no half video.
+OpenCV's ``VideoWriter`` instead, which every opencv-python build carries. It writes into a
+temporary file renamed to the destination when the video is closed
+(:class:`pyroneld.atomic.PendingFile`): a run that fails half-way leaves no half video.
 """
 
 from __future__ import annotations
