@@ -101,5 +101,5 @@ def test_without_pyav_falls_back_to_mp4v_with_one_line(
 
 
 def test_bad_rate_is_refused(tmp_path: Path) -> None:
-    with pytest.raises(ValueError, match="fps must be positive"):
+    with pytest.raises(ValueError, match="fps must be in"):
         Mp4Writer(tmp_path / "x.mp4", fps=0.0)
