@@ -21,11 +21,13 @@ from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
-from PIL import Image
 
 from pyroneld import atomic, culane
 from pyroneld._core import Result
 from pyroneld.errors import InvalidInputError
+from pyroneld.optional import require
+
+Image = require("PIL.Image", "io")
 
 __all__ = [
     "JSON_DECIMALS",
