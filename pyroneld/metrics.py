@@ -27,6 +27,7 @@ import numpy.typing as npt
 
 from pyroneld.culane import ImageSize
 from pyroneld.culane_f1 import CulaneF1, FrameF1, culane_f1, culane_frame_f1
+from pyroneld.culane_f1 import _as_lane as _as_points  # one check of an (N, 2) lane
 from pyroneld.optional import require
 
 cv2 = require("cv2", "metrics")
@@ -92,18 +93,6 @@ def line_widths(map_width: int) -> tuple[int, int]:
     truth = _round_half_up(TRUTH_WIDTH_AT_REFERENCE * map_width / REFERENCE_MAP_WIDTH)
     prediction = _round_half_up(PREDICTION_WIDTH_AT_REFERENCE * map_width / REFERENCE_MAP_WIDTH)
     return max(truth, 1), max(prediction, 1)
-
-
-def _as_points(lane: Lane, what: str) -> FloatArray:
-    """Check that a lane is an (N, 2) array of finite (x, y) values."""
-    points = np.asarray(lane, dtype=np.float64)
-    if points.size == 0:
-        return np.zeros((0, 2), dtype=np.float64)
-    if points.ndim != 2 or points.shape[1] != 2:
-        raise ValueError(f"{what}: expected an (N, 2) array of (x, y), got shape {points.shape}")
-    if not np.all(np.isfinite(points)):
-        raise ValueError(f"{what}: has a non-finite coordinate")
-    return points
 
 
 def _check_size(size: ImageSize, what: str) -> None:
