@@ -52,8 +52,8 @@ def test_track_reads_the_odd_frame(odd_clip: Path, tmp_path: Path, kit: ModuleTy
     )
     _no_signal(run)
     assert run.returncode == 0
-    lanes = json.loads(out.read_text())
-    assert ODD_NAME in lanes and len(lanes) == 5 and len(lanes[ODD_NAME]) == 2
+    lanes = json.loads(out.read_text())["frames"]
+    assert ODD_NAME in lanes and len(lanes) == 5 and len(lanes[ODD_NAME]["lanes"]) == 2
 
 
 def test_eval_in_workers_reads_the_odd_frame(

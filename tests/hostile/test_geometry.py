@@ -42,9 +42,9 @@ def test_one_odd_first_frame_is_skipped_alone(
     assert main(["track", str(clip), "--out", str(out), "--no-progress"]) == 0
     captured = capsys.readouterr()
     assert "1 skipped for a bad file" in captured.out
-    lanes = json.loads(out.read_text())
+    lanes = json.loads(out.read_text())["frames"]
     assert sorted(lanes) == list(kit.NAMES[1:])
-    assert all(len(frame_lanes) == 2 for frame_lanes in lanes.values())
+    assert all(len(frame["lanes"]) == 2 for frame in lanes.values())
     assert f"skipped frame: {clip / (FIRST + '_1_avg.png')}: {why}" in captured.err
 
 

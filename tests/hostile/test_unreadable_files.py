@@ -74,7 +74,7 @@ def test_an_unreadable_frame_file_skips_only_its_frame(
     assert f"skipped frame: {victim}: cannot read" in captured.err
     assert "Permission denied" in captured.err
     if command == "track":
-        lanes = json.loads((out / "lanes.json").read_text())
+        lanes = json.loads((out / "lanes.json").read_text())["frames"]
         assert sorted(lanes) == sorted(set(kit.NAMES) - {BAD})
         assert "1 skipped for a bad file" in captured.out
     else:
