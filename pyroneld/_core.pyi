@@ -16,6 +16,11 @@ TRACKER_SIZE: int
 PRESET_RONELDV2: int
 PRESET_RONELD: int
 POLYLINE_ROW_STEP: float
+MAX_INPUT_LANES: int
+MAX_INPUT_POINTS: int
+MAX_OUTPUT_LANES: int
+MAX_FRAME_SIDE: int
+MAX_POINT_SIGMA: float
 STATUS_CODES: dict[str, int]
 WEIGHT_EVENTS: dict[str, int]
 
@@ -60,6 +65,8 @@ class Lane:
     @property
     def n_points(self) -> int: ...
     @property
+    def slot(self) -> int: ...
+    @property
     def points(self) -> F32: ...
     @property
     def point_confidence(self) -> F32: ...
@@ -75,7 +82,9 @@ class Result:
     @property
     def right(self) -> Lane | None: ...
     @property
-    def lanes(self) -> tuple[Lane | None, Lane | None]: ...
+    def ego_lanes(self) -> tuple[Lane | None, Lane | None]: ...
+    @property
+    def lanes(self) -> tuple[Lane, ...]: ...
     @property
     def curve_mode(self) -> bool: ...
     @property
@@ -103,6 +112,15 @@ class _TrackerCore:
         map_stride: int,
         row_stride: int,
         col_stride: int,
+    ) -> Result: ...
+    def _update_lanes(
+        self,
+        xys: list[F32],
+        confidences: list[F32 | None],
+        sigmas: list[F32 | None],
+        slots: list[int],
+        width: int,
+        height: int,
     ) -> Result: ...
     def reset(self) -> None: ...
     @property

@@ -25,6 +25,11 @@ TRACKER_SIZE = sizeof(roneld_tracker_t)
 PRESET_RONELDV2 = RONELD_PRESET_RONELDV2
 PRESET_RONELD = RONELD_PRESET_RONELD
 POLYLINE_ROW_STEP = RONELD_POLYLINE_ROW_STEP
+MAX_INPUT_LANES = RONELD_MAX_INPUT_LANES
+MAX_INPUT_POINTS = RONELD_MAX_INPUT_POINTS
+MAX_OUTPUT_LANES = RONELD_MAX_OUTPUT_LANES
+MAX_FRAME_SIDE = RONELD_MAX_FRAME_SIDE
+MAX_POINT_SIGMA = RONELD_MAX_POINT_SIGMA
 
 STATUS_CODES = {
     "OK": RONELD_OK,
@@ -356,6 +361,12 @@ cdef class Lane:
         """Number of lane points."""
         return self._l.n_points
 
+    @property
+    def slot(self):
+        """Place relative to the ego lanes: -1 ego-left, -2 the lane left of it, ...; +1
+        ego-right, +2, ...; 0 for a lane read from the cache (Tracker.tracks)."""
+        return self._l.slot
+
     cdef object _point_table(self):
         if self._points is None:
             t = np.empty((self._l.n_points, 4), dtype=np.float32)
@@ -417,7 +428,7 @@ cdef class Lane:
             "confidence": self.confidence, "weight": self.weight, "track_id": self.track_id,
             "frames_tracked": self.frames_tracked, "is_curve": self.is_curve,
             "drawn_as_curve": self.drawn_as_curve, "seen": self.seen,
-            "map_index": self.map_index, "points": self.points.tolist(),
+            "map_index": self.map_index, "slot": self.slot, "points": self.points.tolist(),
         }
 
     def __repr__(self):
@@ -434,10 +445,11 @@ cdef Lane _lane_from(const roneld_lane_t *l):
 
 
 cdef class Result:
-    """Output of one frame: the ego-left and ego-right lanes and the curve mode."""
+    """Output of one frame: every lane drawn, the ego-left and ego-right lanes, the curve mode."""
     cdef roneld_result_t _r
     cdef object _left
     cdef object _right
+    cdef object _all
 
     def __init__(self):
         raise TypeError("Result objects come from Tracker.update()")
@@ -457,9 +469,17 @@ cdef class Result:
         return self._right
 
     @property
-    def lanes(self):
+    def ego_lanes(self):
         """(left, right), each a Lane or None."""
         return (self.left, self.right)
+
+    @property
+    def lanes(self):
+        """Every lane drawn this frame, a tuple of Lane ordered left to right at the bottom
+        row; the ego lanes are among them (slot -1 and +1)."""
+        if self._all is None:
+            self._all = tuple(_lane_from(&self._r.all_lanes[i]) for i in range(self._r.n_lanes))
+        return self._all
 
     @property
     def curve_mode(self):
@@ -569,6 +589,40 @@ cdef class _TrackerCore:
         _check(st, f"buffer of {m.length} {dtype!r} elements, K={count} H={height} W={width}, "
                    f"strides ({map_stride}, {row_stride}, {col_stride}); dtype must be 'uint8' "
                    f"or 'float32'")
+        return res
+
+    def _update_lanes(self, list xys, list confidences, list sigmas, list slots,
+                      uint32_t width, uint32_t height):
+        """Process one frame of detected lanes (validated by Tracker.update_lanes).
+
+        ``xys``: C-contiguous float32 (N, 2) arrays, rows increasing; ``confidences`` and
+        ``sigmas``: per lane a C-contiguous float32 (N,) array or None; ``slots``: ints.
+        """
+        cdef roneld_lane_in_t lanes[RONELD_MAX_INPUT_LANES]
+        cdef uint32_t count = len(xys)
+        cdef const float[:, ::1] xy
+        cdef const float[::1] v
+        if count > RONELD_MAX_INPUT_LANES:
+            _check(RONELD_ERR_ARG, f"{count} lanes, at most {RONELD_MAX_INPUT_LANES}")
+        if not (len(confidences) == len(sigmas) == len(slots) == count):
+            raise errors.ArgumentError("one confidence, sigma and slot entry per lane", -11)
+        memset(lanes, 0, sizeof(lanes))
+        for i in range(count):
+            xy = xys[i]
+            lanes[i].xy = &xy[0, 0] if xy.shape[0] > 0 else NULL
+            lanes[i].n_points = <uint32_t>xy.shape[0]
+            lanes[i].slot = slots[i]
+            if confidences[i] is not None:
+                v = confidences[i]
+                lanes[i].confidence = &v[0] if v.shape[0] > 0 else NULL
+            if sigmas[i] is not None:
+                v = sigmas[i]
+                lanes[i].sigma = &v[0] if v.shape[0] > 0 else NULL
+        cdef Result res = Result.__new__(Result)
+        cdef roneld_status_t st
+        with nogil:
+            st = roneld_process_lanes(&self._t, lanes, count, width, height, &res._r)
+        _check(st, f"{count} lanes of a {width}x{height} frame")
         return res
 
     def reset(self):

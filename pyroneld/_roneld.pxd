@@ -12,6 +12,11 @@ cdef extern from "roneld.h" nogil:
         RONELD_MAX_TRACKS
         RONELD_NO_MAP
         RONELD_CURVE_HISTORY
+        RONELD_MAX_INPUT_LANES
+        RONELD_MAX_INPUT_POINTS
+        RONELD_MAX_OUTPUT_LANES
+        RONELD_MAX_FRAME_SIDE
+        RONELD_SLOT_UNKNOWN
 
     ctypedef enum roneld_status_t:
         RONELD_OK
@@ -104,6 +109,7 @@ cdef extern from "roneld.h" nogil:
         uint8_t seen
         uint8_t map_index
         uint8_t n_points
+        int8_t slot
         roneld_point_t points[RONELD_MAX_POINTS]
 
     ctypedef enum roneld_side_t:
@@ -118,6 +124,8 @@ cdef extern from "roneld.h" nogil:
         uint8_t n_detected
         uint8_t n_tracked
         uint8_t n_points[RONELD_MAX_MAPS]
+        uint8_t n_lanes
+        roneld_lane_t all_lanes[RONELD_MAX_OUTPUT_LANES]
 
     ctypedef struct roneld_work_t:
         float x[RONELD_MAX_POINTS]
@@ -133,6 +141,19 @@ cdef extern from "roneld.h" nogil:
     uint32_t roneld_tracker_track_count(const roneld_tracker_t *tracker)
     roneld_status_t roneld_tracker_track(const roneld_tracker_t *tracker, uint32_t index,
                                          roneld_lane_t *lane)
+
+    float RONELD_MAX_POINT_SIGMA
+
+    ctypedef struct roneld_lane_in_t:
+        const float *xy
+        const float *confidence
+        const float *sigma
+        uint32_t n_points
+        int slot
+
+    roneld_status_t roneld_process_lanes(roneld_tracker_t *tracker, const roneld_lane_in_t *lanes,
+                                         uint32_t count, uint32_t width, uint32_t height,
+                                         roneld_result_t *result)
 
     float RONELD_POLYLINE_ROW_STEP
     roneld_status_t roneld_lane_polyline(const roneld_lane_t *lane, float row_step, float *xy,

@@ -7,10 +7,14 @@ plus keyword arguments for every knob of :class:`~pyroneld.config.TrackerConfig`
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
-from pyroneld._core import _TrackerCore
+import numpy.typing as npt
+
+from pyroneld._core import Result, _TrackerCore
 from pyroneld.config import TrackerConfig
+from pyroneld.lanes_in import prepare_lanes
 
 
 class Tracker(_TrackerCore):
@@ -38,6 +42,50 @@ class Tracker(_TrackerCore):
     ) -> None:
         base = config if config is not None else TrackerConfig.preset(preset)
         self._init(base.replace(**knobs) if knobs else base)
+
+    def update_lanes(
+        self,
+        lanes: Sequence[npt.ArrayLike],
+        *,
+        width: int,
+        height: int,
+        slots: Sequence[int | None] | None = None,
+        confidences: Sequence[npt.ArrayLike | None] | None = None,
+        sigmas: Sequence[npt.ArrayLike | None] | None = None,
+    ) -> Result:
+        """Process one frame of a lane-output detector; return its Result.
+
+        The same tracker as :meth:`update`, fed with detected lanes instead of maps
+        (libroneld's ``roneld_process_lanes()``). Coordinates in the results are the
+        frame's pixels.
+
+        Parameters
+        ----------
+        lanes : sequence of array-like
+            At most MAX_INPUT_LANES lanes, each (N, 2) (x, y) or (N, 3) (x, y, confidence),
+            px of the ``width`` x ``height`` frame, every point inside it, rows strictly
+            increasing or decreasing. An empty sequence is a frame without detections.
+        width, height : int
+            The frame's size (px); one size per clip.
+        slots : sequence of int or None, optional
+            Per lane 0..3 in CULane order (far-left, ego-left, ego-right, far-right) or None;
+            without hints the ego lanes are found by position (camera centre line).
+        confidences : sequence, optional
+            Per lane None or (N,) values in (0, 1] (default 1).
+        sigmas : sequence, optional
+            Per lane None or (N,) values in (0, MAX_POINT_SIGMA] px; without them the
+            tracker uses the lane's own scatter about its fit (docs/ALGORITHM.md).
+
+        Raises
+        ------
+        ArgumentError, MapShapeError, GeometryError
+            Bad input; the tracker is unchanged.
+        """
+        p = prepare_lanes(
+            lanes, width=width, height=height, slots=slots, confidences=confidences,
+            sigmas=sigmas,
+        )
+        return self._update_lanes(p.xys, p.confidences, p.sigmas, p.slots, width, height)
 
     def __repr__(self) -> str:
         return f"Tracker(frame={self.frame}, config={self.config!r})"

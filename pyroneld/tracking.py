@@ -158,8 +158,8 @@ class ClipReader:
 
 
 def tracked_lanes(result: Result) -> list[LanePoints]:
-    """A tracker result's lanes, left lane first, as (N, 2) (x, y) map-pixel polylines."""
-    return [lane.polyline() for lane in result.lanes if lane is not None]
+    """A tracker result's ego lanes, left lane first, as (N, 2) (x, y) map-pixel polylines."""
+    return [lane.polyline() for lane in result.ego_lanes if lane is not None]
 
 
 def lanes_as_lists(lanes: Sequence[LanePoints]) -> list[list[list[float]]]:

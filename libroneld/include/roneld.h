@@ -205,7 +205,9 @@ typedef struct roneld_lane_s {
     uint8_t seen;            /* 1: detected in this frame; 0: carried from earlier ones */
     uint8_t map_index;       /* map the latest detection came from, 0..K-1 */
     uint8_t n_points;        /* points[0 .. n_points-1] valid, ordered top to bottom */
-    uint8_t reserved_[2];
+    int8_t slot;             /* place relative to the ego lanes: -1 ego-left, -2 the next */
+                             /* lane to its left, ...; +1 ego-right, +2, ...; 0 not present */
+    uint8_t reserved_;
     roneld_point_t points[RONELD_MAX_POINTS];
 } roneld_lane_t;
 
@@ -221,6 +223,12 @@ typedef struct roneld_result_s {
     uint8_t n_tracked;      /* lanes in the cache after this frame */
     uint8_t reserved_;
     uint8_t n_points[RONELD_MAX_MAPS]; /* points extracted per map, before outlier removal */
+    /* Every lane drawn this frame, ordered left to right at the bottom row
+     * (docs/ALGORITHM.md, "Every tracked lane out"); the ego lanes are among
+     * them with the same fields as lanes[] (slot -1 and +1). */
+    uint8_t n_lanes; /* all_lanes[0 .. n_lanes-1] valid, 0..RONELD_MAX_OUTPUT_LANES */
+    uint8_t reserved2_[3];
+    roneld_lane_t all_lanes[RONELD_MAX_OUTPUT_LANES];
 } roneld_result_t;
 
 /* ------------------------------------------------------------------------ */
@@ -251,7 +259,8 @@ typedef struct roneld_track_s {
     uint8_t map;     /* map index of the latest detection */
     uint8_t curve;   /* curve flag */
     uint8_t seen;    /* detected in the latest frame */
-    uint8_t reserved_[2];
+    uint8_t unseen;  /* frames since the latest detection, saturating at 255 */
+    uint8_t reserved_;
     roneld_qpoint_t pts[RONELD_MAX_POINTS];
 } roneld_track_t;
 
@@ -288,10 +297,10 @@ typedef struct roneld_tracker_s {
     /* Per-frame scratch from here to the end (not state: nothing in it is read
      * before it is written within a frame, and a rejected frame may leave it
      * changed). Kept in the struct so the stack stays small. */
-    roneld_track_t dets[RONELD_MAX_MAPS]; /* this frame's detections */
+    roneld_track_t dets[RONELD_MAX_DETS]; /* this frame's detections */
     roneld_work_t work;                   /* scratch for one lane */
-    float det_dist[RONELD_MAX_MAPS];      /* distance to the matched slot, px */
-    int8_t det_match[RONELD_MAX_MAPS];    /* matched cache slot per detection, -1: new */
+    float det_dist[RONELD_MAX_DETS];      /* distance to the matched slot, px */
+    int8_t det_match[RONELD_MAX_DETS];    /* matched cache slot per detection, -1: new */
     uint8_t rowmax[RONELD_MAX_MAPS][RONELD_ROWMAX_LEN]; /* per row-pair maxima (8-bit scale) */
 } roneld_tracker_t;
 
@@ -358,6 +367,62 @@ roneld_status_t roneld_tracker_track(const roneld_tracker_t *tracker, uint32_t i
  */
 roneld_status_t roneld_lane_polyline(const roneld_lane_t *lane, float row_step, float *xy,
                                      size_t capacity, size_t *count);
+
+/* ------------------------------------------------------------------------ */
+/* Lanes in: tracking for detectors that output lanes as points             */
+/* ------------------------------------------------------------------------ */
+
+/* Slot hint of a detected lane: CULane's order (SCNN's maps, UFLD's lanes,
+ * the order of CULane's files), or unknown. */
+#define RONELD_SLOT_UNKNOWN   (-1)
+#define RONELD_SLOT_FAR_LEFT  0
+#define RONELD_SLOT_EGO_LEFT  1
+#define RONELD_SLOT_EGO_RIGHT 2
+#define RONELD_SLOT_FAR_RIGHT 3
+
+/* Largest frame side of roneld_process_lanes(), px (cache points are 1/16 px
+ * in 16 bits). Costs no memory. */
+#define RONELD_MAX_FRAME_SIDE 4095U
+
+/* Largest per-point sigma a caller may give, px (cache sigmas are 1/256 px in
+ * 16 bits). */
+#define RONELD_MAX_POINT_SIGMA 255.0f
+
+/*
+ * One detected lane, read in place (nothing is copied beyond the
+ * RONELD_MAX_POINTS points the tracker keeps).
+ */
+typedef struct roneld_lane_in_s {
+    const float *xy;         /* n_points (x, y) pairs, px of the W x H frame, inside */
+                             /* [0, W-1] x [0, H-1], rows y strictly increasing (top first) */
+    const float *confidence; /* n_points values in (0, 1], or NULL: every point 1 */
+    const float *sigma;      /* n_points values in (0, RONELD_MAX_POINT_SIGMA] px along the */
+                             /* lane's normal, or NULL: the tracker decides (docs/ALGORITHM.md) */
+    uint32_t n_points;       /* 1..RONELD_MAX_INPUT_POINTS */
+    int32_t slot;            /* RONELD_SLOT_UNKNOWN or RONELD_SLOT_FAR_LEFT..FAR_RIGHT; */
+                             /* two lanes of one frame cannot share a slot */
+} roneld_lane_in_t;
+
+/*
+ * Process one frame of a lane-output detector (UFLD, LaneATT, CLRNet, ...):
+ * the same tracker as roneld_process(), fed with `count` detected lanes of a
+ * `width` x `height` frame instead of maps. Lanes with 3 points or fewer are
+ * ignored, as with maps; `count` 0 is a frame in which nothing was detected
+ * (the tracked lanes coast). Frames must keep one size within a clip, and
+ * one clip must not mix this entry with roneld_process() unless the map and
+ * the frame have the same size.
+ * Returns RONELD_OK, RONELD_ERR_NULL, RONELD_ERR_STATE, RONELD_ERR_MAP_SIZE
+ * (width or height 0 or above RONELD_MAX_FRAME_SIDE), RONELD_ERR_GEOMETRY
+ * (size differs from the clip's) or RONELD_ERR_ARG (count above
+ * RONELD_MAX_INPUT_LANES; a lane with 0 or more than RONELD_MAX_INPUT_POINTS
+ * points; a value not finite; a point outside the frame; rows not strictly
+ * increasing; a confidence or sigma out of range; a bad or repeated slot).
+ * Everything is checked before anything changes: on an error the tracker
+ * state and `result` are unchanged.
+ */
+roneld_status_t roneld_process_lanes(roneld_tracker_t *tracker, const roneld_lane_in_t *lanes,
+                                     uint32_t count, uint32_t width, uint32_t height,
+                                     roneld_result_t *result);
 
 #ifdef __cplusplus
 }

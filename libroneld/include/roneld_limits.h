@@ -83,4 +83,53 @@
 #define RONELD_ROWMAX_ROWS 2U
 #define RONELD_ROWMAX_LEN  ((RONELD_MAX_HEIGHT + RONELD_ROWMAX_ROWS - 1U) / RONELD_ROWMAX_ROWS)
 
+/*
+ * Maximum number of detected lanes per frame given to roneld_process_lanes().
+ * Range 1..16. Default 4: CULane's far-left, ego-left, ego-right, far-right.
+ * The frame's detections share one array of max(RONELD_MAX_MAPS,
+ * RONELD_MAX_INPUT_LANES) slots, so up to RONELD_MAX_MAPS it costs nothing;
+ * every lane above it costs sizeof(roneld_track_t) + 5 bytes of state.
+ */
+#ifndef RONELD_MAX_INPUT_LANES
+#define RONELD_MAX_INPUT_LANES 4U
+#endif
+
+/*
+ * Maximum number of points per detected lane given to roneld_process_lanes().
+ * Range 4..4096. Costs no memory (the lane is read in place; at most
+ * RONELD_MAX_POINTS of its points, evenly spaced, are kept), only time.
+ * Default 1024: more than any detector's row anchors (CULane files: <= 59,
+ * TuSimple: <= 56, UFLD: 18 or 72).
+ */
+#ifndef RONELD_MAX_INPUT_POINTS
+#define RONELD_MAX_INPUT_POINTS 1024U
+#endif
+
+/*
+ * Maximum number of lanes reported per frame in roneld_result_t.all_lanes.
+ * Range 2..32. Default 6 (CULane's four and two to spare). Cost:
+ * sizeof(roneld_lane_t) each in the caller's roneld_result_t, none in the
+ * tracker.
+ */
+#ifndef RONELD_MAX_OUTPUT_LANES
+#define RONELD_MAX_OUTPUT_LANES 6U
+#endif
+
+#if (RONELD_MAX_INPUT_LANES < 1) || (RONELD_MAX_INPUT_LANES > 16)
+#error "RONELD_MAX_INPUT_LANES must be in 1..16"
+#endif
+#if (RONELD_MAX_INPUT_POINTS < 4) || (RONELD_MAX_INPUT_POINTS > 4096)
+#error "RONELD_MAX_INPUT_POINTS must be in 4..4096"
+#endif
+#if (RONELD_MAX_OUTPUT_LANES < 2) || (RONELD_MAX_OUTPUT_LANES > 32)
+#error "RONELD_MAX_OUTPUT_LANES must be in 2..32"
+#endif
+
+/* Detections of one frame: one per map, or one per input lane. */
+#if RONELD_MAX_INPUT_LANES > RONELD_MAX_MAPS
+#define RONELD_MAX_DETS RONELD_MAX_INPUT_LANES
+#else
+#define RONELD_MAX_DETS RONELD_MAX_MAPS
+#endif
+
 #endif /* RONELD_LIMITS_H */

@@ -141,6 +141,19 @@ roneld_status_t roneld_weight_next_f32(const roneld_config_t *cfg, roneld_weight
  */
 float roneld_merge_zeta_f32(float frame_weight, float sigma, float prev_weight, float prev_sigma);
 
+/* Lanes in (docs/ALGORITHM.md, "Lanes in"): the sigma of a lane given without
+ * per-point sigmas is the RMS distance of its points from its own fitted line
+ * (along the normal), but at least this share of the frame width. */
+#define RONELD_LANES_SIGMA_FLOOR_RATIO (1.0f / 200.0f)
+
+/* Every tracked lane out (docs/ALGORITHM.md, "Every tracked lane out"): tracks
+ * not detected for more than this many frames are not reported (the ego
+ * lanes always are), */
+#define RONELD_REPORT_COAST_FRAMES 5U
+/* and of two reported tracks closer than this share of W (RMS horizontal
+ * distance over the rows, spec 2.6) only the heavier one is reported. */
+#define RONELD_REPORT_DUP_RATIO (1.0f / 40.0f)
+
 #ifdef __cplusplus
 }
 #endif

@@ -24,8 +24,8 @@ void roneld_track_store(roneld_track_t *det, const roneld_work_t *work,
     det->map = (uint8_t)map;
     det->curve = info->curve;
     det->seen = 1U;
-    det->reserved_[0] = 0U;
-    det->reserved_[1] = 0U;
+    det->unseen = 0U;
+    det->reserved_ = 0U;
     for (uint32_t i = 0U; i < info->n; ++i) {
         det->pts[i].x_q4 = roneld_q16(work->x[i], RONELD_Q_POS);
         det->pts[i].y_q4 = roneld_q16(work->y[i], RONELD_Q_POS);
@@ -140,6 +140,7 @@ void roneld_cache_update(roneld_tracker_t *t)
         } else {
             tr->weight = roneld_weight_next_internal(cfg, RONELD_WEIGHT_UNSEEN, tr->weight, 0.0f);
             tr->seen = 0U;
+            tr->unseen = (uint8_t)(tr->unseen < UINT8_MAX ? tr->unseen + 1U : tr->unseen);
         }
     }
     /* 2.9: removal below the floor */

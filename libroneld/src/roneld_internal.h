@@ -177,4 +177,23 @@ void roneld_select_ego(roneld_tracker_t *tracker, float height, float width, int
 void roneld_output_lanes(const roneld_tracker_t *tracker, float height, int left, int right,
                          roneld_result_t *result);
 
+/* Curve test, confidence-weighted fit, outlier removal of straight lanes and
+ * refit (spec 2.3, 2.4) of the n points in `work` (confidences > 0, n > 3),
+ * in roneld_lane.c. Returns the points kept. */
+uint32_t roneld_lane_shape_work(roneld_work_t *work, uint32_t n, uint8_t *curve, float *a,
+                                float *b);
+
+/* The final fit with weights c_i / s_i^2, s_i capped below at the lane's
+ * median sigma and RONELD_SIGMA_FLOOR_PX (spec 2.5), in roneld_lane.c. */
+void roneld_lane_sigma_fit(const roneld_work_t *w, uint32_t n, float *a, float *b);
+
+/* The state check of every entry point (initialised, config in range), in
+ * roneld_tracker.c. Returns RONELD_OK, RONELD_ERR_NULL or RONELD_ERR_STATE. */
+roneld_status_t roneld_tracker_check_state(const roneld_tracker_t *tracker);
+
+/* Every lane drawn this frame into result->all_lanes, and the ego lanes'
+ * slots (after roneld_output_lanes), in roneld_lanes_out.c. */
+void roneld_output_all_lanes(const roneld_tracker_t *tracker, float height, float width, int left,
+                             int right, roneld_result_t *result);
+
 #endif /* RONELD_INTERNAL_H */

@@ -144,6 +144,11 @@ static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_
         return;
     }
     lane_sort_rows(w, n);
+    roneld_lane_sigma_fit(w, n, a, b);
+}
+
+void roneld_lane_sigma_fit(const roneld_work_t *w, uint32_t n, float *a, float *b)
+{
     /* Decision (spec 2.5): s_i = max(sigma_i, median sigma, 0.5 px) caps each
      * point's weight at the lane's median, so an isolated noise pixel (sigma
      * near 0) cannot tip the lane. */
@@ -157,6 +162,19 @@ static void lane_variance(const roneld_maps_t *maps, uint32_t map, const roneld_
     (void)roneld_fit_line_f32(w->x, w->y, wt, n, a, b);
 }
 
+uint32_t roneld_lane_shape_work(roneld_work_t *work, uint32_t n, uint8_t *curve, float *a,
+                                float *b)
+{
+    *curve = lane_is_curve(work, n);
+    /* confidences are > 0, so the fit cannot fail */
+    (void)roneld_fit_line_f32(work->x, work->y, work->c, n, a, b);
+    if (!*curve) {
+        n = lane_drop_outliers(work, n, *a, *b);
+        (void)roneld_fit_line_f32(work->x, work->y, work->c, n, a, b);
+    }
+    return n;
+}
+
 uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, const roneld_scan_t *scan,
                                 const roneld_config_t *cfg, roneld_work_t *work,
                                 roneld_lane_info_t *info)
@@ -167,15 +185,11 @@ uint32_t roneld_lane_build_work(const roneld_maps_t *maps, uint32_t map, const r
     if (n <= RONELD_MIN_STRAIGHT) {
         return 0U;
     }
-    uint8_t curve = lane_is_curve(work, n);
+    uint8_t curve;
     float a;
     float b;
-    /* confidences are >= T > 0, so the fit cannot fail */
-    (void)roneld_fit_line_f32(work->x, work->y, work->c, n, &a, &b);
-    if (!curve) {
-        n = lane_drop_outliers(work, n, a, b);
-        (void)roneld_fit_line_f32(work->x, work->y, work->c, n, &a, &b);
-    }
+    /* confidences are >= T > 0 */
+    n = roneld_lane_shape_work(work, n, &curve, &a, &b);
     float sigma;
     lane_variance(maps, map, cfg, work, n, curve, &a, &b, &sigma);
     float conf = roneld_rms_f32(work->c, n);

@@ -113,6 +113,7 @@ roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *m
     int right;
     roneld_select_ego(t, height, width, &left, &right);  /* 2.10, 2.11 */
     roneld_output_lanes(t, height, left, right, result); /* 2.12 */
+    roneld_output_all_lanes(t, height, width, left, right, result);
 
     result->frame = t->frame;
     result->threshold = scan.threshold;
@@ -149,4 +150,9 @@ roneld_status_t roneld_tracker_track(const roneld_tracker_t *tracker, uint32_t i
     }
     roneld_track_export(&tracker->tracks[index], lane);
     return RONELD_OK;
+}
+
+roneld_status_t roneld_tracker_check_state(const roneld_tracker_t *tracker)
+{
+    return tracker_check(tracker);
 }

@@ -14,7 +14,7 @@ from pyroneld import Result
 def _summary(r: Result) -> tuple[Any, ...]:
     """Everything a result says, exactly (floats compared bit for bit)."""
     lanes = []
-    for lane in r.lanes:
+    for lane in r.ego_lanes:
         if lane is None:
             lanes.append(None)
             continue

@@ -42,7 +42,7 @@ def frames(draw) -> list[np.ndarray]:
 
 def _check_result(r: pyroneld.Result, h: int, w: int) -> None:
     assert 0.0 < r.threshold <= 1.0
-    for lane in r.lanes:
+    for lane in r.ego_lanes:
         if lane is None:
             continue
         pts = lane.points

@@ -40,7 +40,7 @@ def _score(sample, method: str) -> tuple[metrics.LaneMetric, int]:
             preds = baseline.original_lanes(maps, frame.exist, frame.camera_size)
         else:
             r = tracker.update(maps)
-            preds = [lane.polyline() for lane in r.lanes if lane is not None]
+            preds = [lane.polyline() for lane in r.ego_lanes if lane is not None]
         if frame.lanes and len(preds) < len(frame.lanes):
             lanes_missing += 1
         metric.add_frame(

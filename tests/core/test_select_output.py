@@ -77,7 +77,7 @@ def test_curve_mode_turns_on_and_off_with_hysteresis(maps_of, ridge) -> None:
     modes = []
     for frame in range(1, 21):
         r = t.update(curve if frame <= 10 else straight)
-        n_curves = sum(lane.is_curve for lane in r.lanes if lane is not None)
+        n_curves = sum(lane.is_curve for lane in r.ego_lanes if lane is not None)
         assert n_curves == (2 if frame <= 10 else 0)
         modes.append(r.curve_mode)
     # the sum of curve lanes over the last 10 frames: 2 per frame up to frame 10, then
@@ -109,7 +109,7 @@ def test_output_extent_runs_to_the_higher_top_point(maps_of, ridge) -> None:
     maps = maps_of([left, right], h=H, w=W)
     r = pyroneld.Tracker(preset="roneld").update(maps)  # RONELD does not move points
     assert (r.left.points[0, 1], r.right.points[0, 1]) == (30.0, 50.0)
-    for lane in r.lanes:
+    for lane in r.ego_lanes:
         assert (lane.top_y, lane.bottom_y) == (30.0, H - 1.0)  # the same row for both lanes
         poly = lane.polyline()
         assert poly[0, 1] == H - 1 and poly[-1, 1] == 30.0  # bottom to top

@@ -1,0 +1,166 @@
+/*
+ * roneld_lanes_out.c - every tracked lane out: after the ego lanes are drawn
+ * (spec 2.12), the result also lists every lane the tracker draws this
+ * frame, left to right at the bottom row, each with its slot relative to the
+ * ego lanes. Which tracks are reported (docs/ALGORITHM.md, "Every tracked
+ * lane out"): the ego lanes always; other tracks only if detected within the
+ * last RONELD_REPORT_COAST_FRAMES frames (stale tracks dropped), not lying
+ * between an ego lane and the centre line, and not within
+ * RONELD_REPORT_DUP_RATIO W of a heavier reported lane (one marking, one
+ * lane); at most RONELD_MAX_OUTPUT_LANES, the heaviest first.
+ */
+#include "roneld_internal.h"
+
+/* A reported lane before it is written: cache slot and bottom-row x. */
+typedef struct lanes_out_pick_s {
+    int slot_index; /* cache slot */
+    int side;       /* -1 ego-left, +1 ego-right, 0 another lane */
+    float x_bottom; /* px at row H - 1 */
+} lanes_out_pick_t;
+
+static float lanes_out_x_bottom(const roneld_track_t *tr, float height)
+{
+    float a;
+    float b;
+    roneld_track_line(tr, &a, &b);
+    return a * (height - 1.0f) + b;
+}
+
+/* 1 if track j is within the duplicate distance of a lane already picked. */
+static int lanes_out_is_duplicate(const roneld_tracker_t *t, const lanes_out_pick_t *picks,
+                                  uint32_t n_picks, uint32_t j, float height, float width)
+{
+    float a;
+    float b;
+    roneld_track_line(&t->tracks[j], &a, &b);
+    for (uint32_t p = 0U; p < n_picks; ++p) {
+        float pa;
+        float pb;
+        roneld_track_line(&t->tracks[picks[p].slot_index], &pa, &pb);
+        if (roneld_lane_distance_f32(a, b, pa, pb, height) < RONELD_REPORT_DUP_RATIO * width) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Choose the reported tracks (ego lanes first, then by weight). */
+static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float width, int left,
+                                 int right, lanes_out_pick_t *picks)
+{
+    uint32_t n = 0U;
+    int ego[2];
+    ego[0] = left;
+    ego[1] = right;
+    for (uint32_t s = 0U; s < 2U; ++s) {
+        if (ego[s] >= 0) {
+            picks[n].slot_index = ego[s];
+            picks[n].side = s == 0U ? -1 : 1;
+            picks[n].x_bottom = lanes_out_x_bottom(&t->tracks[ego[s]], height);
+            ++n;
+        }
+    }
+    float centre = t->cfg.center_ratio * width;
+    float lim_left = left >= 0 ? lanes_out_x_bottom(&t->tracks[left], height) : centre;
+    float lim_right = right >= 0 ? lanes_out_x_bottom(&t->tracks[right], height) : centre;
+    uint8_t taken[RONELD_MAX_TRACKS] = {0};
+    while (n < RONELD_MAX_OUTPUT_LANES) {
+        /* the heaviest remaining candidate (ties: the older track) */
+        int best = -1;
+        for (uint32_t j = 0U; j < t->n_tracks; ++j) {
+            const roneld_track_t *tr = &t->tracks[j];
+            if (taken[j] || (int)j == left || (int)j == right || tr->n == 0U ||
+                tr->unseen > RONELD_REPORT_COAST_FRAMES) {
+                continue;
+            }
+            if (best < 0 || tr->weight > t->tracks[best].weight) {
+                best = (int)j;
+            }
+        }
+        if (best < 0) {
+            break;
+        }
+        taken[best] = 1U;
+        float xb = lanes_out_x_bottom(&t->tracks[best], height);
+        if (!(xb < lim_left) && !(xb > lim_right)) {
+            continue; /* between the ego lanes (or an ego lane and the centre line) */
+        }
+        if (lanes_out_is_duplicate(t, picks, n, (uint32_t)best, height, width)) {
+            continue;
+        }
+        picks[n].slot_index = best;
+        picks[n].side = 0;
+        picks[n].x_bottom = xb;
+        ++n;
+    }
+    return n;
+}
+
+void roneld_output_all_lanes(const roneld_tracker_t *t, float height, float width, int left,
+                             int right, roneld_result_t *result)
+{
+    lanes_out_pick_t picks[RONELD_MAX_OUTPUT_LANES];
+    uint32_t n = lanes_out_choose(t, height, width, left, right, picks);
+    /* left to right at the bottom row (insertion sort, stable) */
+    for (uint32_t i = 1U; i < n; ++i) {
+        lanes_out_pick_t p = picks[i];
+        uint32_t j = i;
+        while (j > 0U && picks[j - 1U].x_bottom > p.x_bottom) {
+            picks[j] = picks[j - 1U];
+            --j;
+        }
+        picks[j] = p;
+    }
+    /* slots: counted outwards from the centre line, the ego lanes being +-1 */
+    float centre = t->cfg.center_ratio * width;
+    int8_t slot[RONELD_MAX_OUTPUT_LANES];
+    int first_right = (int)n;
+    for (uint32_t i = 0U; i < n; ++i) {
+        int is_right = picks[i].side > 0 || (picks[i].side == 0 && picks[i].x_bottom > centre);
+        if (is_right) {
+            first_right = (int)i;
+            break;
+        }
+    }
+    for (int i = first_right - 1; i >= 0; --i) {
+        slot[i] = (int8_t)(i - first_right);
+    }
+    for (int i = first_right; i < (int)n; ++i) {
+        slot[i] = (int8_t)(i - first_right + 1);
+    }
+    float top = height * (1.0f - t->cfg.lane_ratio);
+    for (uint32_t i = 0U; i < n; ++i) {
+        roneld_lane_t *lane = &result->all_lanes[i];
+        if (picks[i].side != 0) {
+            *lane = result->lanes[picks[i].side < 0 ? RONELD_SIDE_LEFT : RONELD_SIDE_RIGHT];
+        } else {
+            const roneld_track_t *tr = &t->tracks[picks[i].slot_index];
+            roneld_track_export(tr, lane);
+            if (t->curve_mode && tr->n >= RONELD_CURVE_DRAW_MIN) {
+                lane->drawn_as_curve = 1U;
+            } else {
+                /* a straight lane from the bottom row up to its own top point */
+                lane->drawn_as_curve = 0U;
+                lane->top_y = lane->top_y < top ? lane->top_y : top;
+                lane->bottom_y = height - 1.0f;
+            }
+        }
+        lane->slot = slot[i];
+    }
+    for (uint32_t i = n; i < RONELD_MAX_OUTPUT_LANES; ++i) {
+        unsigned char *raw = (unsigned char *)&result->all_lanes[i];
+        for (size_t k = 0U; k < sizeof(result->all_lanes[i]); ++k) {
+            raw[k] = 0U;
+        }
+    }
+    if (result->lanes[RONELD_SIDE_LEFT].present) {
+        result->lanes[RONELD_SIDE_LEFT].slot = -1;
+    }
+    if (result->lanes[RONELD_SIDE_RIGHT].present) {
+        result->lanes[RONELD_SIDE_RIGHT].slot = 1;
+    }
+    result->n_lanes = (uint8_t)n;
+    result->reserved2_[0] = 0U;
+    result->reserved2_[1] = 0U;
+    result->reserved2_[2] = 0U;
+}

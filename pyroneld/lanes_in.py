@@ -1,0 +1,193 @@
+"""Checking and converting one frame of detected lanes for :meth:`Tracker.update_lanes`.
+
+A lane-output detector (UFLD, LaneATT, CLRNet, ...) gives each lane as points in the pixels
+of its W x H frame. :func:`prepare_lanes` checks everything libroneld's
+``roneld_process_lanes()`` checks, with a message that names the lane and the point, and
+converts the lanes into the C-contiguous float32 arrays the Cython kernel passes on without
+a copy. Lanes listed bottom to top (CULane's ``.lines.txt`` order) are reversed to the
+library's top-to-bottom order.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from pyroneld import _core, errors
+
+__all__ = ["PreparedLanes", "SLOT_NAMES", "prepare_lanes"]
+
+#: The slot hints in CULane's order (SCNN's maps, UFLD's lanes, CULane's files).
+SLOT_NAMES = ("far-left", "ego-left", "ego-right", "far-right")
+#: The C library's "no slot hint".
+SLOT_UNKNOWN = -1
+
+F32Array = npt.NDArray[np.float32]
+
+
+@dataclass(frozen=True)
+class PreparedLanes:
+    """Lanes ready for the C call: top-to-bottom float32 arrays and int slots."""
+
+    xys: list[F32Array]
+    confidences: list[F32Array | None]
+    sigmas: list[F32Array | None]
+    slots: list[int]
+
+
+def _arg_error(message: str) -> errors.ArgumentError:
+    return errors.ArgumentError(message, errors.ERR_ARG)
+
+
+def _per_lane(values: Sequence[object] | None, count: int, what: str) -> list[object | None]:
+    if values is None:
+        return [None] * count
+    if isinstance(values, (str, bytes)) or not isinstance(values, Sequence):
+        raise _arg_error(f"{what} must be a sequence with one entry per lane or None")
+    if len(values) != count:
+        raise _arg_error(f"{len(values)} {what} entries for {count} lanes")
+    return list(values)
+
+
+def _check_size(name: str, value: object) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise errors.MapShapeError(f"{name} must be an int (px), got {value!r}", errors.ERR_MAP_SIZE)
+    if not 1 <= int(value) <= _core.MAX_FRAME_SIDE:
+        raise errors.MapShapeError(
+            f"{name} must be in 1..{_core.MAX_FRAME_SIDE} px, got {value}", errors.ERR_MAP_SIZE
+        )
+    return int(value)
+
+
+def _slot(value: object, i: int) -> int:
+    if value is None:
+        return SLOT_UNKNOWN
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise _arg_error(f"lane {i}: slot must be an int 0..3 or None, got {value!r}")
+    slot = int(value)
+    if slot == SLOT_UNKNOWN:
+        return slot
+    if not 0 <= slot < len(SLOT_NAMES):
+        raise _arg_error(
+            f"lane {i}: slot must be 0..3 (far-left, ego-left, ego-right, far-right) or None, "
+            f"got {slot}"
+        )
+    return slot
+
+
+def _column(value: object, n: int, i: int, what: str, low_open: float, high: float) -> F32Array:
+    arr = np.asarray(value, dtype=np.float64)
+    if arr.shape != (n,):
+        raise _arg_error(f"lane {i}: {what} must have shape ({n},), got {arr.shape}")
+    bad = ~(np.isfinite(arr) & (arr > low_open) & (arr <= high))
+    if bad.any():
+        j = int(np.argmax(bad))
+        raise _arg_error(f"lane {i} point {j}: {what} {arr[j]} is outside ({low_open:g}, {high:g}]")
+    return np.ascontiguousarray(arr, dtype=np.float32)
+
+
+def prepare_lanes(
+    lanes: Sequence[npt.ArrayLike],
+    *,
+    width: int,
+    height: int,
+    slots: Sequence[int | None] | None = None,
+    confidences: Sequence[npt.ArrayLike | None] | None = None,
+    sigmas: Sequence[npt.ArrayLike | None] | None = None,
+) -> PreparedLanes:
+    """Check one frame's lanes and convert them for the C library.
+
+    Parameters
+    ----------
+    lanes : sequence of array-like
+        Each (N, 2) (x, y) or (N, 3) (x, y, confidence), px of the W x H frame, every point
+        inside [0, W-1] x [0, H-1], rows strictly increasing or strictly decreasing.
+    width, height : int
+        The frame's size, 1..MAX_FRAME_SIDE px.
+    slots : sequence of int or None, optional
+        Per lane 0..3 in CULane order (far-left, ego-left, ego-right, far-right) or None
+        (unknown); two lanes cannot share a slot.
+    confidences : sequence, optional
+        Per lane None or (N,) values in (0, 1] (instead of a third column).
+    sigmas : sequence, optional
+        Per lane None (the tracker decides) or (N,) values in (0, MAX_POINT_SIGMA] px.
+
+    Returns
+    -------
+    PreparedLanes
+
+    Raises
+    ------
+    ArgumentError
+        A lane, a point, a slot, a confidence or a sigma is wrong, or there are more than
+        MAX_INPUT_LANES lanes; the message names the lane and point.
+    MapShapeError
+        width or height is out of range.
+    """
+    w = _check_size("width", width)
+    h = _check_size("height", height)
+    if isinstance(lanes, np.ndarray) and lanes.ndim == 2:
+        raise _arg_error("lanes must be a sequence of (N, 2) or (N, 3) arrays, not one array")
+    if isinstance(lanes, (str, bytes)) or not isinstance(lanes, (Sequence, np.ndarray)):
+        raise _arg_error(f"lanes must be a sequence of (N, 2) or (N, 3) arrays, got {lanes!r}")
+    count = len(lanes)
+    if count > _core.MAX_INPUT_LANES:
+        raise _arg_error(f"{count} lanes, at most {_core.MAX_INPUT_LANES} (MAX_INPUT_LANES)")
+    slot_list = [_slot(v, i) for i, v in enumerate(_per_lane(slots, count, "slots"))]
+    used = [s for s in slot_list if s != SLOT_UNKNOWN]
+    if len(used) != len(set(used)):
+        dup = next(s for s in used if used.count(s) > 1)
+        raise _arg_error(f"two lanes have slot {dup} ({SLOT_NAMES[dup]})")
+    conf_list = _per_lane(confidences, count, "confidences")
+    sigma_list = _per_lane(sigmas, count, "sigmas")
+    out = PreparedLanes(xys=[], confidences=[], sigmas=[], slots=slot_list)
+    for i, lane in enumerate(lanes):
+        try:
+            # checked as the float32 values the library will see
+            pts = np.asarray(lane, dtype=np.float64).astype(np.float32).astype(np.float64)
+        except (TypeError, ValueError) as error:
+            raise _arg_error(f"lane {i}: not an array of numbers ({error})") from None
+        if pts.ndim != 2 or pts.shape[1] not in (2, 3):
+            raise _arg_error(f"lane {i}: expected an (N, 2) or (N, 3) array, got shape {pts.shape}")
+        n = pts.shape[0]
+        if n == 0:
+            raise _arg_error(f"lane {i}: has no points")
+        if n > _core.MAX_INPUT_POINTS:
+            raise _arg_error(f"lane {i}: {n} points, at most {_core.MAX_INPUT_POINTS}")
+        bad = ~np.isfinite(pts[:, :2]).all(axis=1)
+        if bad.any():
+            raise _arg_error(f"lane {i} point {int(np.argmax(bad))}: x or y is not finite")
+        x, y = pts[:, 0], pts[:, 1]
+        outside = (x < 0) | (x > w - 1) | (y < 0) | (y > h - 1)
+        if outside.any():
+            j = int(np.argmax(outside))
+            raise _arg_error(
+                f"lane {i} point {j}: ({x[j]}, {y[j]}) is outside the {w}x{h} frame "
+                f"[0, {w - 1}] x [0, {h - 1}]"
+            )
+        conf = conf_list[i]
+        if pts.shape[1] == 3:
+            if conf is not None:
+                raise _arg_error(f"lane {i}: confidence given twice (third column and confidences)")
+            conf = pts[:, 2]
+        c = None if conf is None else _column(conf, n, i, "confidence", 0.0, 1.0)
+        sig = sigma_list[i]
+        s = None if sig is None else _column(sig, n, i, "sigma", 0.0, _core.MAX_POINT_SIGMA)
+        dy = np.diff(y)
+        if n > 1 and (dy < 0).all():
+            order = slice(None, None, -1)  # bottom to top, as CULane's files list them
+        elif (dy > 0).all():
+            order = slice(None)
+        else:
+            j = int(np.argmax(dy <= 0)) if (dy <= 0).any() else 0
+            raise _arg_error(
+                f"lane {i} point {j + 1}: rows must be strictly increasing or strictly "
+                f"decreasing (y {y[j]} then {y[j + 1]})"
+            )
+        out.xys.append(np.ascontiguousarray(pts[order, :2], dtype=np.float32))
+        out.confidences.append(None if c is None else np.ascontiguousarray(c[order]))
+        out.sigmas.append(None if s is None else np.ascontiguousarray(s[order]))
+    return out
