@@ -16,6 +16,8 @@ typedef struct golden_run_s {
     uint8_t preset; /* roneld_preset_t */
     uint8_t dtype;  /* roneld_dtype_t: U8 as stored, or F32 = value / 255 */
     uint8_t hwc;    /* 0: CHW as stored, 1: transposed to HWC (strides) */
+    uint8_t lanes_in; /* 0: maps; 1: lanes from the maps (golden_feed_lanes) with slot hints */
+                      /* and confidences through roneld_process_lanes; 2: without either */
 } golden_run_t;
 
 /* Points of the polyline compared per lane (its first ones, bottom up). */
@@ -30,6 +32,7 @@ typedef struct golden_lane_s {
     int32_t poly_status;
     uint32_t poly_count; /* points of the whole polyline at the default step */
     float poly[GOLDEN_POLY_POINTS][2];
+    int32_t slot;
 } golden_lane_t;
 
 /* One expected frame result. */
@@ -39,6 +42,8 @@ typedef struct golden_frame_s {
     float threshold;
     uint8_t curve_mode, n_detected, n_tracked;
     golden_lane_t lanes[2];
+    uint32_t n_lanes;
+    golden_lane_t all_lanes[RONELD_MAX_OUTPUT_LANES];
 } golden_frame_t;
 
 /* A call with a bad argument and the status the host returned for it. */

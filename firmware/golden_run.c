@@ -37,6 +37,46 @@ void golden_feed(const uint8_t *chw, const golden_run_t *run, uint32_t count, ui
     }
 }
 
+/* Rows between the points of a lanes-in lane, and the level a point needs. */
+#define GOLDEN_LANE_ROW_STEP 4U
+#define GOLDEN_LANE_LEVEL    128U
+#define GOLDEN_LANE_ROWS     (RONELD_MAX_HEIGHT / GOLDEN_LANE_ROW_STEP + 1U)
+
+void golden_feed_lanes(const uint8_t *chw, const golden_run_t *run, uint32_t count,
+                       uint32_t height, uint32_t width, roneld_lane_in_t *lanes, uint32_t *n)
+{
+    static float xy[RONELD_MAX_INPUT_LANES][2U * GOLDEN_LANE_ROWS];
+    static float conf[RONELD_MAX_INPUT_LANES][GOLDEN_LANE_ROWS];
+    const size_t plane = (size_t)height * width;
+    uint32_t used = 0U;
+    for (uint32_t k = 0U; (k < count) && (used < RONELD_MAX_INPUT_LANES); k++) {
+        uint32_t np = 0U;
+        for (uint32_t row = 0U; row < height; row += GOLDEN_LANE_ROW_STEP) {
+            const uint8_t *line = &chw[k * plane + (size_t)row * width];
+            uint32_t best = 0U;
+            for (uint32_t c = 1U; c < width; c++) {
+                best = (line[c] > line[best]) ? c : best;
+            }
+            if (line[best] >= GOLDEN_LANE_LEVEL) {
+                xy[used][2U * np] = (float)best;
+                xy[used][2U * np + 1U] = (float)row;
+                conf[used][np] = (float)line[best] / GOLDEN_U8_SCALE;
+                np++;
+            }
+        }
+        if (np == 0U) {
+            continue;
+        }
+        lanes[used].xy = xy[used];
+        lanes[used].n_points = np;
+        lanes[used].sigma = NULL;
+        lanes[used].confidence = (run->lanes_in == 1U) ? conf[used] : NULL;
+        lanes[used].slot = (run->lanes_in == 1U) ? (int32_t)k : RONELD_SLOT_UNKNOWN;
+        used++;
+    }
+    *n = used;
+}
+
 static void golden_capture_lane(const roneld_lane_t *lane, golden_lane_t *out)
 {
     static float xy[2U * GOLDEN_POLY_CAP];
@@ -63,6 +103,7 @@ static void golden_capture_lane(const roneld_lane_t *lane, golden_lane_t *out)
         out->px[i] = lane->points[i].x;
         out->py[i] = lane->points[i].y;
     }
+    out->slot = lane->slot;
     out->poly_status = (int32_t)roneld_lane_polyline(lane, 0.0f, xy, GOLDEN_POLY_CAP, &n);
     out->poly_count = (uint32_t)n;
     for (uint32_t i = 0U; (i < GOLDEN_POLY_POINTS) && (i < n); i++) {
@@ -85,13 +126,17 @@ void golden_capture(roneld_status_t status, const roneld_result_t *res, golden_f
     out->n_tracked = res->n_tracked;
     golden_capture_lane(&res->lanes[RONELD_SIDE_LEFT], &out->lanes[0]);
     golden_capture_lane(&res->lanes[RONELD_SIDE_RIGHT], &out->lanes[1]);
+    out->n_lanes = res->n_lanes;
+    for (uint32_t i = 0U; (i < res->n_lanes) && (i < RONELD_MAX_OUTPUT_LANES); i++) {
+        golden_capture_lane(&res->all_lanes[i], &out->all_lanes[i]);
+    }
 }
 
 /* A frame as F32 CHW in scratch, one value replaced by `bad`. */
 static void golden_bad_f32(const uint8_t *chw, uint32_t count, uint32_t height, uint32_t width,
                            float *scratch, float bad, roneld_maps_t *maps)
 {
-    const golden_run_t f32 = {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_F32, 0U};
+    const golden_run_t f32 = {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_F32, 0U, 0U};
     golden_feed(chw, &f32, count, height, width, scratch, maps);
     scratch[(size_t)count * height * width / 2U] = bad;
 }

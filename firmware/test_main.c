@@ -5,7 +5,8 @@
  * tools/embedded/golden_gen.c) through libroneld on the target, run by run,
  * and compares every result with what the host build of the same library
  * returned. Also repeats the bad-argument calls, and measures the stack that
- * roneld_process() used (stack painting). Exit status 0 = all matched.
+ * roneld_process() and roneld_process_lanes() used (stack painting). Runs
+ * with lanes_in feed the same frames as detected lanes. Exit status 0 = all matched.
  *
  * Tolerances (float rounding differs between host and target: another
  * compiler, and newlib's expf/atan2f may differ from glibc's by 1 ulp):
@@ -107,6 +108,7 @@ static void test_lane(uint32_t run, uint32_t frame, const golden_lane_t *g, cons
     test_int(run, frame, "seen", g->seen, w->seen);
     test_int(run, frame, "map_index", g->map_index, w->map_index);
     test_int(run, frame, "n_points", g->n_points, w->n_points);
+    test_int(run, frame, "slot", g->slot, w->slot);
     test_float(run, frame, "r", g->r, w->r, 0U);
     test_float(run, frame, "theta", g->theta, w->theta, 1U);
     test_float(run, frame, "a", g->a, w->a, 1U);
@@ -139,16 +141,25 @@ static void test_frame(uint32_t run, uint32_t frame, const golden_frame_t *g,
     test_int(run, frame, "n_tracked", g->n_tracked, w->n_tracked);
     test_lane(run, frame, &g->lanes[0], &w->lanes[0]);
     test_lane(run, frame, &g->lanes[1], &w->lanes[1]);
+    test_int(run, frame, "n_lanes", (int32_t)g->n_lanes, (int32_t)w->n_lanes);
+    for (uint32_t i = 0U; (i < w->n_lanes) && (i < g->n_lanes); i++) {
+        test_lane(run, frame, &g->all_lanes[i], &w->all_lanes[i]);
+    }
 }
 
-/* Process one frame with the stack painted; returns the status, updates *deepest. */
-static roneld_status_t test_process(const roneld_maps_t *maps, uint32_t *deepest)
-    __attribute__((noinline));
-static roneld_status_t test_process(const roneld_maps_t *maps, uint32_t *deepest)
+/* Process one frame (maps, or lanes when `lanes` is not NULL) with the stack
+ * painted; returns the status, updates *deepest. */
+static roneld_status_t test_process(const roneld_maps_t *maps, const roneld_lane_in_t *lanes,
+                                    uint32_t n_lanes, uint32_t *deepest) __attribute__((noinline));
+static roneld_status_t test_process(const roneld_maps_t *maps, const roneld_lane_in_t *lanes,
+                                    uint32_t n_lanes, uint32_t *deepest)
 {
     stack_paint();
     const uint32_t sp = stack_pointer();
-    roneld_status_t st = roneld_process(&test_tracker, maps, &test_result);
+    roneld_status_t st = (lanes != NULL) ? roneld_process_lanes(&test_tracker, lanes, n_lanes,
+                                                                golden_width, golden_height,
+                                                                &test_result)
+                                         : roneld_process(&test_tracker, maps, &test_result);
     uint32_t used = stack_used_below(sp);
     if (used > *deepest) {
         *deepest = used;
@@ -169,9 +180,18 @@ int main(void)
         test_int(run, 0U, "init", (int32_t)roneld_init(&test_tracker, &cfg), (int32_t)RONELD_OK);
         for (uint32_t i = 0U; i < golden_frames; i++) {
             roneld_maps_t maps;
-            golden_feed(&golden_maps[i * frame_len], r, golden_count, golden_height, golden_width,
-                        golden_scratch, &maps);
-            roneld_status_t st = test_process(&maps, &deepest);
+            roneld_lane_in_t in[RONELD_MAX_INPUT_LANES];
+            uint32_t n_in = 0U;
+            roneld_status_t st;
+            if (r->lanes_in != 0U) {
+                golden_feed_lanes(&golden_maps[i * frame_len], r, golden_count, golden_height,
+                                  golden_width, in, &n_in);
+                st = test_process(NULL, in, n_in, &deepest);
+            } else {
+                golden_feed(&golden_maps[i * frame_len], r, golden_count, golden_height,
+                            golden_width, golden_scratch, &maps);
+                st = test_process(&maps, NULL, 0U, &deepest);
+            }
             golden_capture(st, &test_result, &got);
             test_frame(run, i, &got, &golden_expect[run * golden_frames + i]);
             lanes += (uint32_t)got.lanes[0].present + (uint32_t)got.lanes[1].present;
@@ -202,7 +222,7 @@ int main(void)
     sh_put_float(test_worst_unit, 6U);
     sh_puts(", weight (relative) ");
     sh_put_float(test_worst_rel, 6U);
-    sh_puts("\nstack used by roneld_process (measured): ");
+    sh_puts("\nstack used by roneld_process / roneld_process_lanes (measured): ");
     sh_put_int((int32_t)deepest);
     sh_puts(" bytes\nsizeof(roneld_tracker_t) = ");
     sh_put_int((int32_t)sizeof(roneld_tracker_t));

@@ -10,9 +10,17 @@
  * buffer is allocated with exactly `length` elements so that AddressSanitizer
  * sees any read outside it.
  *
+ * With bit 0x40 of header byte 5 the input feeds roneld_process_lanes()
+ * instead: frame size, lane count, point counts, rows, x, confidences, sigmas
+ * and slot hints all come from the input (fuzz_lanes()), each lane in a
+ * buffer of exactly its size.
+ *
  * Oracles (each violation aborts, which libFuzzer reports as a crash):
  *   - on an error, the tracker state and the result are unchanged (roneld.h);
  *   - on success, every reported number is finite and in its documented range;
+ *   - every lane of all_lanes is checked as the ego lanes are, they are ordered
+ *     left to right at the bottom row, their slots count outwards from the
+ *     centre (-2, -1, +1, +2) and the ego lanes are among them with slot -1 / +1;
  *   - roneld_tracker_track() and roneld_lane_polyline() succeed on what
  *     roneld_process() reported, within RONELD_POLYLINE_MAX(), and fail with
  *     the documented codes on bad arguments.
@@ -246,6 +254,46 @@ static void fuzz_check_lane(const roneld_lane_t *l, uint32_t k, uint32_t height,
     free(xy);
 }
 
+/* all_lanes: checked lanes, left to right, slots ..., -2, -1, +1, +2, ...,
+ * the ego lanes among them unchanged. */
+static void fuzz_check_all_lanes(const roneld_result_t *res, uint32_t k, uint32_t height,
+                                 float step)
+{
+    FUZZ_CHECK(res->n_lanes <= RONELD_MAX_OUTPUT_LANES);
+    int found[2] = {0, 0};
+    float prev_x = -INFINITY;
+    int prev_slot = -1000;
+    for (uint32_t i = 0U; i < res->n_lanes; i++) {
+        const roneld_lane_t *l = &res->all_lanes[i];
+        FUZZ_CHECK(l->present == 1U);
+        fuzz_check_lane(l, k, height, step, 1);
+        float xb = l->a * ((float)height - 1.0f) + l->b;
+        FUZZ_CHECK(xb >= prev_x);
+        prev_x = xb;
+        FUZZ_CHECK(l->slot != 0);
+        FUZZ_CHECK(prev_slot == -1000 || l->slot == prev_slot + 1 ||
+                   (prev_slot == -1 && l->slot == 1));
+        FUZZ_CHECK(prev_slot != -1000 || l->slot < 0 || l->slot == 1);
+        prev_slot = l->slot;
+        for (uint32_t s = 0U; s < 2U; s++) {
+            const roneld_lane_t *ego = &res->lanes[s];
+            if (ego->present && ego->track_id == l->track_id) {
+                FUZZ_CHECK(l->slot == (s == 0U ? -1 : 1));
+                FUZZ_CHECK(ego->slot == l->slot);
+                FUZZ_CHECK(memcmp(ego, l, sizeof(*l)) == 0);
+                found[s] = 1;
+            }
+        }
+    }
+    FUZZ_CHECK(prev_slot == -1000 || prev_slot == -1 || prev_slot > 0);
+    for (uint32_t s = 0U; s < 2U; s++) {
+        FUZZ_CHECK(found[s] == (int)res->lanes[s].present);
+    }
+    for (uint32_t i = res->n_lanes; i < RONELD_MAX_OUTPUT_LANES; i++) {
+        FUZZ_CHECK(res->all_lanes[i].present == 0U);
+    }
+}
+
 static void fuzz_check_result(const roneld_tracker_t *t, const roneld_result_t *res,
                               const roneld_config_t *cfg, uint32_t k, uint32_t height, float step)
 {
@@ -255,6 +303,7 @@ static void fuzz_check_result(const roneld_tracker_t *t, const roneld_result_t *
     FUZZ_CHECK(fuzz_finite(res->threshold) && res->threshold >= 0.0f && res->threshold <= 1.0f);
     fuzz_check_lane(&res->lanes[RONELD_SIDE_LEFT], k, height, step, 1);
     fuzz_check_lane(&res->lanes[RONELD_SIDE_RIGHT], k, height, step, 1);
+    fuzz_check_all_lanes(res, k, height, step);
     uint32_t count = roneld_tracker_track_count(t);
     FUZZ_CHECK(count == res->n_tracked);
     roneld_lane_t lane;
@@ -263,6 +312,117 @@ static void fuzz_check_result(const roneld_tracker_t *t, const roneld_result_t *
         fuzz_check_lane(&lane, k, height, step, 1);
     }
     FUZZ_CHECK(roneld_tracker_track(t, count, &lane) == RONELD_ERR_ARG);
+}
+
+/* One side of the lanes-in frame from two header bytes: usually CULane-like,
+ * sometimes 0 or at / one past RONELD_MAX_FRAME_SIDE. */
+static uint32_t fuzz_frame_side(uint8_t lo, uint8_t hi, uint32_t usual)
+{
+    uint32_t v = (uint32_t)lo | ((uint32_t)(hi & 0x3FU) << 8);
+    switch (hi >> 6) {
+    case 3U:
+        return RONELD_MAX_FRAME_SIDE + (v & 1U);
+    case 2U:
+        return (v & 1U) ? 0U : 1U;
+    default:
+        return 1U + v % usual;
+    }
+}
+
+/* The lanes of frame f into exact-size buffers; returns the lane count. */
+static uint32_t fuzz_lanes_fill(const fuzz_input_t *in, uint32_t f, uint32_t count,
+                                uint32_t width, uint32_t height, roneld_lane_in_t *lanes,
+                                float **bufs)
+{
+    const uint8_t *h = in->head;
+    size_t pos = (size_t)f * 131U;
+    for (uint32_t i = 0U; i < count; i++) {
+        uint8_t b0 = fuzz_byte(in, pos++);
+        uint32_t n = (b0 == 255U) ? (RONELD_MAX_INPUT_POINTS + 1U) : (b0 == 254U) ? 0U : 1U + b0 % 48U;
+        int with_conf = (h[13] >> (i % 4U)) & 1U;
+        int with_sigma = (h[12] >> (i % 4U)) & 1U;
+        size_t per = 2U + (with_conf ? 1U : 0U) + (with_sigma ? 1U : 0U);
+        bufs[i] = malloc((n > 0U ? n : 1U) * per * sizeof(float));
+        FUZZ_CHECK(bufs[i] != NULL);
+        float *xy = bufs[i];
+        float *conf = with_conf ? xy + 2U * n : NULL;
+        float *sig = with_sigma ? xy + (2U + (with_conf ? 1U : 0U)) * n : NULL;
+        float y = (float)fuzz_byte(in, pos++) * (float)height / 512.0f;
+        float x0 = (float)fuzz_byte(in, pos++) * (float)width / 255.0f;
+        float slope = ((float)fuzz_byte(in, pos++) - 128.0f) / 64.0f;
+        float dy = 1.0f + (float)(fuzz_byte(in, pos++) % 32U) * (float)height / 256.0f;
+        for (uint32_t j = 0U; j < n; j++) {
+            uint8_t b = fuzz_byte(in, pos + j);
+            xy[2U * j] = x0 + slope * (y - (float)height / 2.0f) + (float)(b % 16U) - 8.0f;
+            xy[2U * j + 1U] = y;
+            if (conf != NULL) {
+                conf[j] = (float)b / 255.0f; /* 0 is out of range */
+            }
+            if (sig != NULL) {
+                sig[j] = (float)(b % 64U) / 4.0f; /* 0 is out of range */
+            }
+            y += ((h[7] & 1U) && b == 7U) ? 0.0f : dy; /* a repeated row now and then */
+        }
+        if ((h[15] & 0x10U) && n > 0U) { /* one special value */
+            static const float special[4] = {NAN, INFINITY, -1.0f, 1e9f};
+            xy[(size_t)(h[15] >> 5) % (2U * n)] = special[(h[15] >> 2) & 3U];
+        }
+        pos += n;
+        lanes[i].xy = xy;
+        lanes[i].confidence = conf;
+        lanes[i].sigma = sig;
+        lanes[i].n_points = n;
+        lanes[i].slot = (int32_t)(fuzz_byte(in, pos++) % 7U) - 2; /* -2 and 4 are out of range */
+        if (h[6] & 1U) {
+            lanes[i].slot = RONELD_SLOT_UNKNOWN;
+        }
+    }
+    return count;
+}
+
+/* Lanes-in mode: frames of detected lanes through roneld_process_lanes(). */
+static void fuzz_lanes(const fuzz_input_t *in)
+{
+    static roneld_tracker_t tracker, tracker_copy;
+    static roneld_result_t res, res_copy;
+    const uint8_t *h = in->head;
+    const uint32_t height = fuzz_frame_side(h[1], h[2], 600U);
+    const uint32_t width = fuzz_frame_side(h[3], h[4], 1700U);
+    const uint32_t count = (uint32_t)(h[0] % (RONELD_MAX_INPUT_LANES + 2U)); /* MAX + 1 invalid */
+    roneld_config_t cfg;
+    fuzz_config(h, &cfg);
+    if (roneld_init(&tracker, &cfg) != RONELD_OK) {
+        return;
+    }
+    const float step = (float)(h[8] % 12U) * 0.75f;
+    const uint32_t frames = 1U + h[14] % FUZZ_MAX_FRAMES;
+    roneld_lane_in_t lanes[RONELD_MAX_INPUT_LANES + 1U];
+    float *bufs[RONELD_MAX_INPUT_LANES + 1U];
+    uint32_t ok_frames = 0U;
+    for (uint32_t f = 0U; f < frames; f++) {
+        uint32_t n = fuzz_lanes_fill(in, f, count, width, height, lanes, bufs);
+        memcpy(&tracker_copy, &tracker, sizeof(tracker));
+        memcpy(&res_copy, &res, sizeof(res));
+        roneld_status_t st = roneld_process_lanes(&tracker, (h[5] & 0x20U) ? NULL : lanes, n,
+                                                  width, height, &res);
+        if (st != RONELD_OK) {
+            FUZZ_CHECK(memcmp(&tracker_copy, &tracker, offsetof(roneld_tracker_t, dets)) == 0);
+            FUZZ_CHECK(memcmp(&res_copy, &res, sizeof(res)) == 0);
+            FUZZ_CHECK(st == RONELD_ERR_ARG || st == RONELD_ERR_NULL ||
+                       st == RONELD_ERR_MAP_SIZE || st == RONELD_ERR_GEOMETRY);
+        } else {
+            ok_frames++;
+            FUZZ_CHECK(res.frame == ok_frames);
+            FUZZ_CHECK(res.n_detected <= n);
+            fuzz_check_result(&tracker, &res, &cfg, n > 0U ? n : 1U, height, step);
+            for (uint32_t i = 0U; i < res.n_lanes; i++) {
+                FUZZ_CHECK(res.all_lanes[i].map_index < n);
+            }
+        }
+        for (uint32_t i = 0U; i < n; i++) {
+            free(bufs[i]);
+        }
+    }
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -275,6 +435,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     in.body = (size >= FUZZ_HEADER) ? data + FUZZ_HEADER : data;
     in.body_len = (size >= FUZZ_HEADER) ? size - FUZZ_HEADER : size;
     const uint8_t *h = in.head;
+    if (h[5] & 0x40U) {
+        fuzz_lanes(&in);
+        return 0;
+    }
 
     uint32_t k, height, width;
     fuzz_geometry(h, &k, &height, &width);

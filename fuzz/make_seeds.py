@@ -55,6 +55,33 @@ def ridges(k: int, h: int, w: int) -> bytes:
     return bytes(out)
 
 
+def lanes_header(*, unknown_slots: bool = False, conf: int = 0x05, sigma: int = 0,
+                 repeat_rows: bool = False, special: int = 0, frames: int = 4) -> bytes:
+    """A header that puts fuzz_roneld.c in lanes-in mode: 4 lanes of a 1640 x 590 frame."""
+    hb = [0] * HEADER
+    hb[0] = 4
+    hb[1], hb[2] = 589 & 0xFF, 589 >> 8
+    hb[3], hb[4] = 1639 & 0xFF, 1639 >> 8
+    hb[5] = 0x40
+    hb[6] = 1 if unknown_slots else 0
+    hb[7] = 1 if repeat_rows else 0
+    hb[8] = 5
+    hb[12], hb[13] = sigma, conf
+    hb[14] = frames - 1
+    hb[15] = special
+    return bytes(hb)
+
+
+def lane_bytes() -> bytes:
+    """Four lanes as fuzz_lanes_fill() reads them: far-left to far-right, 30 points each."""
+    out = bytearray()
+    for slot, (x0, slope) in enumerate([(51, 40), (102, 80), (153, 176), (204, 216)]):
+        out += bytes([29, 0, x0, slope, 8])
+        out += bytes(100 + (7 * j + 3 * slot) % 90 for j in range(30))
+        out.append(slot + 2)
+    return bytes(out)
+
+
 SEEDS = {
     "chw_u8_4x40x80": (header(4, 40, 80), ridges(4, 40, 80)),
     "hwc_f32_4x40x80": (header(4, 40, 80, f32=True, layout=1), ridges(4, 40, 80)),
@@ -69,6 +96,10 @@ SEEDS = {
     "max_width": (header(1, 20, 1, big_w=True), ridges(1, 20, 64)),
     "bad_dtype": (header(4, 20, 20)[:5] + bytes([0x83]) + header(4, 20, 20)[6:], b"\x80"),
     "empty": (b"", b""),
+    "lanes_culane_4": (lanes_header(), lane_bytes()),
+    "lanes_unknown_slots_sigma": (lanes_header(unknown_slots=True, sigma=0x0F), lane_bytes()),
+    "lanes_repeated_row": (lanes_header(repeat_rows=True), lane_bytes()),
+    "lanes_nan_point": (lanes_header(special=0x30), lane_bytes()),
 }
 
 

@@ -18,11 +18,14 @@
 #define GEN_ARGS           7
 #define GEN_BYTES_PER_LINE 40U
 
-/* The runs the target replays: both presets on U8 CHW, and v2 on F32 HWC. */
+/* The runs the target replays: both presets on U8 CHW, v2 on F32 HWC, and v2
+ * lanes-in with and without slot hints and confidences. */
 static const golden_run_t gen_runs[] = {
-    {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_U8, 0U},
-    {(uint8_t)RONELD_PRESET_RONELD, (uint8_t)RONELD_DTYPE_U8, 0U},
-    {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_F32, 1U},
+    {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_U8, 0U, 0U},
+    {(uint8_t)RONELD_PRESET_RONELD, (uint8_t)RONELD_DTYPE_U8, 0U, 0U},
+    {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_F32, 1U, 0U},
+    {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_U8, 0U, 1U},
+    {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_U8, 0U, 2U},
 };
 #define GEN_RUNS (sizeof(gen_runs) / sizeof(gen_runs[0]))
 
@@ -69,7 +72,7 @@ static void gen_lane(FILE *f, const golden_lane_t *l)
         gen_floats(f, l->poly[i], 2U);
         fputs(i + 1U < GOLDEN_POLY_POINTS ? "," : "", f);
     }
-    fputs("}}", f);
+    fprintf(f, "},%d}", l->slot);
 }
 
 static void gen_frame(FILE *f, const golden_frame_t *g)
@@ -80,6 +83,11 @@ static void gen_frame(FILE *f, const golden_frame_t *g)
     gen_lane(f, &g->lanes[0]);
     fputs(",\n", f);
     gen_lane(f, &g->lanes[1]);
+    fprintf(f, "},%uU,{", g->n_lanes);
+    for (uint32_t i = 0U; i < g->n_lanes; i++) {
+        fputs(i > 0U ? ",\n" : "\n", f);
+        gen_lane(f, &g->all_lanes[i]);
+    }
     fputs("}}", f);
 }
 
@@ -122,9 +130,17 @@ int main(int argc, char **argv)
             return 1;
         }
         for (uint32_t i = 0U; i < frames; i++) {
-            roneld_maps_t m;
-            golden_feed(&maps[i * frame_len], &gen_runs[r], k, h, w, scratch, &m);
-            roneld_status_t st = roneld_process(tracker, &m, res);
+            roneld_status_t st;
+            if (gen_runs[r].lanes_in != 0U) {
+                roneld_lane_in_t lanes[RONELD_MAX_INPUT_LANES];
+                uint32_t n = 0U;
+                golden_feed_lanes(&maps[i * frame_len], &gen_runs[r], k, h, w, lanes, &n);
+                st = roneld_process_lanes(tracker, lanes, n, w, h, res);
+            } else {
+                roneld_maps_t m;
+                golden_feed(&maps[i * frame_len], &gen_runs[r], k, h, w, scratch, &m);
+                st = roneld_process(tracker, &m, res);
+            }
             golden_capture(st, res, &expect[r * frames + i]);
             failures += (st != RONELD_OK) ? 1U : 0U;
         }
@@ -144,7 +160,8 @@ int main(int argc, char **argv)
     fprintf(f, "float golden_scratch[%zuU];\n", frame_len);
     fprintf(f, "const golden_run_t golden_runs[] = {\n");
     for (uint32_t r = 0U; r < GEN_RUNS; r++) {
-        fprintf(f, "{%u,%u,%u},\n", gen_runs[r].preset, gen_runs[r].dtype, gen_runs[r].hwc);
+        fprintf(f, "{%u,%u,%u,%u},\n", gen_runs[r].preset, gen_runs[r].dtype, gen_runs[r].hwc,
+                gen_runs[r].lanes_in);
     }
     fprintf(f, "};\nconst golden_probe_t golden_probes[] = {\n");
     for (uint32_t p = 0U; p < (uint32_t)GOLDEN_PROBE_KIND_COUNT; p++) {
