@@ -1,12 +1,18 @@
 """The ``pyroneld`` command: track a clip, evaluate methods on a dataset, benchmark the core.
 
-``pyroneld track CLIP_DIR --out lanes.json [--preset P] [--video out.mp4]``
-    Run a tracker over a clip in frame order; write ``{frame: [[[x, y], ...], ...]}``
-    (map pixels, left lane first) and optionally an annotated MP4.
+``pyroneld track CLIP_DIR --out lanes.json [--preset P] [--video out.mp4] [--lines-out DIR]``
+    Run a tracker over a clip in frame order; write ``{frame: [[[x, y], ...], ...]}`` (every
+    lane drawn, left to right; map pixels) and optionally an annotated MP4 and CULane
+    ``.lines.txt`` files (camera pixels). ``--preset original`` writes the raw network
+    output instead. With ``--lanes DIR`` (CULane ``.lines.txt`` predictions) or ``--tusimple
+    FILE``, or when CLIP_DIR holds ``.lines.txt`` but no maps, the tracker runs on a lane
+    detector's points instead (``Tracker.update_lanes``; lanes in frame pixels).
 ``pyroneld eval DATA_DIR [--methods original,roneld,roneldv2] [--ablate KNOB=V1,V2 ...]``
     The papers' tables (accuracy at IoU 0.3 / 0.4 / 0.5 and precision) over every clip
     under DATA_DIR, printed and saved as CSV, JSON and PNG plots in ``--out``;
-    ``--metric active,culane-f1`` adds CULane's F1 over all lanes.
+    ``--metric active,culane-f1`` adds CULane's F1 over all lanes. ``--lanes DIR`` runs
+    the trackers on a lane detector's ``.lines.txt`` predictions (a tree mirroring
+    DATA_DIR) instead of the maps, with ``detector`` (its lanes untracked) as a method.
 ``pyroneld bench CLIP_DIR [--repeats R] [--json out.json]``
     Per-frame C core, Python call, PNG decoding and streaming-pass (floor) timings.
 
@@ -17,6 +23,7 @@ run), 1 nothing could be processed, 2 usage error (bad arguments, missing direct
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -24,10 +31,20 @@ from pathlib import Path
 from pyroneld import bench, evaluate, report
 from pyroneld.baseline import original_lanes
 from pyroneld.config import PRESETS
+from pyroneld.detections import (
+    CULANE_LINES_SUFFIX,
+    TUSIMPLE_IMAGE_SIZE,
+    DetectedFrame,
+    DetectionFormatError,
+    read_culane_lines_dir,
+    read_tusimple,
+)
 from pyroneld.errors import InvalidInputError
-from pyroneld.methods import all_methods
+from pyroneld.image_lanes import map_to_image, raw_output_lanes
+from pyroneld.lanes_in import detector_lanes
+from pyroneld.methods import DETECTOR, ORIGINAL, all_methods
 from pyroneld.tracker import Tracker
-from pyroneld.tracking import ClipReader, tracked_lanes, write_lanes_json
+from pyroneld.tracking import ClipReader, write_lanes_json, write_lines_txt
 from pyroneld.video import DEFAULT_FPS, AnnotatedVideo
 
 __all__ = ["EXIT_NOTHING_PROCESSED", "EXIT_OK", "EXIT_USAGE", "build_parser", "main"]
@@ -40,6 +57,8 @@ EXIT_USAGE = 2
 DEFAULT_METHODS = "original,roneld,roneldv2"
 DEFAULT_METRICS = evaluate.METRIC_ACTIVE
 DEFAULT_EVAL_OUT = "eval_out"
+#: Frame size of CULane ``.lines.txt`` input (CULane's camera frames).
+CULANE_FRAME_SIZE = (1640, 590)
 PROG = "pyroneld"
 
 
@@ -96,7 +115,33 @@ def build_parser() -> argparse.ArgumentParser:
     track = sub.add_parser("track", help="track a clip, write lanes.json (and an MP4)")
     track.add_argument("clip_dir", metavar="CLIP_DIR", help="a CULane-layout clip folder")
     track.add_argument("--out", required=True, metavar="LANES_JSON", help="lanes output file")
-    track.add_argument("--preset", choices=presets, default="roneldv2", help="tracker preset")
+    track.add_argument(
+        "--preset",
+        choices=[*presets, ORIGINAL],
+        default="roneldv2",
+        help="tracker preset, or original: the raw network output (maps only)",
+    )
+    source = track.add_mutually_exclusive_group()
+    source.add_argument(
+        "--lanes",
+        metavar="DIR",
+        help="a lane detector's CULane .lines.txt predictions (camera pixels) to track",
+    )
+    source.add_argument(
+        "--tusimple", metavar="FILE", help="a lane detector's TuSimple-format JSON predictions"
+    )
+    track.add_argument(
+        "--frame-size",
+        metavar="WxH",
+        default=None,
+        help="frame size of --lanes / --tusimple input (default 1640x590 for CULane files, "
+        "1280x720 for TuSimple)",
+    )
+    track.add_argument(
+        "--lines-out",
+        metavar="DIR",
+        help="also write each frame's lanes as CULane NNNNN.lines.txt (camera pixels)",
+    )
     track.add_argument("--video", metavar="MP4", help="also write an annotated MP4")
     track.add_argument(
         "--fps", type=_positive_float, default=DEFAULT_FPS, help="MP4 frame rate (%(default)s)"
@@ -126,6 +171,12 @@ def build_parser() -> argparse.ArgumentParser:
         + ", ".join(evaluate.METRICS)
         + " (the papers' active-lane accuracy; CULane's F1 over all lanes) "
         "(default: %(default)s)",
+    )
+    ev.add_argument(
+        "--lanes",
+        metavar="DIR",
+        help="run the trackers on a lane detector's .lines.txt predictions (a tree that "
+        "mirrors DATA_DIR) instead of the maps; method 'detector' is those lanes untracked",
     )
     ev.add_argument(
         "--jobs",
@@ -166,25 +217,106 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _frame_size(text: str | None, default: tuple[int, int]) -> tuple[int, int]:
+    if text is None:
+        return default
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise UsageError(f"--frame-size {text!r}: expected WxH, e.g. 1640x590") from None
+    if w < 1 or h < 1:
+        raise UsageError(f"--frame-size {text!r}: both sides must be positive")
+    return w, h
+
+
+def _detections(
+    args: argparse.Namespace, clip: Path
+) -> tuple[list[DetectedFrame], tuple[int, int]] | None:
+    """The lane-detector input of ``track``: --lanes, --tusimple, or the clip's own
+    ``.lines.txt`` when it has no maps; None to track the maps."""
+    if args.tusimple:
+        size = _frame_size(args.frame_size, TUSIMPLE_IMAGE_SIZE)
+        return read_tusimple(args.tusimple), size
+    size = _frame_size(args.frame_size, CULANE_FRAME_SIZE)
+    if args.lanes:
+        return list(read_culane_lines_dir(_directory(args.lanes)).values()), size
+    if not ClipReader(clip).names and any(clip.glob("*" + CULANE_LINES_SUFFIX)):
+        return list(read_culane_lines_dir(clip).values()), size
+    return None
+
+
+def _track_lanes(
+    args: argparse.Namespace, frames: list[DetectedFrame], size: tuple[int, int]
+) -> int:
+    if args.preset == ORIGINAL:
+        raise UsageError("--preset original needs probability maps, not lane input")
+    if args.video:
+        raise UsageError("--video needs probability maps and camera frames, not lane input")
+    width, height = size
+    tracker = Tracker(preset=args.preset)
+    lanes = {}
+    issues = []
+    for frame in frames:
+        points, slots = detector_lanes(frame.lanes, frame.slots, width=width, height=height)
+        hinted = slots if any(s is not None for s in slots) else None
+        try:
+            result = tracker.update_lanes(points, width=width, height=height, slots=hinted)
+        except InvalidInputError as error:
+            issues.append(f"{frame.source or frame.name}: the tracker rejected the lanes ({error})")
+            continue
+        lanes[frame.name] = [lane.polyline() for lane in result.lanes]
+        if args.lines_out:
+            write_lines_txt(
+                Path(args.lines_out) / (frame.name + CULANE_LINES_SUFFIX), lanes[frame.name]
+            )
+    _report_issues(issues)
+    if not lanes:
+        _warn("no frame could be processed")
+        return EXIT_NOTHING_PROCESSED
+    out = write_lanes_json(args.out, lanes)
+    print(
+        f"{out}: {len(lanes)} frames of detected lanes tracked ({args.preset}, "
+        f"{width}x{height} px), {len(issues)} rejected"
+    )
+    return EXIT_OK
+
+
 def _track(args: argparse.Namespace) -> int:
-    reader = ClipReader(_directory(args.clip_dir))
+    clip = _directory(args.clip_dir)
+    try:
+        detected = _detections(args, clip)
+    except DetectionFormatError as error:
+        _warn(f"error: {error}")
+        return EXIT_NOTHING_PROCESSED
+    if detected is not None:
+        return _track_lanes(args, *detected)
+    reader = ClipReader(clip)
     if not reader.names:
         _warn(f"{reader.clip_dir}: no probability maps (*_avg.png) in this folder")
         return EXIT_NOTHING_PROCESSED
-    tracker = Tracker(preset=args.preset)
+    tracker = None if args.preset == ORIGINAL else Tracker(preset=args.preset)
     lanes = {}
     video = AnnotatedVideo(args.video, fps=args.fps) if args.video else None
     try:
         for item in reader:
-            try:
-                result = tracker.update(item.maps)
-            except InvalidInputError as error:
-                reader.reject(item, error)
-                continue
-            lanes[item.frame.name] = tracked_lanes(result)
+            frame = item.frame
+            if tracker is None:
+                image = raw_output_lanes(item.maps, frame.exist, frame.camera_size)
+                drawn = map_to_image(image, map_size=frame.camera_size, image_size=item.map_size)
+            else:
+                try:
+                    result = tracker.update(item.maps)
+                except InvalidInputError as error:
+                    reader.reject(item, error)
+                    continue
+                drawn = [lane.polyline() for lane in result.lanes]
+                image = map_to_image(drawn, map_size=item.map_size, image_size=frame.camera_size)
+            lanes[frame.name] = drawn
+            if args.lines_out:
+                write_lines_txt(Path(args.lines_out) / (frame.name + CULANE_LINES_SUFFIX), image)
             if video is not None:
-                raw = original_lanes(item.maps, item.frame.exist, item.frame.camera_size)
-                video.add(item.frame, item.map_size, lanes[item.frame.name], raw)
+                raw = original_lanes(item.maps, frame.exist, frame.camera_size)
+                video.add(frame, item.map_size, lanes[frame.name], raw)
     finally:
         if video is not None:
             video.close()
@@ -209,8 +341,20 @@ def _eval(args: argparse.Namespace, argv: Sequence[str]) -> int:
         metrics = evaluate.parse_metrics(args.metric)
     except ValueError as error:  # MethodError is one
         raise UsageError(str(error)) from None
+    lanes_dir = None
+    if args.lanes:
+        lanes_dir = _directory(args.lanes)
+        # on lane input the untracked baseline is the detector's own lanes
+        methods = [
+            dataclasses.replace(m, label=DETECTOR) if m.preset is None else m for m in methods
+        ]
     result = evaluate.evaluate_dataset(
-        root, methods, jobs=args.jobs, progress=not args.no_progress, metrics=metrics
+        root,
+        methods,
+        jobs=args.jobs,
+        progress=not args.no_progress,
+        metrics=metrics,
+        lanes_dir=lanes_dir,
     )
     _report_issues(result.issues)
     if not result.clips:

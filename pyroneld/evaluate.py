@@ -20,17 +20,20 @@ from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-import numpy.typing as npt
 from tqdm import tqdm
 
 from pyroneld import culane
 from pyroneld.culane_f1 import CulaneF1
+from pyroneld.detections import (
+    CULANE_LINES_SUFFIX,
+    DetectedFrame,
+    DetectionFormatError,
+    read_culane_lines,
+)
 from pyroneld.errors import InvalidInputError
-from pyroneld.image_lanes import map_to_image, raw_output_lanes
 from pyroneld.methods import MethodSpec
 from pyroneld.metrics import LaneMetric
-from pyroneld.tracking import ClipFrame, ClipReader, frame_names
+from pyroneld.tracking import ClipReader, frame_names
 
 __all__ = [
     "METRICS",
@@ -91,6 +94,7 @@ def evaluate_clip(
     methods: Sequence[MethodSpec],
     on_progress: Callable[[int], object] | None = None,
     metrics: Sequence[str] = (METRIC_ACTIVE,),
+    lanes_dir: Path | None = None,
 ) -> ClipOutcome:
     """Run every method over one clip in frame order and score it.
 
@@ -105,6 +109,10 @@ def evaluate_clip(
     metrics : sequence of str, optional
         :data:`METRICS` to compute; the active-lane metric is always kept (it counts the
         frames), CULane F1 only when asked for.
+    lanes_dir : pathlib.Path, optional
+        A lane-output detector's predictions for this clip, ``NNNNN.lines.txt`` per frame
+        (camera-image pixels): trackers run on them instead of the maps. A frame without
+        a file is a frame in which the detector found nothing.
 
     Returns
     -------
@@ -125,12 +133,15 @@ def evaluate_clip(
     for item in reader:
         lanes = []
         try:
+            detected = _detected(lanes_dir, item.frame.name)
             for runner in runners:
-                lanes.append(runner.lanes(item))
+                lanes.append(runner.lanes(item, detected))
         except InvalidInputError as error:
             reader.reject(item, error)
+        except DetectionFormatError as error:
+            reader.issues.append(f"{error} (frame skipped)")
         else:
-            for spec, predictions in zip(methods, lanes, strict=True):
+            for spec, runner, predictions in zip(methods, runners, lanes, strict=True):
                 outcome.metrics[spec.label].add_frame(
                     item.frame.lanes,
                     predictions,
@@ -138,9 +149,7 @@ def evaluate_clip(
                     map_size=item.map_size,
                 )
                 if outcome.f1:
-                    outcome.f1[spec.label].add_frame(
-                        _image_lanes(spec, item, predictions), item.frame.lanes
-                    )
+                    outcome.f1[spec.label].add_frame(runner.image_lanes, item.frame.lanes)
             outcome.frames_processed += 1
         if on_progress is not None:
             on_progress(reader.handled - reported)
@@ -150,15 +159,21 @@ def evaluate_clip(
     return outcome
 
 
-def _image_lanes(
-    spec: MethodSpec, item: ClipFrame, predictions: Sequence[npt.ArrayLike]
-) -> list[npt.NDArray[np.float64]]:
-    """A method's lanes for CULane F1, image pixels: the raw output's from every map whose
-    existence flag is set, a tracker's from its reported lanes."""
-    frame = item.frame
-    if spec.preset is None:
-        return raw_output_lanes(item.maps, frame.exist, frame.camera_size)
-    return map_to_image(predictions, map_size=item.map_size, image_size=frame.camera_size)
+def _detected(lanes_dir: Path | None, name: str) -> DetectedFrame | None:
+    """The detector's lanes of frame ``name`` (empty without a file), or None without
+    ``lanes_dir``."""
+    if lanes_dir is None:
+        return None
+    path = lanes_dir / (name + CULANE_LINES_SUFFIX)
+    if not path.is_file():
+        return DetectedFrame(name=name, lanes=(), slots=())
+    return read_culane_lines(path)
+
+
+def clip_lanes_dir(lanes_root: Path, data_dir: Path, clip: Path) -> Path:
+    """Where a clip's predictions are: the clip's path relative to the dataset root, under
+    ``lanes_root`` (CULane's prediction tree mirrors the dataset's)."""
+    return lanes_root / clip.relative_to(data_dir)
 
 
 @dataclass
@@ -245,6 +260,7 @@ def evaluate_dataset(
     jobs: int | None = None,
     progress: bool = True,
     metrics: Sequence[str] = (METRIC_ACTIVE,),
+    lanes_dir: str | os.PathLike[str] | None = None,
 ) -> DatasetResult:
     """Evaluate every method on every clip under ``data_dir``.
 
@@ -261,6 +277,9 @@ def evaluate_dataset(
         Show a tqdm progress bar over frames on stderr.
     metrics : sequence of str, optional
         :data:`METRICS` to report (default: the active-lane metric only).
+    lanes_dir : path-like, optional
+        A lane-output detector's ``.lines.txt`` predictions, a tree that mirrors
+        ``data_dir`` (see :func:`evaluate_clip`).
 
     Returns
     -------
@@ -277,18 +296,26 @@ def evaluate_dataset(
     if len(wanted) != len(set(metrics)):
         raise ValueError(f"unknown metric in {list(metrics)}; choose from {list(METRICS)}")
     clips = culane.find_clips(root)
+    lanes_root = None if lanes_dir is None else Path(lanes_dir)
+    if lanes_root is not None and not lanes_root.is_dir():
+        raise FileNotFoundError(f"{lanes_root}: no such directory")
+    clip_lanes = [
+        None if lanes_root is None else clip_lanes_dir(lanes_root, root, clip) for clip in clips
+    ]
     workers = _pool_jobs(jobs, len(clips))
     total = sum(len(frame_names(clip)) for clip in clips)
     outcomes: list[ClipOutcome | None] = [None] * len(clips)
     with tqdm(total=total, desc="eval", unit="frame", disable=not progress) as bar:
         if workers == 1:
             for i, clip in enumerate(clips):
-                outcomes[i] = evaluate_clip(clip, methods, on_progress=bar.update, metrics=wanted)
+                outcomes[i] = evaluate_clip(
+                    clip, methods, on_progress=bar.update, metrics=wanted, lanes_dir=clip_lanes[i]
+                )
         else:
             context = multiprocessing.get_context(POOL_START_METHOD)
             with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
                 futures: dict[Future[ClipOutcome], int] = {
-                    pool.submit(evaluate_clip, clip, list(methods), None, wanted): i
+                    pool.submit(evaluate_clip, clip, list(methods), None, wanted, clip_lanes[i]): i
                     for i, clip in enumerate(clips)
                 }
                 for future in as_completed(futures):

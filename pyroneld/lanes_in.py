@@ -18,7 +18,7 @@ import numpy.typing as npt
 
 from pyroneld import _core, errors
 
-__all__ = ["PreparedLanes", "SLOT_NAMES", "prepare_lanes"]
+__all__ = ["PreparedLanes", "SLOT_NAMES", "detector_lanes", "prepare_lanes"]
 
 #: The slot hints in CULane's order (SCNN's maps, UFLD's lanes, CULane's files).
 SLOT_NAMES = ("far-left", "ego-left", "ego-right", "far-right")
@@ -54,7 +54,9 @@ def _per_lane(values: Sequence[object] | None, count: int, what: str) -> list[ob
 
 def _check_size(name: str, value: object) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise errors.MapShapeError(f"{name} must be an int (px), got {value!r}", errors.ERR_MAP_SIZE)
+        raise errors.MapShapeError(
+            f"{name} must be an int (px), got {value!r}", errors.ERR_MAP_SIZE
+        )
     if not 1 <= int(value) <= _core.MAX_FRAME_SIDE:
         raise errors.MapShapeError(
             f"{name} must be in 1..{_core.MAX_FRAME_SIDE} px, got {value}", errors.ERR_MAP_SIZE
@@ -191,3 +193,57 @@ def prepare_lanes(
         out.confidences.append(None if c is None else np.ascontiguousarray(c[order]))
         out.sigmas.append(None if s is None else np.ascontiguousarray(s[order]))
     return out
+
+
+def detector_lanes(
+    lanes: Sequence[npt.ArrayLike],
+    slots: Sequence[int | None] | None,
+    *,
+    width: int,
+    height: int,
+) -> tuple[list[npt.NDArray[np.float64]], list[int | None]]:
+    """A detector's lanes made acceptable to :meth:`Tracker.update_lanes`.
+
+    What detectors write is looser than what the tracker accepts: points a little outside
+    the frame (a lane extrapolated past the image edge), several points on one row, more
+    lanes than the library's limit. This keeps the points inside [0, W-1] x [0, H-1] and
+    the first point of each row, sorted top to bottom; drops lanes left with fewer than two
+    points; and keeps at most MAX_INPUT_LANES lanes, the longest (ties: the earlier ones),
+    in their order. Slots follow their lanes.
+
+    Parameters
+    ----------
+    lanes : sequence of array-like
+        (N, 2) (x, y) frame pixels, any order.
+    slots : sequence of int or None, or None
+        Per lane its CULane slot or None.
+    width, height : int
+        The frame's size.
+
+    Returns
+    -------
+    (lanes, slots)
+        (N, 2) float64 arrays, rows strictly increasing, and their slots.
+    """
+    kept: list[tuple[npt.NDArray[np.float64], int | None]] = []
+    slot_list = list(slots) if slots is not None else [None] * len(lanes)
+    for lane, slot in zip(lanes, slot_list, strict=True):
+        pts = np.asarray(lane, dtype=np.float64).reshape(-1, 2)
+        pts = pts[np.isfinite(pts).all(axis=1)]
+        inside = (
+            (pts[:, 0] >= 0)
+            & (pts[:, 0] <= width - 1)
+            & (pts[:, 1] >= 0)
+            & (pts[:, 1] <= height - 1)
+        )
+        pts = pts[inside]
+        pts = pts[np.argsort(pts[:, 1], kind="stable")]
+        if len(pts) > 1:
+            pts = pts[np.r_[True, np.diff(pts[:, 1].astype(np.float32)) > 0]]
+        if len(pts) >= 2:
+            kept.append((pts, slot))
+    if len(kept) > _core.MAX_INPUT_LANES:
+        order = sorted(range(len(kept)), key=lambda i: (-len(kept[i][0]), i))
+        chosen = sorted(order[: _core.MAX_INPUT_LANES])
+        kept = [kept[i] for i in chosen]
+    return [k[0] for k in kept], [k[1] for k in kept]

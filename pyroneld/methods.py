@@ -21,12 +21,16 @@ import numpy.typing as npt
 
 from pyroneld import baseline
 from pyroneld.config import PRESETS, TrackerConfig
+from pyroneld.detections import DetectedFrame
 from pyroneld.errors import ConfigError
+from pyroneld.image_lanes import map_to_image, raw_output_lanes
+from pyroneld.lanes_in import detector_lanes
 from pyroneld.tracker import Tracker
 from pyroneld.tracking import ClipFrame, tracked_lanes
 
 __all__ = [
     "ABLATION_PRESET",
+    "DETECTOR",
     "KNOB_ALIASES",
     "ORIGINAL",
     "MethodError",
@@ -39,6 +43,8 @@ __all__ = [
 
 #: The raw network output, post-processed as SCNN's prob2lines does (spec section 4).
 ORIGINAL = "original"
+#: A lane-output detector's own lanes, untracked (the baseline of lanes-in runs).
+DETECTOR = "detector"
 #: The preset that ablations vary (the paper's ablation studies are of RONELDv2).
 ABLATION_PRESET = "roneldv2"
 #: Short names accepted by ``--ablate`` (the issue's spelling) for TrackerConfig fields.
@@ -89,32 +95,99 @@ class MethodSpec:
         }
 
 
+def _x_bottom(lane: LanePoints, height: float) -> float:
+    """x of a lane's least-squares line at the bottom row (its only x for a vertical one)."""
+    pts = np.asarray(lane, dtype=np.float64)
+    if len(pts) < 2 or np.ptp(pts[:, 1]) == 0:
+        return float(pts[:, 0].mean())
+    a, b = np.polyfit(pts[:, 1], pts[:, 0], 1)
+    return float(a * (height - 1) + b)
+
+
+def detector_ego(
+    lanes: Sequence[LanePoints], slots: Sequence[int | None], width: int, height: int
+) -> list[LanePoints]:
+    """An untracked detector's ego pair, left first: the lanes with the ego slots when the
+    detector gives slots, else those nearest the camera centre line (x = W/2) at the bottom
+    row on each side, as the tracker's lanes-in entry chooses without slot hints."""
+    if any(s is not None for s in slots):
+        return [lane for want in (1, 2) for lane, s in zip(lanes, slots, strict=True) if s == want]
+    left: tuple[float, LanePoints] | None = None
+    right: tuple[float, LanePoints] | None = None
+    for lane in lanes:
+        d = _x_bottom(lane, height) - width / 2
+        if d < 0 and (left is None or -d < left[0]):
+            left = (-d, lane)
+        elif d > 0 and (right is None or d < right[0]):
+            right = (d, lane)
+    return [pair[1] for pair in (left, right) if pair is not None]
+
+
 class MethodRunner:
-    """A method's state over one clip: feed frames in order, get each frame's lanes."""
+    """A method's state over one clip: feed frames in order, get each frame's lanes.
+
+    After each :meth:`lanes` call, :attr:`image_lanes` holds every lane the method reports
+    for that frame in camera-image pixels (what CULane's F1 scores): the raw output's
+    ``prob2lines`` lanes of every map with its existence flag set, a detector's lanes, or
+    every lane a tracker draws (``Result.lanes``).
+    """
 
     def __init__(self, spec: MethodSpec) -> None:
         self.spec = spec
         self._tracker = (
             None if spec.preset is None else Tracker(preset=spec.preset, **dict(spec.knobs))
         )
+        self.image_lanes: list[npt.NDArray[np.floating]] = []
 
     @property
     def config(self) -> TrackerConfig | None:
         """The tracker's settings (None for the original baseline)."""
         return None if self._tracker is None else self._tracker.config
 
-    def lanes(self, item: ClipFrame) -> Sequence[LanePoints]:
-        """The frame's lanes in map pixels, left lane first.
+    def lanes(self, item: ClipFrame, detected: DetectedFrame | None = None) -> Sequence[LanePoints]:
+        """The frame's ego lanes in map pixels, left lane first (the active-lane metric's).
+
+        Parameters
+        ----------
+        item : ClipFrame
+            The frame (its maps, truth and sizes).
+        detected : DetectedFrame, optional
+            A lane-output detector's lanes for this frame (camera-image pixels): trackers
+            then run on them (``Tracker.update_lanes``) instead of the maps, and the
+            untracked baseline is these lanes.
 
         Raises
         ------
         pyroneld.errors.InvalidInputError
-            The tracker rejected the maps (e.g. larger than the library's limits).
+            The tracker rejected the maps or lanes (e.g. larger than the library's limits).
         """
+        frame = item.frame
+        camera = frame.camera_size
+        if detected is None:
+            if self._tracker is None:
+                self.image_lanes = raw_output_lanes(item.maps, frame.exist, camera)
+                return baseline.original_lanes(item.maps, frame.exist, camera)
+            result = self._tracker.update(item.maps)
+            self.image_lanes = map_to_image(
+                [lane.polyline() for lane in result.lanes],
+                map_size=item.map_size,
+                image_size=camera,
+            )
+            return tracked_lanes(result)
+        lanes, slots = detector_lanes(
+            detected.lanes, detected.slots, width=camera.width, height=camera.height
+        )
         if self._tracker is None:
-            frame = item.frame
-            return baseline.original_lanes(item.maps, frame.exist, frame.camera_size)
-        return tracked_lanes(self._tracker.update(item.maps))
+            self.image_lanes = list(lanes)
+            ego = detector_ego(lanes, slots, camera.width, camera.height)
+        else:
+            hinted = slots if any(s is not None for s in slots) else None
+            result = self._tracker.update_lanes(
+                lanes, width=camera.width, height=camera.height, slots=hinted
+            )
+            self.image_lanes = [lane.polyline() for lane in result.lanes]
+            ego = tracked_lanes(result)
+        return map_to_image(ego, map_size=camera, image_size=item.map_size)
 
 
 def parse_methods(text: str) -> list[MethodSpec]:

@@ -82,7 +82,11 @@ class Tracker(_TrackerCore):
             Bad input; the tracker is unchanged.
         """
         p = prepare_lanes(
-            lanes, width=width, height=height, slots=slots, confidences=confidences,
+            lanes,
+            width=width,
+            height=height,
+            slots=slots,
+            confidences=confidences,
             sigmas=sigmas,
         )
         return self._update_lanes(p.xys, p.confidences, p.sigmas, p.slots, width, height)

@@ -5,9 +5,10 @@ decodes each frame's maps, and skips a frame whose files are missing, corrupt or
 different size, recording one message per skipped frame that names the file. Dataset runs
 (:mod:`pyroneld.evaluate`), ``pyroneld track`` and the benchmark all read clips through it.
 
-:func:`tracked_lanes` turns a tracker result into the lanes the metric and ``lanes.json``
-use (left lane first, ``lane.polyline()`` in map pixels), and :func:`write_lanes_json`
-writes ``{frame: [[[x, y], ...], ...]}``.
+:func:`tracked_lanes` turns a tracker result into the ego lanes the active-lane metric uses
+(left lane first, ``lane.polyline()`` in map pixels), :func:`write_lanes_json` writes
+``{frame: [[[x, y], ...], ...]}`` and :func:`write_lines_txt` one frame's CULane
+``.lines.txt``.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ __all__ = [
     "lanes_as_lists",
     "tracked_lanes",
     "write_lanes_json",
+    "write_lines_txt",
 ]
 
 #: A map file is ``NNNNN_k_avg.png`` (spec section 5).
@@ -195,4 +197,32 @@ def write_lanes_json(
         for name, frame_lanes in lanes.items()
     ]
     out.write_text("{\n" + ",\n".join(rows) + "\n}\n", encoding="utf-8")
+    return out
+
+
+def write_lines_txt(path: str | os.PathLike[str], lanes: Sequence[LanePoints]) -> Path:
+    """Write one frame's lanes as a CULane ``.lines.txt``: one lane per line, ``x y x y ...``
+    (the prediction format every CULane evaluator reads), coordinates to
+    :data:`JSON_DECIMALS` decimals; lanes with fewer than two points are left out.
+
+    Parameters
+    ----------
+    path : path-like
+        The file; its folder is created.
+    lanes : sequence of (N, 2) arrays
+        (x, y) camera-image pixels.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    rows = [
+        " ".join(str(v) for point in lane for v in point)
+        for lane in lanes_as_lists(lanes)
+        if len(lane) >= 2
+    ]
+    out.write_text("".join(row + "\n" for row in rows), encoding="utf-8")
     return out

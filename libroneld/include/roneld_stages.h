@@ -146,13 +146,19 @@ float roneld_merge_zeta_f32(float frame_weight, float sigma, float prev_weight, 
  * (along the normal), but at least this share of the frame width. */
 #define RONELD_LANES_SIGMA_FLOOR_RATIO (1.0f / 200.0f)
 
-/* Every tracked lane out (docs/ALGORITHM.md, "Every tracked lane out"): tracks
- * not detected for more than this many frames are not reported (the ego
- * lanes always are), */
-#define RONELD_REPORT_COAST_FRAMES 5U
-/* and of two reported tracks closer than this share of W (RMS horizontal
- * distance over the rows, spec 2.6) only the heavier one is reported. */
-#define RONELD_REPORT_DUP_RATIO (1.0f / 40.0f)
+/* Every tracked lane out (docs/ALGORITHM.md, "Every tracked lane out"): the
+ * ego lanes are always reported; another track only if it was detected within
+ * the last RONELD_REPORT_COAST_FRAMES frames (0: in this frame), */
+#ifndef RONELD_REPORT_COAST_FRAMES
+#define RONELD_REPORT_COAST_FRAMES 0U
+#endif
+/* weighs at least this share of the heavier ego lane (of the heaviest track
+ * when there is no ego lane): a steady lane off the ego maps, as long and as
+ * confident as the ego lane, reaches 1 / psi = e^-2 = 0.135 of its weight, */
+#define RONELD_REPORT_WEIGHT_SHARE 0.1f
+/* and is not within this share of W (RMS horizontal distance over the rows,
+ * spec 2.6) of a heavier reported lane. */
+#define RONELD_REPORT_DUP_RATIO (1.0f / 20.0f)
 
 #ifdef __cplusplus
 }

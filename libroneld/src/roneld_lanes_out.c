@@ -4,10 +4,12 @@
  * frame, left to right at the bottom row, each with its slot relative to the
  * ego lanes. Which tracks are reported (docs/ALGORITHM.md, "Every tracked
  * lane out"): the ego lanes always; other tracks only if detected within the
- * last RONELD_REPORT_COAST_FRAMES frames (stale tracks dropped), not lying
- * between an ego lane and the centre line, and not within
- * RONELD_REPORT_DUP_RATIO W of a heavier reported lane (one marking, one
- * lane); at most RONELD_MAX_OUTPUT_LANES, the heaviest first.
+ * last RONELD_REPORT_COAST_FRAMES frames (stale tracks dropped), weighing at
+ * least RONELD_REPORT_WEIGHT_SHARE of the heavier ego lane (established
+ * lanes, not a frame's false detection), not lying between an ego lane and
+ * the centre line, and not within RONELD_REPORT_DUP_RATIO W of a heavier
+ * reported lane (one marking, one lane); at most RONELD_MAX_OUTPUT_LANES,
+ * the heaviest first.
  */
 #include "roneld_internal.h"
 
@@ -63,6 +65,15 @@ static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float 
     float centre = t->cfg.center_ratio * width;
     float lim_left = left >= 0 ? lanes_out_x_bottom(&t->tracks[left], height) : centre;
     float lim_right = right >= 0 ? lanes_out_x_bottom(&t->tracks[right], height) : centre;
+    /* the reference weight: the heavier ego lane, or the heaviest track */
+    float ref = 0.0f;
+    for (uint32_t j = 0U; j < t->n_tracks; ++j) {
+        int ego_track = (int)j == left || (int)j == right;
+        if ((ego_track || (left < 0 && right < 0)) && t->tracks[j].weight > ref) {
+            ref = t->tracks[j].weight;
+        }
+    }
+    float min_weight = RONELD_REPORT_WEIGHT_SHARE * ref;
     uint8_t taken[RONELD_MAX_TRACKS] = {0};
     while (n < RONELD_MAX_OUTPUT_LANES) {
         /* the heaviest remaining candidate (ties: the older track) */
@@ -70,7 +81,7 @@ static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float 
         for (uint32_t j = 0U; j < t->n_tracks; ++j) {
             const roneld_track_t *tr = &t->tracks[j];
             if (taken[j] || (int)j == left || (int)j == right || tr->n == 0U ||
-                tr->unseen > RONELD_REPORT_COAST_FRAMES) {
+                tr->unseen > RONELD_REPORT_COAST_FRAMES || tr->weight < min_weight) {
                 continue;
             }
             if (best < 0 || tr->weight > t->tracks[best].weight) {

@@ -39,7 +39,8 @@ def _good(seed: int = 0) -> np.ndarray:
 
 def _result_key(r: pyroneld.Result) -> tuple:
     return tuple(
-        None if lane is None else (lane.track_id, lane.a, lane.b, lane.weight) for lane in r.ego_lanes
+        None if lane is None else (lane.track_id, lane.a, lane.b, lane.weight)
+        for lane in r.ego_lanes
     )
 
 

@@ -1,0 +1,195 @@
+#!/usr/bin/env python3
+"""Measurements behind two decisions of the lanes-in entry and the all-lanes output
+(docs/ALGORITHM.md, "Lanes in" and "Every tracked lane out"), on a CULane clip.
+
+    python tools/measure_lanes.py sigma  CLIP_DIR LINES_DIR
+    python tools/measure_lanes.py report CLIP_DIR [LINES_DIR]
+
+``sigma``: lanes-in tracking of the ``.lines.txt`` lanes in LINES_DIR (the stand-in detector:
+``pyroneld track CLIP_DIR --preset original --lines-out LINES_DIR``) with each candidate rule
+for the sigma of a lane given without per-point sigmas, fed to the library as per-point
+sigmas, and the library's own rule (sigmas=None). ``report``: which tracked lanes to report,
+replayed in Python over the cache after each frame (coasting limit K frames, duplicate
+distance D * W), from the maps, or from LINES_DIR's lanes when given. Both print the
+active-lane accuracy / precision at IoU 0.5 of the ego pair and CULane F1 of all lanes.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from pyroneld import Tracker
+from pyroneld.culane_f1 import CulaneF1
+from pyroneld.detections import read_culane_lines
+from pyroneld.image_lanes import map_to_image
+from pyroneld.lanes_in import detector_lanes
+from pyroneld.metrics import LaneMetric
+from pyroneld.stages import lane_distance
+from pyroneld.tracking import ClipReader, tracked_lanes
+
+Rule = Callable[[np.ndarray, int], float] | None
+
+
+def _scatter(points: np.ndarray) -> float:
+    """RMS distance along the normal of the points from their least-squares line."""
+    y, x = points[:, 1], points[:, 0]
+    a, b = np.polyfit(y, x, 1)
+    d = x - (a * y + b)
+    return float(np.sqrt(np.mean(d * d) / (1 + a * a)))
+
+
+RULES: dict[str, Rule] = {
+    "library (scatter, floor W/200)": None,
+    "constant W/800": lambda p, w: w / 800,
+    "constant W/400": lambda p, w: w / 400,
+    "constant W/200": lambda p, w: w / 200,
+    "constant W/100": lambda p, w: w / 100,
+    "constant W/50": lambda p, w: w / 50,
+    "scatter, floor W/800": lambda p, w: max(_scatter(p), w / 800),
+    "scatter, floor W/400": lambda p, w: max(_scatter(p), w / 400),
+    "scatter, floor W/100": lambda p, w: max(_scatter(p), w / 100),
+    "scatter x 2, floor W/200": lambda p, w: max(2 * _scatter(p), w / 200),
+}
+
+
+def _row(label: str, metric: LaneMetric, f1: CulaneF1) -> str:
+    acc, prec = metric.accuracy(0.5), metric.precision(0.5)
+    return (
+        f"| {label} | {acc:.3f} | {prec:.3f} | {f1.f1:.3f} | {f1.precision:.3f} | {f1.recall:.3f} |"
+    )
+
+
+def run_sigma(clip: Path, lines: Path) -> None:
+    print("| sigma rule | acc@0.5 | prec@0.5 | F1 | F1 prec | F1 recall |")
+    print("|---|---|---|---|---|---|")
+    items = list(ClipReader(clip))
+    for label, rule in RULES.items():
+        tracker = Tracker()
+        metric, f1 = LaneMetric(), CulaneF1()
+        for item in items:
+            cam = item.frame.camera_size
+            path = lines / (item.frame.name + ".lines.txt")
+            det = read_culane_lines(path) if path.is_file() else None
+            lanes, slots = (
+                detector_lanes(det.lanes, det.slots, width=cam.width, height=cam.height)
+                if det is not None
+                else ([], [])
+            )
+            sigmas = None
+            if rule is not None:
+                sigmas = [np.full(len(p), min(rule(p, cam.width), 255.0)) for p in lanes]
+            hinted = slots if any(s is not None for s in slots) else None
+            res = tracker.update_lanes(
+                lanes, width=cam.width, height=cam.height, slots=hinted, sigmas=sigmas
+            )
+            ego = map_to_image(tracked_lanes(res), map_size=cam, image_size=item.map_size)
+            metric.add_frame(item.frame.lanes, ego, camera_size=cam, map_size=item.map_size)
+            f1.add_frame([lane.polyline() for lane in res.lanes], item.frame.lanes)
+        print(_row(label, metric, f1))
+
+
+def _report_lanes(
+    tracker: Tracker,
+    res,
+    unseen: dict[int, int],
+    coast: int,
+    dup: float,
+    width: int,
+    height: int,
+    confirm: int = 0,
+    share: float = 0.0,
+) -> list[np.ndarray]:
+    """The all-lanes rule of roneld_lanes_out.c replayed on the cache (ego pair always)."""
+    picks = [lane for lane in (res.left, res.right) if lane is not None]
+    out = [lane.polyline() for lane in picks]
+    if coast < 0:
+        return out
+    centre = width / 2
+    lim_l = res.left.x_at(height - 1) if res.left is not None else centre
+    lim_r = res.right.x_at(height - 1) if res.right is not None else centre
+    ego_ids = {lane.track_id for lane in picks}
+    tracks = [t for t in tracker.tracks if t.track_id not in ego_ids and t.n_points > 0]
+    order = sorted(range(len(tracks)), key=lambda i: (-tracks[i].weight, i))
+    chosen = list(picks)
+    for i in order:
+        t = tracks[i]
+        if len(chosen) >= 6 or unseen[t.track_id] > coast or t.frames_tracked < confirm:
+            continue
+        if picks and t.weight < share * max(p.weight for p in picks):
+            continue
+        xb = t.x_at(height - 1)
+        if lim_l <= xb <= lim_r:
+            continue
+        if any(lane_distance(t.a, t.b, c.a, c.b, height) < dup * width for c in chosen):
+            continue
+        chosen.append(t)
+        ys = np.linspace(min(t.top_y, height - 1), height - 1, 20)
+        out.append(np.c_[t.x_at(ys), ys])
+    return out
+
+
+def run_report(clip: Path, lines: Path | None) -> None:
+    variants: list[tuple[str, int, float, int, float]] = [("ego pair only", -1, 0.0, 0, 0.0)]
+    for coast in (0, 2, 5):
+        for dup in (1 / 40, 1 / 20):
+            variants.append((f"coast <= {coast}, dup < W/{round(1 / dup)}", coast, dup, 0, 0.0))
+    for confirm in (2, 3, 5):
+        variants.append((f"coast <= 0, dup < W/20, tracked >= {confirm}", 0, 1 / 20, confirm, 0.0))
+    for share in (0.1, 0.25, 0.5):
+        variants.append((f"coast <= 0, dup < W/20, weight >= {share} ego", 0, 1 / 20, 0, share))
+    items = list(ClipReader(clip))
+    print("| reported lanes | acc@0.5 | prec@0.5 | F1 | F1 prec | F1 recall |")
+    print("|---|---|---|---|---|---|")
+    for label, coast, dup, confirm, share in variants:
+        tracker = Tracker()
+        unseen: dict[int, int] = {}
+        metric, f1 = LaneMetric(), CulaneF1()
+        for item in items:
+            cam = item.frame.camera_size
+            if lines is None:
+                res = tracker.update(item.maps)
+                size = item.map_size
+            else:
+                path = lines / (item.frame.name + ".lines.txt")
+                det = read_culane_lines(path) if path.is_file() else None
+                lanes, slots = (
+                    detector_lanes(det.lanes, det.slots, width=cam.width, height=cam.height)
+                    if det is not None
+                    else ([], [])
+                )
+                hinted = slots if any(s is not None for s in slots) else None
+                res = tracker.update_lanes(lanes, width=cam.width, height=cam.height, slots=hinted)
+                size = cam
+            for t in tracker.tracks:
+                unseen[t.track_id] = 0 if t.seen else unseen.get(t.track_id, 0) + 1
+            drawn = _report_lanes(
+                tracker, res, unseen, coast, dup, size.width, size.height, confirm, share
+            )
+            ego = tracked_lanes(res)
+            if lines is not None:
+                ego = map_to_image(ego, map_size=cam, image_size=item.map_size)
+                image = drawn
+            else:
+                image = map_to_image(drawn, map_size=size, image_size=cam)
+            metric.add_frame(item.frame.lanes, ego, camera_size=cam, map_size=item.map_size)
+            f1.add_frame(image, item.frame.lanes)
+        print(_row(label, metric, f1))
+
+
+def main(argv: Sequence[str]) -> int:
+    if len(argv) < 2 or argv[0] not in ("sigma", "report"):
+        print(__doc__, file=sys.stderr)
+        return 2
+    if argv[0] == "sigma":
+        run_sigma(Path(argv[1]), Path(argv[2]))
+    else:
+        run_report(Path(argv[1]), Path(argv[2]) if len(argv) > 2 else None)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
