@@ -4,6 +4,7 @@
 
     python tools/measure_lanes.py sigma  CLIP_DIR LINES_DIR
     python tools/measure_lanes.py report CLIP_DIR [LINES_DIR]
+    python tools/measure_lanes.py synth
 
 ``sigma``: lanes-in tracking of the ``.lines.txt`` lanes in LINES_DIR (the stand-in detector:
 ``pyroneld track CLIP_DIR --preset original --lines-out LINES_DIR``) with each candidate rule
@@ -12,6 +13,9 @@ sigmas, and the library's own rule (sigmas=None). ``report``: which tracked lane
 replayed in Python over the cache after each frame (coasting limit K frames, duplicate
 distance D * W), from the maps, or from LINES_DIR's lanes when given. Both print the
 active-lane accuracy / precision at IoU 0.5 of the ego pair and CULane F1 of all lanes.
+``synth``: the sigma rules on a noisy point-lane detector over a synthetic drive with
+known truth (four lanes weaving 150 px, per-point noise of 3, 10 and 25 px, lanes dropped,
+false lanes, tops cut early): CULane F1 of all lanes and of the ego pair.
 """
 
 from __future__ import annotations
@@ -43,7 +47,7 @@ def _scatter(points: np.ndarray) -> float:
 
 
 RULES: dict[str, Rule] = {
-    "library (scatter, floor W/200)": None,
+    "library (2 x scatter of the kept points, floor W/200)": None,
     "constant W/800": lambda p, w: w / 800,
     "constant W/400": lambda p, w: w / 400,
     "constant W/200": lambda p, w: w / 200,
@@ -180,7 +184,79 @@ def run_report(clip: Path, lines: Path | None) -> None:
         print(_row(label, metric, f1))
 
 
+SYN_W, SYN_H = 1640, 590
+SYN_VP = (820.0, 250.0)  # vanishing point
+SYN_ROWS = np.arange(260.0, 590.0, 10.0)
+SYN_BOTTOMS = (150.0, 600.0, 1040.0, 1490.0)
+
+
+def _syn_lane(x_bottom: float, rows: np.ndarray) -> np.ndarray:
+    vx, vy = SYN_VP
+    x = vx + (x_bottom - vx) * (rows - vy) / (SYN_H - 1 - vy)
+    return np.c_[x, rows]
+
+
+def _syn_frames(noise: float, frames: int, seed: int):
+    """(truth lanes, detected lanes) per frame of the synthetic drive."""
+    rng = np.random.default_rng(seed)
+    for f in range(frames):
+        shift = 150.0 * np.sin(2 * np.pi * f / 150.0)
+        truth = [_syn_lane(xb + shift, SYN_ROWS) for xb in SYN_BOTTOMS]
+        det = []
+        for lane in truth:
+            if rng.random() < 0.15:
+                continue  # dropped
+            pts = lane.copy()
+            if rng.random() < 0.3:
+                pts = pts[pts[:, 1] >= rng.uniform(300, 420)]  # top cut early
+            pts[:, 0] += rng.normal(0, noise / 2) + rng.normal(0, noise, len(pts))
+            det.append(pts)
+        if rng.random() < 0.1:  # a false lane
+            det.append(_syn_lane(rng.uniform(0, SYN_W), SYN_ROWS[SYN_ROWS >= 400]))
+        yield truth, det
+
+
+def run_synth() -> None:
+    print("| sigma rule | noise px | F1 all lanes | F1 ego pair |")
+    print("|---|---|---|---|")
+    rules = {"untracked detector": "detector", **RULES}
+    for noise in (3.0, 10.0, 25.0):
+        for label, rule in rules.items():
+            tracker = Tracker()
+            f1_all, f1_ego = CulaneF1(), CulaneF1()
+            for truth, det in _syn_frames(noise, 150, seed=7):
+                lanes, slots = detector_lanes(det, None, width=SYN_W, height=SYN_H)
+                if rule == "detector":
+                    drawn = lanes
+                    ego = [
+                        min(
+                            (p for p in lanes if p[-1, 0] < SYN_W / 2),
+                            key=lambda p: -p[-1, 0],
+                            default=None,
+                        ),
+                        min(
+                            (p for p in lanes if p[-1, 0] > SYN_W / 2),
+                            key=lambda p: p[-1, 0],
+                            default=None,
+                        ),
+                    ]
+                    ego = [p for p in ego if p is not None]
+                else:
+                    sigmas = None
+                    if rule is not None:
+                        sigmas = [np.full(len(p), min(rule(p, SYN_W), 255.0)) for p in lanes]
+                    res = tracker.update_lanes(lanes, width=SYN_W, height=SYN_H, sigmas=sigmas)
+                    drawn = [lane.polyline() for lane in res.lanes]
+                    ego = [lane.polyline() for lane in (res.left, res.right) if lane is not None]
+                f1_all.add_frame(drawn, truth)
+                f1_ego.add_frame(ego, truth[1:3])
+            print(f"| {label} | {noise:g} | {f1_all.f1:.3f} | {f1_ego.f1:.3f} |")
+
+
 def main(argv: Sequence[str]) -> int:
+    if argv[:1] == ["synth"]:
+        run_synth()
+        return 0
     if len(argv) < 2 or argv[0] not in ("sigma", "report"):
         print(__doc__, file=sys.stderr)
         return 2

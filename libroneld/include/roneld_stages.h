@@ -142,8 +142,11 @@ roneld_status_t roneld_weight_next_f32(const roneld_config_t *cfg, roneld_weight
 float roneld_merge_zeta_f32(float frame_weight, float sigma, float prev_weight, float prev_sigma);
 
 /* Lanes in (docs/ALGORITHM.md, "Lanes in"): the sigma of a lane given without
- * per-point sigmas is the RMS distance of its points from its own fitted line
- * (along the normal), but at least this share of the frame width. */
+ * per-point sigmas is this many times the RMS distance of its kept points from
+ * its own fitted line (along the normal; outlier removal has taken the
+ * farthest points, so the kept ones understate the detector's noise), */
+#define RONELD_LANES_SIGMA_SCATTER_GAIN 2.0f
+/* but at least this share of the frame width. */
 #define RONELD_LANES_SIGMA_FLOOR_RATIO (1.0f / 200.0f)
 
 /* Every tracked lane out (docs/ALGORITHM.md, "Every tracked lane out"): the

@@ -100,8 +100,9 @@ static uint32_t lanes_in_sample(const roneld_lane_in_t *lane, roneld_work_t *w)
 }
 
 /* Decision (docs/ALGORITHM.md, "Lanes in"): without per-point sigmas every
- * point gets the lane's own scatter, the RMS distance along the normal of its
- * points from the fitted line, floored at RONELD_LANES_SIGMA_FLOOR_RATIO W. */
+ * point gets RONELD_LANES_SIGMA_SCATTER_GAIN times the lane's own scatter, the
+ * RMS distance along the normal of its points from the fitted line, floored at
+ * RONELD_LANES_SIGMA_FLOOR_RATIO W. */
 static float lanes_in_sigma(const roneld_work_t *w, uint32_t n, float a, float b, float width)
 {
     float ss = 0.0f;
@@ -110,7 +111,7 @@ static float lanes_in_sigma(const roneld_work_t *w, uint32_t n, float a, float b
         ss += d * d;
     }
     /* horizontal distance d is d / sqrt(1 + a^2) along the normal */
-    float rms = sqrtf(ss / ((float)n * (1.0f + a * a)));
+    float rms = RONELD_LANES_SIGMA_SCATTER_GAIN * sqrtf(ss / ((float)n * (1.0f + a * a)));
     float floor_px = RONELD_LANES_SIGMA_FLOOR_RATIO * width;
     return rms > floor_px ? rms : floor_px;
 }

@@ -95,7 +95,8 @@ def test_f1_alone_leaves_the_active_lane_outputs_out(
 
 def test_the_raw_output_reads_every_map_with_its_flag_set(tmp_path: Path, kit: ModuleType) -> None:
     # a third lane on map 4 (far-right), flagged, and in the truth: the raw output (which
-    # reads every flagged map) finds it, the trackers report the ego pair only
+    # reads every flagged map) finds it where its flag is set; the trackers report every
+    # lane they track (maps-in reads all K maps), in both frames
     maps = kit.ridge_maps()
     maps[3] = kit.ridge_maps((kit.FAR, None))[1]
     clip = tmp_path / "data" / "clip"
@@ -106,7 +107,7 @@ def test_the_raw_output_reads_every_map_with_its_flag_set(tmp_path: Path, kit: M
     scores = {e["label"]: e["culane_f1"] for e in results["methods"]}
     assert (scores["original"]["tp"], scores["original"]["fn"]) == (5, 1)
     for label in ("roneld", "roneldv2"):
-        assert (scores[label]["tp"], scores[label]["fn"]) == (4, 2), label
+        assert (scores[label]["tp"], scores[label]["fn"]) == (6, 0), label
     # the active-lane metric still takes the raw output's ego pair only
     active = {e["label"]: e for e in results["methods"]}
     assert active["original"]["predicted_lanes"] == 4

@@ -218,20 +218,20 @@ def test_long_lanes_keep_at_most_max_points_evenly_spaced_with_both_ends() -> No
     assert r.n_points[0] == _core.MAX_POINTS
 
 
-def test_sigma_without_per_point_sigmas_is_the_scatter_about_the_fit_with_a_floor() -> None:
+def test_sigma_without_per_point_sigmas_is_twice_the_scatter_about_the_fit_with_a_floor() -> None:
     t = pyroneld.Tracker()
     t.update_lanes([lane(600.0, -0.9)], width=W, height=H)
     assert t.tracks[0].sigma == pytest.approx(W / 200.0)  # a perfect line: the floor
     t = pyroneld.Tracker()
-    noisy = lane(600.0, -0.9, noise=40.0, seed=3)
+    noisy = lane(600.0, -0.9, noise=20.0, seed=3)
     t.update_lanes([noisy], width=W, height=H)
     (got,) = t.tracks
     pts = got.points.astype(np.float64)  # the points kept after outlier removal
     a, b = np.polyfit(pts[:, 1], pts[:, 0], 1)
     scatter = math.sqrt(np.mean((pts[:, 0] - a * pts[:, 1] - b) ** 2) / (1 + a * a))
-    assert scatter > W / 200.0
-    assert got.sigma == pytest.approx(scatter, rel=2e-3)
-    np.testing.assert_allclose(got.point_sigma, scatter, rtol=5e-3)
+    assert 2 * scatter > W / 200.0
+    assert got.sigma == pytest.approx(2 * scatter, rel=2e-3)
+    np.testing.assert_allclose(got.point_sigma, 2 * scatter, rtol=5e-3)
 
 
 def test_given_sigmas_are_used() -> None:
