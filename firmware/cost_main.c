@@ -7,7 +7,9 @@
  * length calibrates instructions per SysTick tick, so the count does not
  * depend on the board's clock. The frames are the synthetic ones of the host
  * worst-case check (tools/embedded/synth_maps.c), made on the target at the
- * CULane sample's map size. Without -icount the numbers are meaningless.
+ * CULane sample's map size. Also roneld_process_lanes() on four CULane-like
+ * lanes of 30 points in a 1640 x 590 frame (as tools/bench_lanes_in.c times on
+ * the host). Without -icount the numbers are meaningless.
  */
 #include <stdint.h>
 
@@ -30,6 +32,7 @@
 
 static uint8_t cost_maps[COST_K * COST_H * COST_W];
 static roneld_tracker_t cost_tracker;
+static float cost_xy[4][60];
 static roneld_result_t cost_result;
 
 static uint32_t cost_ticks(void)
@@ -105,5 +108,46 @@ int main(void)
         sh_put_int((int32_t)cost_result.n_tracked);
         sh_puts("\n");
     }
+    /* lanes in: four lanes of 30 points, moving a quarter pixel per frame */
+    (void)roneld_config_default(&cfg, RONELD_PRESET_RONELDV2);
+    (void)roneld_init(&cost_tracker, &cfg);
+    static const float bottoms[4] = {150.0f, 600.0f, 1040.0f, 1490.0f};
+    roneld_lane_in_t lanes[4];
+    float worst = 0.0f;
+    float sum = 0.0f;
+    for (uint32_t f = 0U; f < COST_WARMUP + COST_MEASURED; f++) {
+        for (uint32_t i = 0U; i < 4U; i++) {
+            for (uint32_t j = 0U; j < 30U; j++) {
+                float y = 299.0f + 10.0f * (float)j;
+                float x = 820.0f + (bottoms[i] + 0.25f * (float)f - 820.0f) * (y - 250.0f) / 339.0f;
+                cost_xy[i][2U * j] = x + (float)((j * 7U + i * 3U + f) % 5U) - 2.0f;
+                cost_xy[i][2U * j + 1U] = y;
+            }
+            lanes[i].xy = cost_xy[i];
+            lanes[i].confidence = NULL;
+            lanes[i].sigma = NULL;
+            lanes[i].n_points = 30U;
+            lanes[i].slot = RONELD_SLOT_UNKNOWN;
+        }
+        uint32_t start = cost_ticks();
+        roneld_status_t st = roneld_process_lanes(&cost_tracker, lanes, 4U, 1640U, 590U,
+                                                  &cost_result);
+        float insns = (float)cost_elapsed(start, cost_ticks()) * per_tick;
+        if (st != RONELD_OK) {
+            sh_puts("m7-cost: roneld_process_lanes failed\n");
+            return 1;
+        }
+        if (f >= COST_WARMUP) {
+            sum += insns;
+            worst = (insns > worst) ? insns : worst;
+        }
+    }
+    sh_puts("m7-cost: lanes-in 4 lanes x 30 points instructions per frame: mean ");
+    sh_put_int((int32_t)(sum / (float)COST_MEASURED));
+    sh_puts(" max ");
+    sh_put_int((int32_t)worst);
+    sh_puts(" lanes out ");
+    sh_put_int((int32_t)cost_result.n_lanes);
+    sh_puts("\n");
     return 0;
 }
