@@ -28,6 +28,9 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
+import numpy.typing as npt
+
 from pyroneld import bench, evaluate, report
 from pyroneld.baseline import original_lanes
 from pyroneld.config import PRESETS
@@ -300,6 +303,7 @@ def _track(args: argparse.Namespace) -> int:
     try:
         for item in reader:
             frame = item.frame
+            drawn: Sequence[npt.NDArray[np.floating]]
             if tracker is None:
                 image = raw_output_lanes(item.maps, frame.exist, frame.camera_size)
                 drawn = map_to_image(image, map_size=frame.camera_size, image_size=item.map_size)

@@ -137,7 +137,7 @@ class MethodRunner:
         self._tracker = (
             None if spec.preset is None else Tracker(preset=spec.preset, **dict(spec.knobs))
         )
-        self.image_lanes: list[npt.NDArray[np.floating]] = []
+        self.image_lanes: Sequence[npt.NDArray[np.floating]] = []
 
     @property
     def config(self) -> TrackerConfig | None:
