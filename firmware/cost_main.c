@@ -130,8 +130,8 @@ int main(void)
             lanes[i].slot = RONELD_SLOT_UNKNOWN;
         }
         uint32_t start = cost_ticks();
-        roneld_status_t st = roneld_process_lanes(&cost_tracker, lanes, 4U, 1640U, 590U,
-                                                  &cost_result);
+        roneld_status_t st =
+            roneld_process_lanes(&cost_tracker, lanes, 4U, 1640U, 590U, &cost_result);
         float insns = (float)cost_elapsed(start, cost_ticks()) * per_tick;
         if (st != RONELD_OK) {
             sh_puts("m7-cost: roneld_process_lanes failed\n");

@@ -13,9 +13,9 @@
 
 /* How a run feeds the frames to the tracker. */
 typedef struct golden_run_s {
-    uint8_t preset; /* roneld_preset_t */
-    uint8_t dtype;  /* roneld_dtype_t: U8 as stored, or F32 = value / 255 */
-    uint8_t hwc;    /* 0: CHW as stored, 1: transposed to HWC (strides) */
+    uint8_t preset;   /* roneld_preset_t */
+    uint8_t dtype;    /* roneld_dtype_t: U8 as stored, or F32 = value / 255 */
+    uint8_t hwc;      /* 0: CHW as stored, 1: transposed to HWC (strides) */
     uint8_t lanes_in; /* 0: maps; 1: lanes from the maps (golden_feed_lanes) with slot hints */
                       /* and confidences through roneld_process_lanes; 2: without either */
 } golden_run_t;

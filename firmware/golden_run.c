@@ -42,8 +42,8 @@ void golden_feed(const uint8_t *chw, const golden_run_t *run, uint32_t count, ui
 #define GOLDEN_LANE_LEVEL    128U
 #define GOLDEN_LANE_ROWS     (RONELD_MAX_HEIGHT / GOLDEN_LANE_ROW_STEP + 1U)
 
-void golden_feed_lanes(const uint8_t *chw, const golden_run_t *run, uint32_t count,
-                       uint32_t height, uint32_t width, roneld_lane_in_t *lanes, uint32_t *n)
+void golden_feed_lanes(const uint8_t *chw, const golden_run_t *run, uint32_t count, uint32_t height,
+                       uint32_t width, roneld_lane_in_t *lanes, uint32_t *n)
 {
     static float xy[RONELD_MAX_INPUT_LANES][2U * GOLDEN_LANE_ROWS];
     static float conf[RONELD_MAX_INPUT_LANES][GOLDEN_LANE_ROWS];

@@ -45,8 +45,8 @@ void golden_feed(const uint8_t *chw, const golden_run_t *run, uint32_t count, ui
  * maximum where it reaches 128), into `lanes` (*n of them) backed by static
  * buffers; slots and confidences as run->lanes_in says.
  */
-void golden_feed_lanes(const uint8_t *chw, const golden_run_t *run, uint32_t count,
-                       uint32_t height, uint32_t width, roneld_lane_in_t *lanes, uint32_t *n);
+void golden_feed_lanes(const uint8_t *chw, const golden_run_t *run, uint32_t count, uint32_t height,
+                       uint32_t width, roneld_lane_in_t *lanes, uint32_t *n);
 
 /* Record `status` and `res` (and each lane's polyline) into `out`. */
 void golden_capture(roneld_status_t status, const roneld_result_t *res, golden_frame_t *out);

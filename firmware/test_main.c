@@ -156,10 +156,10 @@ static roneld_status_t test_process(const roneld_maps_t *maps, const roneld_lane
 {
     stack_paint();
     const uint32_t sp = stack_pointer();
-    roneld_status_t st = (lanes != NULL) ? roneld_process_lanes(&test_tracker, lanes, n_lanes,
-                                                                golden_width, golden_height,
-                                                                &test_result)
-                                         : roneld_process(&test_tracker, maps, &test_result);
+    roneld_status_t st = (lanes != NULL)
+                             ? roneld_process_lanes(&test_tracker, lanes, n_lanes, golden_width,
+                                                    golden_height, &test_result)
+                             : roneld_process(&test_tracker, maps, &test_result);
     uint32_t used = stack_used_below(sp);
     if (used > *deepest) {
         *deepest = used;

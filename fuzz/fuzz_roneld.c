@@ -330,15 +330,16 @@ static uint32_t fuzz_frame_side(uint8_t lo, uint8_t hi, uint32_t usual)
 }
 
 /* The lanes of frame f into exact-size buffers; returns the lane count. */
-static uint32_t fuzz_lanes_fill(const fuzz_input_t *in, uint32_t f, uint32_t count,
-                                uint32_t width, uint32_t height, roneld_lane_in_t *lanes,
-                                float **bufs)
+static uint32_t fuzz_lanes_fill(const fuzz_input_t *in, uint32_t f, uint32_t count, uint32_t width,
+                                uint32_t height, roneld_lane_in_t *lanes, float **bufs)
 {
     const uint8_t *h = in->head;
     size_t pos = (size_t)f * 131U;
     for (uint32_t i = 0U; i < count; i++) {
         uint8_t b0 = fuzz_byte(in, pos++);
-        uint32_t n = (b0 == 255U) ? (RONELD_MAX_INPUT_POINTS + 1U) : (b0 == 254U) ? 0U : 1U + b0 % 48U;
+        uint32_t n = (b0 == 255U)   ? (RONELD_MAX_INPUT_POINTS + 1U)
+                     : (b0 == 254U) ? 0U
+                                    : 1U + b0 % 48U;
         int with_conf = (h[13] >> (i % 4U)) & 1U;
         int with_sigma = (h[12] >> (i % 4U)) & 1U;
         size_t per = 2U + (with_conf ? 1U : 0U) + (with_sigma ? 1U : 0U);
@@ -403,13 +404,13 @@ static void fuzz_lanes(const fuzz_input_t *in)
         uint32_t n = fuzz_lanes_fill(in, f, count, width, height, lanes, bufs);
         memcpy(&tracker_copy, &tracker, sizeof(tracker));
         memcpy(&res_copy, &res, sizeof(res));
-        roneld_status_t st = roneld_process_lanes(&tracker, (h[5] & 0x20U) ? NULL : lanes, n,
-                                                  width, height, &res);
+        roneld_status_t st =
+            roneld_process_lanes(&tracker, (h[5] & 0x20U) ? NULL : lanes, n, width, height, &res);
         if (st != RONELD_OK) {
             FUZZ_CHECK(memcmp(&tracker_copy, &tracker, offsetof(roneld_tracker_t, dets)) == 0);
             FUZZ_CHECK(memcmp(&res_copy, &res, sizeof(res)) == 0);
-            FUZZ_CHECK(st == RONELD_ERR_ARG || st == RONELD_ERR_NULL ||
-                       st == RONELD_ERR_MAP_SIZE || st == RONELD_ERR_GEOMETRY);
+            FUZZ_CHECK(st == RONELD_ERR_ARG || st == RONELD_ERR_NULL || st == RONELD_ERR_MAP_SIZE ||
+                       st == RONELD_ERR_GEOMETRY);
         } else {
             ok_frames++;
             FUZZ_CHECK(res.frame == ok_frames);

@@ -54,8 +54,8 @@ int main(int argc, char **argv)
             lanes[i].slot = RONELD_SLOT_UNKNOWN;
         }
         double t0 = bench_now();
-        roneld_status_t st = roneld_process_lanes(&tracker, lanes, BENCH_LANES, BENCH_W, BENCH_H,
-                                                  &res);
+        roneld_status_t st =
+            roneld_process_lanes(&tracker, lanes, BENCH_LANES, BENCH_W, BENCH_H, &res);
         total += bench_now() - t0;
         if (st != RONELD_OK) {
             fprintf(stderr, "bench_lanes_in: status %d\n", (int)st);

@@ -162,8 +162,7 @@ void roneld_lane_sigma_fit(const roneld_work_t *w, uint32_t n, float *a, float *
     (void)roneld_fit_line_f32(w->x, w->y, wt, n, a, b);
 }
 
-uint32_t roneld_lane_shape_work(roneld_work_t *work, uint32_t n, uint8_t *curve, float *a,
-                                float *b)
+uint32_t roneld_lane_shape_work(roneld_work_t *work, uint32_t n, uint8_t *curve, float *a, float *b)
 {
     *curve = lane_is_curve(work, n);
     /* confidences are > 0, so the fit cannot fail */

@@ -247,7 +247,7 @@ roneld_status_t roneld_process_lanes(roneld_tracker_t *tracker, const roneld_lan
     roneld_cache_update(t);           /* 2.7 - 2.9 */
     int left;
     int right;
-    roneld_select_ego(t, h, w, &left, &right);   /* 2.10, 2.11 */
+    roneld_select_ego(t, h, w, &left, &right);      /* 2.10, 2.11 */
     roneld_output_lanes(t, h, left, right, result); /* 2.12 */
     roneld_output_all_lanes(t, h, w, left, right, result);
 
