@@ -25,8 +25,9 @@ static roneld_status_t lanes_in_check_lane(const roneld_lane_in_t *lane, float w
     }
     float prev_y = -1.0f;
     for (uint32_t i = 0U; i < lane->n_points; ++i) {
-        float x = lane->xy[2U * i];
-        float y = lane->xy[2U * i + 1U];
+        size_t at = (size_t)2U * i;
+        float x = lane->xy[at];
+        float y = lane->xy[at + 1U];
         /* the comparisons are false for NaN, so NaN fails them */
         if (!(x >= 0.0f) || !(x <= width - 1.0f) || !(y >= 0.0f) || !(y <= height - 1.0f)) {
             return RONELD_ERR_ARG;
@@ -86,13 +87,17 @@ static roneld_status_t lanes_in_check(const roneld_tracker_t *t, const roneld_la
 static uint32_t lanes_in_sample(const roneld_lane_in_t *lane, roneld_work_t *w)
 {
     uint32_t n_in = lane->n_points;
-    uint32_t n = n_in < RONELD_MAX_POINTS ? n_in : RONELD_MAX_POINTS;
+    uint32_t n = n_in;
+    if (n > RONELD_MAX_POINTS) {
+        n = RONELD_MAX_POINTS;
+    }
     for (uint32_t k = 0U; k < n; ++k) {
         /* n == n_in: every point; else round(k (n_in - 1) / (n - 1)), distinct
          * because n_in > n */
         uint32_t i = n == n_in ? k : (k * (n_in - 1U) + (n - 1U) / 2U) / (n - 1U);
-        w->x[k] = lane->xy[2U * i];
-        w->y[k] = lane->xy[2U * i + 1U];
+        size_t at = (size_t)2U * i;
+        w->x[k] = lane->xy[at];
+        w->y[k] = lane->xy[at + 1U];
         w->c[k] = lane->confidence != NULL ? lane->confidence[i] : 1.0f;
         w->s[k] = lane->sigma != NULL ? lane->sigma[i] : 0.0f;
     }

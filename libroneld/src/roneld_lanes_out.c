@@ -46,26 +46,9 @@ static int lanes_out_is_duplicate(const roneld_tracker_t *t, const lanes_out_pic
     return 0;
 }
 
-/* Choose the reported tracks (ego lanes first, then by weight). */
-static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float width, int left,
-                                 int right, lanes_out_pick_t *picks)
+/* The reference weight: the heavier ego lane, or the heaviest track. */
+static float lanes_out_ref_weight(const roneld_tracker_t *t, int left, int right)
 {
-    uint32_t n = 0U;
-    int ego[2];
-    ego[0] = left;
-    ego[1] = right;
-    for (uint32_t s = 0U; s < 2U; ++s) {
-        if (ego[s] >= 0) {
-            picks[n].slot_index = ego[s];
-            picks[n].side = s == 0U ? -1 : 1;
-            picks[n].x_bottom = lanes_out_x_bottom(&t->tracks[ego[s]], height);
-            ++n;
-        }
-    }
-    float centre = t->cfg.center_ratio * width;
-    float lim_left = left >= 0 ? lanes_out_x_bottom(&t->tracks[left], height) : centre;
-    float lim_right = right >= 0 ? lanes_out_x_bottom(&t->tracks[right], height) : centre;
-    /* the reference weight: the heavier ego lane, or the heaviest track */
     float ref = 0.0f;
     for (uint32_t j = 0U; j < t->n_tracks; ++j) {
         int ego_track = (int)j == left || (int)j == right;
@@ -73,21 +56,52 @@ static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float 
             ref = t->tracks[j].weight;
         }
     }
-    float min_weight = RONELD_REPORT_WEIGHT_SHARE * ref;
+    return ref;
+}
+
+/* The heaviest track not yet taken that may be reported (ties: the older
+ * track), or -1. */
+static int lanes_out_heaviest(const roneld_tracker_t *t, const uint8_t *taken, int left, int right,
+                              float min_weight)
+{
+    int best = -1;
+    for (uint32_t j = 0U; j < t->n_tracks; ++j) {
+        const roneld_track_t *tr = &t->tracks[j];
+        if (taken[j] || (int)j == left || (int)j == right || tr->n == 0U ||
+            tr->unseen > RONELD_REPORT_COAST_FRAMES || tr->weight < min_weight) {
+            continue;
+        }
+        if (best < 0 || tr->weight > t->tracks[best].weight) {
+            best = (int)j;
+        }
+    }
+    return best;
+}
+
+/* Choose the reported tracks (ego lanes first, then by weight). */
+static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float width, int left,
+                                 int right, lanes_out_pick_t *picks)
+{
+    uint32_t n = 0U;
+    if (left >= 0) {
+        picks[n].slot_index = left;
+        picks[n].side = -1;
+        picks[n].x_bottom = lanes_out_x_bottom(&t->tracks[left], height);
+        ++n;
+    }
+    if (right >= 0) {
+        picks[n].slot_index = right;
+        picks[n].side = 1;
+        picks[n].x_bottom = lanes_out_x_bottom(&t->tracks[right], height);
+        ++n;
+    }
+    float centre = t->cfg.center_ratio * width;
+    float lim_left = left >= 0 ? lanes_out_x_bottom(&t->tracks[left], height) : centre;
+    float lim_right = right >= 0 ? lanes_out_x_bottom(&t->tracks[right], height) : centre;
+    float min_weight = RONELD_REPORT_WEIGHT_SHARE * lanes_out_ref_weight(t, left, right);
     uint8_t taken[RONELD_MAX_TRACKS] = {0};
     while (n < RONELD_MAX_OUTPUT_LANES) {
-        /* the heaviest remaining candidate (ties: the older track) */
-        int best = -1;
-        for (uint32_t j = 0U; j < t->n_tracks; ++j) {
-            const roneld_track_t *tr = &t->tracks[j];
-            if (taken[j] || (int)j == left || (int)j == right || tr->n == 0U ||
-                tr->unseen > RONELD_REPORT_COAST_FRAMES || tr->weight < min_weight) {
-                continue;
-            }
-            if (best < 0 || tr->weight > t->tracks[best].weight) {
-                best = (int)j;
-            }
-        }
+        int best = lanes_out_heaviest(t, taken, left, right, min_weight);
         if (best < 0) {
             break;
         }
@@ -107,12 +121,10 @@ static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float 
     return n;
 }
 
-void roneld_output_all_lanes(const roneld_tracker_t *t, float height, float width, int left,
-                             int right, roneld_result_t *result)
+/* Sort the picks left to right at the bottom row (insertion sort, stable) and
+ * number them outwards from the centre line, the ego lanes being -1 and +1. */
+static void lanes_out_order(lanes_out_pick_t *picks, uint32_t n, float centre, int8_t *slot)
 {
-    lanes_out_pick_t picks[RONELD_MAX_OUTPUT_LANES];
-    uint32_t n = lanes_out_choose(t, height, width, left, right, picks);
-    /* left to right at the bottom row (insertion sort, stable) */
     for (uint32_t i = 1U; i < n; ++i) {
         lanes_out_pick_t p = picks[i];
         uint32_t j = i;
@@ -122,9 +134,6 @@ void roneld_output_all_lanes(const roneld_tracker_t *t, float height, float widt
         }
         picks[j] = p;
     }
-    /* slots: counted outwards from the centre line, the ego lanes being +-1 */
-    float centre = t->cfg.center_ratio * width;
-    int8_t slot[RONELD_MAX_OUTPUT_LANES];
     int first_right = (int)n;
     for (uint32_t i = 0U; i < n; ++i) {
         int is_right = picks[i].side > 0 || (picks[i].side == 0 && picks[i].x_bottom > centre);
@@ -133,12 +142,18 @@ void roneld_output_all_lanes(const roneld_tracker_t *t, float height, float widt
             break;
         }
     }
-    for (int i = first_right - 1; i >= 0; --i) {
-        slot[i] = (int8_t)(i - first_right);
+    for (int i = 0; i < (int)n; ++i) {
+        slot[i] = (int8_t)(i < first_right ? i - first_right : i - first_right + 1);
     }
-    for (int i = first_right; i < (int)n; ++i) {
-        slot[i] = (int8_t)(i - first_right + 1);
-    }
+}
+
+void roneld_output_all_lanes(const roneld_tracker_t *t, float height, float width, int left,
+                             int right, roneld_result_t *result)
+{
+    lanes_out_pick_t picks[RONELD_MAX_OUTPUT_LANES];
+    int8_t slot[RONELD_MAX_OUTPUT_LANES];
+    uint32_t n = lanes_out_choose(t, height, width, left, right, picks);
+    lanes_out_order(picks, n, t->cfg.center_ratio * width, slot);
     float top = height * (1.0f - t->cfg.lane_ratio);
     for (uint32_t i = 0U; i < n; ++i) {
         roneld_lane_t *lane = &result->all_lanes[i];
@@ -147,11 +162,10 @@ void roneld_output_all_lanes(const roneld_tracker_t *t, float height, float widt
         } else {
             const roneld_track_t *tr = &t->tracks[picks[i].slot_index];
             roneld_track_export(tr, lane);
-            if (t->curve_mode && tr->n >= RONELD_CURVE_DRAW_MIN) {
-                lane->drawn_as_curve = 1U;
-            } else {
-                /* a straight lane from the bottom row up to its own top point */
-                lane->drawn_as_curve = 0U;
+            /* a curve in curve mode (spec 2.12), else straight from the bottom
+             * row up to its own top point */
+            lane->drawn_as_curve = (t->curve_mode && tr->n >= RONELD_CURVE_DRAW_MIN) ? 1U : 0U;
+            if (!lane->drawn_as_curve) {
                 lane->top_y = lane->top_y < top ? lane->top_y : top;
                 lane->bottom_y = height - 1.0f;
             }
@@ -164,12 +178,8 @@ void roneld_output_all_lanes(const roneld_tracker_t *t, float height, float widt
             raw[k] = 0U;
         }
     }
-    if (result->lanes[RONELD_SIDE_LEFT].present) {
-        result->lanes[RONELD_SIDE_LEFT].slot = -1;
-    }
-    if (result->lanes[RONELD_SIDE_RIGHT].present) {
-        result->lanes[RONELD_SIDE_RIGHT].slot = 1;
-    }
+    result->lanes[RONELD_SIDE_LEFT].slot = result->lanes[RONELD_SIDE_LEFT].present ? -1 : 0;
+    result->lanes[RONELD_SIDE_RIGHT].slot = result->lanes[RONELD_SIDE_RIGHT].present ? 1 : 0;
     result->n_lanes = (uint8_t)n;
     result->reserved2_[0] = 0U;
     result->reserved2_[1] = 0U;
