@@ -9,6 +9,9 @@
  * worst-case check (tools/testsupport/synth_maps.c), made on the target at the
  * CULane sample's map size. Without -icount the numbers are meaningless.
  *
+ * It also prints roneld_process_lanes() on four CULane-like lanes of 30 points
+ * in a 1640 x 590 frame (as tools/bench/bench_lanes_in.c times on the host).
+ *
  * Per kind it prints the whole roneld_process() frame, the threshold pass
  * alone (roneld_threshold() on the same maps: the one read of every element)
  * and the same frames as float32 (value / 255). The float maps (5.5 MB) do
@@ -23,13 +26,13 @@
 #include "semihost.h"
 #include "synth_maps.h"
 
-#define COST_K             4U
-#define COST_H             351U /* CULane sample maps: 4 x 351 x 976 */
-#define COST_W             976U
-#define COST_WARMUP        3U
-#define COST_WARMUP_CACHE  40U /* scattered lanes: 40 frames fill the 32-lane cache */
-#define COST_MEASURED      3U
-#define COST_CAL_LOOPS     1000000U /* calibration: 2 instructions per iteration */
+#define COST_K            4U
+#define COST_H            351U /* CULane sample maps: 4 x 351 x 976 */
+#define COST_W            976U
+#define COST_WARMUP       3U
+#define COST_WARMUP_CACHE 40U /* scattered lanes: 40 frames fill the 32-lane cache */
+#define COST_MEASURED     3U
+#define COST_CAL_LOOPS    1000000U /* calibration: 2 instructions per iteration */
 #ifndef COST_F32_BASE
 #define COST_F32_BASE 0x21000000U /* PSRAM of the AN386, 16 MiB (mk/firmware.mk sets it) */
 #endif
@@ -152,6 +155,59 @@ static int cost_run(float per_tick, int f32)
     return 0;
 }
 
+/* Lanes in: COST_LANES lanes of COST_LANE_POINTS points in a CULane frame,
+ * moving a quarter pixel per frame, with +-2 px of deterministic jitter. */
+#define COST_LANES        4U
+#define COST_LANE_POINTS  30U
+#define COST_LANE_FRAME_W 1640U /* CULane image */
+#define COST_LANE_FRAME_H 590U
+static float cost_xy[COST_LANES][2U * COST_LANE_POINTS];
+
+static int cost_lanes_in(float per_tick)
+{
+    roneld_config_t cfg;
+    (void)roneld_config_default(&cfg, RONELD_PRESET_RONELDV2);
+    (void)roneld_init(&cost_tracker, &cfg);
+    /* bottom x of each lane, px; the lanes meet at (820, 250), the horizon */
+    static const float bottoms[COST_LANES] = {150.0f, 600.0f, 1040.0f, 1490.0f};
+    roneld_lane_in_t lanes[COST_LANES];
+    cost_stat_t stat = {0.0f, 0.0f};
+    for (uint32_t f = 0U; f < COST_WARMUP + COST_MEASURED; f++) {
+        for (uint32_t i = 0U; i < COST_LANES; i++) {
+            for (uint32_t j = 0U; j < COST_LANE_POINTS; j++) {
+                float y = 299.0f + 10.0f * (float)j;
+                float x = 820.0f + (bottoms[i] + 0.25f * (float)f - 820.0f) * (y - 250.0f) / 339.0f;
+                cost_xy[i][2U * j] = x + (float)((j * 7U + i * 3U + f) % 5U) - 2.0f;
+                cost_xy[i][2U * j + 1U] = y;
+            }
+            lanes[i].xy = cost_xy[i];
+            lanes[i].confidence = NULL;
+            lanes[i].sigma = NULL;
+            lanes[i].n_points = COST_LANE_POINTS;
+            lanes[i].slot = RONELD_SLOT_UNKNOWN;
+        }
+        uint32_t start = cost_ticks();
+        roneld_status_t st = roneld_process_lanes(
+            &cost_tracker, lanes, COST_LANES, COST_LANE_FRAME_W, COST_LANE_FRAME_H, &cost_result);
+        float insns = (float)cost_elapsed(start, cost_ticks()) * per_tick;
+        if (st != RONELD_OK) {
+            sh_puts("m7-cost: roneld_process_lanes failed\n");
+            return 1;
+        }
+        if (f >= COST_WARMUP) {
+            cost_add(&stat, insns);
+        }
+    }
+    sh_puts("m7-cost: lanes-in 4 lanes x 30 points instructions per frame: mean ");
+    sh_put_int((int32_t)(stat.sum / (float)COST_MEASURED));
+    sh_puts(" max ");
+    sh_put_int((int32_t)stat.worst);
+    sh_puts(" lanes out ");
+    sh_put_int((int32_t)cost_result.n_lanes);
+    sh_puts("\n");
+    return 0;
+}
+
 int main(void)
 {
     SYST_RVR = SYST_MASK;
@@ -168,6 +224,9 @@ int main(void)
     sh_put_float(per_tick, 3U);
     sh_puts("\n");
     if (cost_run(per_tick, 0) != 0) {
+        return 1;
+    }
+    if (cost_lanes_in(per_tick) != 0) {
         return 1;
     }
     volatile uint32_t *probe = (volatile uint32_t *)COST_F32_BASE;

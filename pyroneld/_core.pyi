@@ -34,6 +34,11 @@ class Status(enum.IntEnum):
     ERR_BUFFER = -10
     ERR_ARG = -11
 
+MAX_INPUT_LANES: int
+MAX_INPUT_POINTS: int
+MAX_OUTPUT_LANES: int
+MAX_FRAME_SIDE: int
+MAX_POINT_SIGMA: float
 STATUS_CODES: dict[str, int]
 WEIGHT_EVENTS: dict[str, int]
 
@@ -79,6 +84,8 @@ class Lane:
     @property
     def n_points(self) -> int: ...
     @property
+    def slot(self) -> int: ...
+    @property
     def points(self) -> _F32Array: ...
     @property
     def point_confidence(self) -> _F32Array: ...
@@ -96,7 +103,9 @@ class Result:
     @property
     def right(self) -> Lane | None: ...
     @property
-    def lanes(self) -> tuple[Lane | None, Lane | None]: ...
+    def ego_lanes(self) -> tuple[Lane | None, Lane | None]: ...
+    @property
+    def lanes(self) -> tuple[Lane, ...]: ...
     @property
     def curve_mode(self) -> bool: ...
     @property
@@ -125,6 +134,15 @@ class _TrackerCore:
         map_stride: int,
         row_stride: int,
         col_stride: int,
+    ) -> Result: ...
+    def _update_lanes(
+        self,
+        xys: list[_F32Array],
+        confidences: list[_F32Array | None],
+        sigmas: list[_F32Array | None],
+        slots: list[int],
+        width: int,
+        height: int,
     ) -> Result: ...
     def reset(self) -> None: ...
     @property

@@ -25,17 +25,19 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-import numpy.typing as npt
-
 from pyroneld import culane
 from pyroneld.culane_f1 import CulaneF1
+from pyroneld.detections import (
+    CULANE_LINES_SUFFIX,
+    DetectedFrame,
+    DetectionFormatError,
+    read_culane_lines,
+)
 from pyroneld.errors import InvalidInputError
-from pyroneld.image_lanes import map_to_image, raw_output_lanes
 from pyroneld.methods import MethodSpec
 from pyroneld.metrics import LaneMetric
 from pyroneld.optional import require
-from pyroneld.tracking import ClipFrame, ClipReader, frame_names
+from pyroneld.tracking import ClipReader, frame_names
 
 tqdm = require("tqdm", "tools").tqdm
 
@@ -98,6 +100,7 @@ def evaluate_clip(
     methods: Sequence[MethodSpec],
     on_progress: Callable[[int], object] | None = None,
     metrics: Sequence[str] = (METRIC_ACTIVE,),
+    lanes_dir: Path | None = None,
 ) -> ClipOutcome:
     """Run every method over one clip in frame order and score it.
 
@@ -112,6 +115,10 @@ def evaluate_clip(
     metrics : sequence of str, optional
         :data:`METRICS` to compute; the active-lane metric is always kept (it counts the
         frames), CULane F1 only when asked for.
+    lanes_dir : pathlib.Path, optional
+        A lane-output detector's predictions for this clip, ``NNNNN.lines.txt`` per frame
+        (camera-image pixels): trackers run on them instead of the maps. A frame without
+        a file is a frame in which the detector found nothing.
 
     Returns
     -------
@@ -132,12 +139,15 @@ def evaluate_clip(
     for item in reader:
         lanes = []
         try:
+            detected = _detected(lanes_dir, item.frame.name)
             for runner in runners:
-                lanes.append(runner.lanes(item))
+                lanes.append(runner.lanes(item, detected))
         except InvalidInputError as error:
             reader.reject(item, error)
+        except DetectionFormatError as error:
+            reader.issues.append(f"{error} (frame skipped)")
         else:
-            for spec, predictions in zip(methods, lanes, strict=True):
+            for spec, runner, predictions in zip(methods, runners, lanes, strict=True):
                 outcome.metrics[spec.label].add_frame(
                     item.frame.lanes,
                     predictions,
@@ -145,9 +155,7 @@ def evaluate_clip(
                     map_size=item.map_size,
                 )
                 if outcome.f1:
-                    outcome.f1[spec.label].add_frame(
-                        _image_lanes(spec, item, predictions), item.frame.lanes
-                    )
+                    outcome.f1[spec.label].add_frame(runner.image_lanes, item.frame.lanes)
             outcome.frames_processed += 1
         if on_progress is not None:
             on_progress(reader.handled - reported)
@@ -157,15 +165,21 @@ def evaluate_clip(
     return outcome
 
 
-def _image_lanes(
-    spec: MethodSpec, item: ClipFrame, predictions: Sequence[npt.ArrayLike]
-) -> list[npt.NDArray[np.float64]]:
-    """A method's lanes for CULane F1, image pixels: the raw output's from every map whose
-    existence flag is set, a tracker's from its reported lanes."""
-    frame = item.frame
-    if spec.preset is None:
-        return raw_output_lanes(item.maps, frame.exist, frame.camera_size)
-    return map_to_image(predictions, map_size=item.map_size, image_size=frame.camera_size)
+def _detected(lanes_dir: Path | None, name: str) -> DetectedFrame | None:
+    """The detector's lanes of frame ``name`` (empty without a file), or None without
+    ``lanes_dir``."""
+    if lanes_dir is None:
+        return None
+    path = lanes_dir / (name + CULANE_LINES_SUFFIX)
+    if not path.is_file():
+        return DetectedFrame(name=name, lanes=(), slots=())
+    return read_culane_lines(path)
+
+
+def clip_lanes_dir(lanes_root: Path, data_dir: Path, clip: Path) -> Path:
+    """Where a clip's predictions are: the clip's path relative to the dataset root, under
+    ``lanes_root`` (CULane's prediction tree mirrors the dataset's)."""
+    return lanes_root / clip.relative_to(data_dir)
 
 
 @dataclass
@@ -264,11 +278,15 @@ def _run_isolated(
     methods: Sequence[MethodSpec],
     context: multiprocessing.context.BaseContext,
     metrics: Sequence[str],
+    lanes_dir: Path | None,
 ) -> ClipOutcome:
     """One clip in a fresh single-worker pool (after a broken pool: find the crashing clip)."""
     with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
         try:
-            return pool.submit(evaluate_clip, clip, list(methods), None, tuple(metrics)).result()
+            future = pool.submit(
+                evaluate_clip, clip, list(methods), None, tuple(metrics), lanes_dir
+            )
+            return future.result()
         except BrokenProcessPool:
             return _failed_clip(clip, methods, "its worker process died (a crash or a signal)")
         except Exception as error:  # the task's own exception, reported per clip
@@ -290,6 +308,7 @@ def evaluate_dataset(
     jobs: int | None = None,
     progress: bool = True,
     metrics: Sequence[str] = (METRIC_ACTIVE,),
+    lanes_dir: str | os.PathLike[str] | None = None,
 ) -> DatasetResult:
     """Evaluate every method on every clip under ``data_dir``.
 
@@ -306,6 +325,9 @@ def evaluate_dataset(
         Show a tqdm progress bar over frames on stderr.
     metrics : sequence of str, optional
         :data:`METRICS` to report (default: the active-lane metric only).
+    lanes_dir : path-like, optional
+        A lane-output detector's ``.lines.txt`` predictions, a tree that mirrors
+        ``data_dir`` (see :func:`evaluate_clip`).
 
     Returns
     -------
@@ -322,6 +344,12 @@ def evaluate_dataset(
     if len(wanted) != len(set(metrics)):
         raise ValueError(f"unknown metric in {list(metrics)}; choose from {list(METRICS)}")
     clips = culane.find_clips(root)
+    lanes_root = None if lanes_dir is None else Path(lanes_dir)
+    if lanes_root is not None and not lanes_root.is_dir():
+        raise FileNotFoundError(f"{lanes_root}: no such directory")
+    clip_lanes = [
+        None if lanes_root is None else clip_lanes_dir(lanes_root, root, clip) for clip in clips
+    ]
     workers = _pool_jobs(jobs, len(clips))
     total = sum(len(frame_names(clip)) for clip in clips)
     outcomes: list[ClipOutcome | None] = [None] * len(clips)
@@ -330,7 +358,11 @@ def evaluate_dataset(
             for i, clip in enumerate(clips):
                 try:
                     outcomes[i] = evaluate_clip(
-                        clip, methods, on_progress=bar.update, metrics=wanted
+                        clip,
+                        methods,
+                        on_progress=bar.update,
+                        metrics=wanted,
+                        lanes_dir=clip_lanes[i],
                     )
                 except Exception as error:  # reported per clip; the other clips go on
                     outcomes[i] = _failed_clip(clip, methods, _reason(error))
@@ -339,7 +371,7 @@ def evaluate_dataset(
             orphans: list[int] = []
             with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
                 futures: dict[Future[ClipOutcome], int] = {
-                    pool.submit(evaluate_clip, clip, list(methods), None, wanted): i
+                    pool.submit(evaluate_clip, clip, list(methods), None, wanted, clip_lanes[i]): i
                     for i, clip in enumerate(clips)
                 }
                 for future in as_completed(futures):
@@ -354,7 +386,7 @@ def evaluate_dataset(
                     outcomes[i] = outcome
                     bar.update(outcome.frames_total)
             for i in sorted(orphans):
-                outcome = _run_isolated(clips[i], methods, context, wanted)
+                outcome = _run_isolated(clips[i], methods, context, wanted, clip_lanes[i])
                 outcomes[i] = outcome
                 bar.update(outcome.frames_total)
     done = [outcome for outcome in outcomes if outcome is not None]

@@ -23,7 +23,7 @@ import numpy.typing as npt
 from pyroneld.baseline import prob2lines
 from pyroneld.culane import ImageSize
 
-__all__ = ["map_to_image", "raw_output_lanes"]
+__all__ = ["map_to_image", "raw_output_lanes", "raw_output_lanes_by_map"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -85,17 +85,31 @@ def raw_output_lanes(
         The lanes found, far-left first, each (N, 2) float64 (x, y) image pixels, bottom
         to top.
     """
+    return [lane for _, lane in raw_output_lanes_by_map(maps, exist, camera_size)]
+
+
+def raw_output_lanes_by_map(
+    maps: npt.ArrayLike, exist: Sequence[bool] | None, camera_size: ImageSize
+) -> list[tuple[int, FloatArray]]:
+    """:func:`raw_output_lanes` with the index of the map each lane came from.
+
+    Returns
+    -------
+    list of (int, numpy.ndarray)
+        (map index k, lane) far-left first, the lane as in :func:`raw_output_lanes`.
+    """
     stack = np.asarray(maps)
     if stack.ndim != 3 or 0 in stack.shape:
         raise ValueError(f"maps must be a non-empty (K, H, W) array, got shape {stack.shape}")
     if exist is not None and len(exist) != stack.shape[0]:
         raise ValueError(f"{len(exist)} existence flags for {stack.shape[0]} maps")
     map_size = ImageSize(width=int(stack.shape[2]), height=int(stack.shape[1]))
-    found: list[FloatArray] = []
+    found: list[tuple[int, FloatArray]] = []
     for k in range(stack.shape[0]):
         if exist is not None and not exist[k]:
             continue
         lane = prob2lines(stack[k], camera_size.height)
         if lane is not None:
-            found.append(lane)
-    return map_to_image(found, map_size=map_size, image_size=camera_size)
+            found.append((k, lane))
+    image = map_to_image([lane for _, lane in found], map_size=map_size, image_size=camera_size)
+    return [(k, lane) for (k, _), lane in zip(found, image, strict=True)]

@@ -5,15 +5,15 @@ decodes each frame's maps, and skips a frame whose files are missing, corrupt or
 different size, recording one message per skipped frame that names the file. Dataset runs
 (:mod:`pyroneld.evaluate`), ``pyroneld track`` and the benchmark all read clips through it.
 
-:func:`tracked_lanes` turns a tracker result into the lanes the metric uses (left lane first,
-``lane.polyline()`` in map pixels). :func:`slotted_lanes` gives each lane its CULane slot too,
-and the two outputs of ``pyroneld track`` are written over such lists of lanes (today the ego
-pair; every tracked lane once the tracker reports more):
+:func:`tracked_lanes` turns a tracker result into the ego lanes the active-lane metric uses
+(left lane first, ``lane.polyline()`` in map pixels). :func:`slotted_lanes` gives every lane
+the tracker drew its place relative to the ego lanes (and its CULane slot where it has one), and
+the two outputs of ``pyroneld track`` are written over such lists of lanes:
 
 - :func:`write_lanes_json`: ``lanes.json``, schema :data:`LANES_SCHEMA` (see its docstring),
   in map pixels with the map and image sizes recorded;
-- :func:`write_culane_lines`: one CULane ``.lines.txt`` per frame in image pixels, lanes in slot
-  order, which the CULane evaluators (and :func:`pyroneld.detections.read_culane_lines`) read.
+- :func:`write_culane_lines`: one CULane ``.lines.txt`` per frame in image pixels, lanes left
+  to right, which the CULane evaluators (and :func:`pyroneld.detections.read_culane_lines`) read.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ from pyroneld.optional import require
 Image = require("PIL.Image", "io")
 
 __all__ = [
-    "EGO_SLOTS",
+    "CULANE_POSITIONS",
     "JSON_DECIMALS",
     "LANES_SCHEMA",
     "ClipFrame",
@@ -60,9 +60,10 @@ JSON_DECIMALS = 3
 
 #: Schema of ``lanes.json``; the number changes whenever a reader would need to.
 LANES_SCHEMA = "pyroneld.lanes/2"
-#: CULane slots of the tracker's ego pair (``result.lanes[0]`` left, ``[1]`` right), indices
-#: into :data:`pyroneld.detections.CULANE_SLOT_NAMES`.
-EGO_SLOTS = (1, 2)
+#: The place of each CULane slot (far-left, ego-left, ego-right, far-right) relative to the
+#: ego lanes, as ``Lane.slot`` gives it: -1 the ego-left lane, -2 the next lane to its left,
+#: +1 the ego-right lane, +2 the next to its right.
+CULANE_POSITIONS = (-2, -1, 1, 2)
 #: Decimals kept for image-pixel coordinates in ``.lines.txt`` files.
 LINES_DECIMALS = 2
 
@@ -227,35 +228,42 @@ class ClipReader:
 
 
 def tracked_lanes(result: Result) -> list[LanePoints]:
-    """A tracker result's lanes, left lane first, as (N, 2) (x, y) map-pixel polylines."""
-    return [lane.polyline() for lane in result.lanes if lane is not None]
+    """A tracker result's ego lanes, left lane first, as (N, 2) (x, y) map-pixel polylines."""
+    return [lane.polyline() for lane in result.ego_lanes if lane is not None]
 
 
 @dataclass(frozen=True, eq=False)
 class SlottedLane:
-    """One tracked lane: its CULane slot and its polyline in map pixels.
+    """One tracked lane: its place relative to the ego lanes and its polyline in map pixels.
 
     Attributes
     ----------
-    slot : int
-        0 far-left, 1 ego-left, 2 ego-right, 3 far-right
-        (:data:`pyroneld.detections.CULANE_SLOT_NAMES`).
+    position : int
+        ``Lane.slot``: -1 the ego-left lane, -2 the next lane to its left, ...; +1 the
+        ego-right lane, +2 the next to its right, ... (never 0).
     points : numpy.ndarray
         (N, 2) (x, y) map pixels, as ``lane.polyline()`` gives them.
     """
 
-    slot: int
+    position: int
     points: LanePoints
 
     @property
     def side(self) -> str:
         """``"left"`` or ``"right"`` of the vehicle."""
-        return "left" if self.slot < len(CULANE_SLOT_NAMES) // 2 else "right"
+        return "left" if self.position < 0 else "right"
+
+    @property
+    def slot(self) -> int | None:
+        """CULane slot, 0 far-left .. 3 far-right (:data:`pyroneld.detections.CULANE_SLOT_NAMES`),
+        or None for a lane beyond the four CULane annotates."""
+        return CULANE_POSITIONS.index(self.position) if self.position in CULANE_POSITIONS else None
 
     @property
     def slot_name(self) -> str:
-        """E.g. ``"ego-left"``."""
-        return CULANE_SLOT_NAMES[self.slot]
+        """E.g. ``"ego-left"``; ``"left-3"`` / ``"right-3"`` beyond CULane's four slots."""
+        slot = self.slot
+        return CULANE_SLOT_NAMES[slot] if slot is not None else f"{self.side}-{abs(self.position)}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -268,12 +276,8 @@ class TrackedFrame:
 
 
 def slotted_lanes(result: Result) -> list[SlottedLane]:
-    """A tracker result's present lanes with their slots, left to right."""
-    return [
-        SlottedLane(slot, lane.polyline())
-        for slot, lane in zip(EGO_SLOTS, result.lanes, strict=True)
-        if lane is not None
-    ]
+    """Every lane a tracker result drew, left to right, with its place (``Lane.slot``)."""
+    return [SlottedLane(lane.slot, lane.polyline()) for lane in result.lanes]
 
 
 def _image_points(lane: SlottedLane, frame: TrackedFrame) -> npt.NDArray[np.float64]:
@@ -308,12 +312,15 @@ def write_lanes_json(
          ...meta (e.g. "preset")...,
          "frames": {"00000": {"map_size": {"width": 820, "height": 295},
                               "image_size": {"width": 1640, "height": 590},
-                              "lanes": [{"slot": 1, "slot_name": "ego-left", "side": "left",
+                              "lanes": [{"position": -1, "slot": 1, "slot_name": "ego-left",
+                                         "side": "left",
                                          "points": [[x, y], ...]}, ...]}, ...}}
 
     A point in image pixels is ``(x * image.width / map.width, y * image.height / map.height)``
-    (CULane's maps are the camera frame resized). Lanes run left to right; a lane that is not
-    tracked is absent, and the others keep their slots.
+    (CULane's maps are the camera frame resized; for lane-detector input both sizes are the
+    frame's). Lanes run left to right; ``position`` is the lane's place relative to the ego
+    lanes (:attr:`SlottedLane.position`), ``slot`` its CULane slot 0..3 or null beyond them. A
+    lane that is not tracked is absent, and the others keep their places.
 
     Parameters
     ----------
@@ -344,6 +351,7 @@ def write_lanes_json(
             "image_size": _size(frame.image_size),
             "lanes": [
                 {
+                    "position": lane.position,
                     "slot": lane.slot,
                     "slot_name": lane.slot_name,
                     "side": lane.side,
@@ -362,11 +370,11 @@ def write_culane_lines(
 ) -> list[Path]:
     """Write one CULane ``.lines.txt`` per frame into ``directory`` (created), in image pixels.
 
-    Each file holds one lane per line, ``x y x y ...`` bottom to top, the lanes in slot order
-    with empty slots skipped, as SCNN's ``prob2lines`` writes them: the CULane evaluators read
-    it, and :func:`pyroneld.detections.read_culane_lines` with the frame's existence flags
-    gives the slots back. A frame without lanes gets an empty file (the evaluators count its
-    ground-truth lanes as missed).
+    Each file holds one lane per line, ``x y x y ...`` bottom to top, the lanes left to right
+    (CULane's slot order) with empty slots skipped, as SCNN's ``prob2lines`` writes them: the
+    CULane evaluators read it, and :func:`pyroneld.detections.read_culane_lines` with the
+    frame's existence flags gives the slots back. A frame without lanes gets an empty file
+    (the evaluators count its ground-truth lanes as missed).
 
     Returns
     -------
@@ -377,7 +385,7 @@ def write_culane_lines(
     written = []
     for name, frame in frames.items():
         lines = []
-        for lane in sorted(frame.lanes, key=lambda item: item.slot):
+        for lane in sorted(frame.lanes, key=lambda item: item.position):
             points = _image_points(lane, frame)
             points = points[np.argsort(-points[:, 1], kind="stable")]
             lines.append(

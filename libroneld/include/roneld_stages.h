@@ -145,6 +145,28 @@ roneld_status_t roneld_weight_next_f32(const roneld_config_t *cfg, roneld_weight
  */
 float roneld_merge_zeta_f32(float frame_weight, float sigma, float prev_weight, float prev_sigma);
 
+/* Lanes in (docs/ALGORITHM.md, "Lanes in"): the sigma of a lane given without
+ * per-point sigmas is this many times the RMS distance of its kept points from
+ * its own fitted line (along the normal; outlier removal has taken the
+ * farthest points, so the kept ones understate the detector's noise), */
+#define RONELD_LANES_SIGMA_SCATTER_GAIN 2.0f
+/* but at least this share of the frame width. */
+#define RONELD_LANES_SIGMA_FLOOR_RATIO (1.0f / 200.0f)
+
+/* Every tracked lane out (docs/ALGORITHM.md, "Every tracked lane out"): the
+ * ego lanes are always reported; another track only if it was detected within
+ * the last RONELD_REPORT_COAST_FRAMES frames (0: in this frame), */
+#ifndef RONELD_REPORT_COAST_FRAMES
+#define RONELD_REPORT_COAST_FRAMES 0U
+#endif
+/* weighs at least this share of the heavier ego lane (of the heaviest track
+ * when there is no ego lane): a steady lane off the ego maps, as long and as
+ * confident as the ego lane, reaches 1 / psi = e^-2 = 0.135 of its weight, */
+#define RONELD_REPORT_WEIGHT_SHARE 0.1f
+/* and is not within this share of W (RMS horizontal distance over the rows,
+ * spec 2.6) of a heavier reported lane. */
+#define RONELD_REPORT_DUP_RATIO (1.0f / 20.0f)
+
 #ifdef __cplusplus
 }
 #endif

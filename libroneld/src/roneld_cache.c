@@ -82,6 +82,7 @@ static void cache_age(roneld_tracker_t *t)
             tr->weight =
                 roneld_weight_next_f32_unchecked(cfg, RONELD_WEIGHT_UNSEEN, tr->weight, 0.0f);
             tr->seen = 0U;
+            tr->unseen = (uint8_t)(tr->unseen < UINT8_MAX ? tr->unseen + 1U : tr->unseen);
         }
     }
 }

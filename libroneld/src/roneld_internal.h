@@ -176,6 +176,16 @@ uint32_t roneld_lane_build_unchecked(const roneld_maps_t *maps, uint32_t map,
                                      const roneld_scan_t *scan, const roneld_config_t *cfg,
                                      roneld_work_t *work, roneld_lane_info_t *info);
 
+/* Curve test, confidence-weighted fit, outlier removal of straight lanes and
+ * refit (spec 2.3, 2.4) of the n points in `work` (confidences > 0, n > 3).
+ * Returns the points kept. */
+uint32_t roneld_lane_shape_unchecked(roneld_work_t *work, uint32_t n, uint8_t *curve, float *a,
+                                     float *b);
+
+/* The final fit with weights c_i / s_i^2, s_i capped below at the lane's
+ * median sigma and RONELD_SIGMA_FLOOR_PX (spec 2.5). */
+void roneld_lane_sigma_fit_unchecked(const roneld_work_t *w, uint32_t n, float *a, float *b);
+
 /* ---- roneld_variance.c (spec 2.5) ---- */
 
 /* roneld_point_sigma() with checked arguments. */
@@ -225,8 +235,25 @@ void roneld_select_ego(roneld_tracker_t *tracker, float height, float width, int
 
 /* ---- roneld_output.c (spec 2.12) ---- */
 
+/* The row of the horizon, height * (1 - lane_ratio) (spec 2.12): the
+ * highest a straight lane is drawn. */
+float roneld_output_horizon_unchecked(const roneld_config_t *cfg, float height);
+
 /* Output geometry of the selected lanes into result->lanes. */
 void roneld_output_lanes(const roneld_tracker_t *tracker, float height, int left, int right,
                          roneld_result_t *result);
+
+/* ---- roneld_lanes_out.c: every tracked lane out ---- */
+
+/* Every lane drawn this frame into result->all_lanes, and the ego lanes'
+ * slots (after roneld_output_lanes). */
+void roneld_output_all_lanes(const roneld_tracker_t *tracker, float height, float width, int left,
+                             int right, roneld_result_t *result);
+
+/* ---- roneld_tracker.c ---- */
+
+/* The state check of every entry point (initialised, config in range).
+ * Returns RONELD_OK, RONELD_ERR_NULL or RONELD_ERR_STATE. */
+roneld_status_t roneld_tracker_check_state(const roneld_tracker_t *tracker);
 
 #endif /* RONELD_INTERNAL_H */

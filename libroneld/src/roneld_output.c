@@ -9,10 +9,15 @@
 
 #include "roneld_internal.h"
 
+float roneld_output_horizon_unchecked(const roneld_config_t *cfg, float height)
+{
+    return height * (1.0f - cfg->lane_ratio);
+}
+
 void roneld_output_lanes(const roneld_tracker_t *t, float height, int left, int right,
                          roneld_result_t *result)
 {
-    float top = height * (1.0f - t->cfg.lane_ratio);
+    float top = roneld_output_horizon_unchecked(&t->cfg, height);
     int sel[2];
     sel[RONELD_SIDE_LEFT] = left;
     sel[RONELD_SIDE_RIGHT] = right;

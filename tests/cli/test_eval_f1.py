@@ -95,7 +95,8 @@ def test_f1_alone_leaves_the_active_lane_outputs_out(
 
 def test_the_raw_output_reads_every_map_with_its_flag_set(tmp_path: Path, kit: ModuleType) -> None:
     # a third lane on map 4 (far-right), flagged, and in the truth: the raw output (which
-    # reads every flagged map) finds it, the trackers report the ego pair only
+    # reads every flagged map) finds it where its flag is set; the trackers report every
+    # lane they track (maps-in reads all K maps), in both frames
     maps = kit.ridge_maps()
     maps[3] = kit.ridge_maps((kit.FAR, None))[1]
     clip = tmp_path / "data" / "clip"
@@ -106,7 +107,7 @@ def test_the_raw_output_reads_every_map_with_its_flag_set(tmp_path: Path, kit: M
     scores = {e["label"]: e["culane_f1"] for e in results["methods"]}
     assert (scores["original"]["tp"], scores["original"]["fn"]) == (5, 1)
     for label in ("roneld", "roneldv2"):
-        assert (scores[label]["tp"], scores[label]["fn"]) == (4, 2), label
+        assert (scores[label]["tp"], scores[label]["fn"]) == (6, 0), label
     # the active-lane metric still takes the raw output's ego pair only
     active = {e["label"]: e for e in results["methods"]}
     assert active["original"]["predicted_lanes"] == 4
@@ -137,9 +138,10 @@ def test_an_unknown_metric_is_a_usage_error(
     assert "unknown metric" in capsys.readouterr().err
 
 
-#: The CULane sample's figures in docs/EVALUATION.md ("CULane F1"): (TP, FP, FN). The sample's
-#: truth holds the ego lanes only, so the raw output's far lanes count as false positives.
-SAMPLE_F1 = {"original": (152, 115, 4), "roneldv2": (151, 29, 5)}
+#: The CULane sample's figures in docs/EVALUATION.md ("CULane F1"): (TP, FP, FN), every lane
+#: each method draws. The sample's truth holds the ego lanes only, so far lanes count as false
+#: positives: the raw output draws every flagged map's lane, the tracker established lanes only.
+SAMPLE_F1 = {"original": (152, 115, 4), "roneldv2": (151, 38, 5)}
 
 
 @pytest.mark.sample

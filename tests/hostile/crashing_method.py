@@ -17,10 +17,10 @@ CRASH_CLIP = "crash"
 
 
 class _CrashingRunner(MethodRunner):
-    def lanes(self, item):  # type: ignore[no-untyped-def]
+    def lanes(self, item, detected=None):  # type: ignore[no-untyped-def]
         if item.frame.image_path.parent.name == CRASH_CLIP:
             os.kill(os.getpid(), signal.SIGKILL)
-        return super().lanes(item)
+        return super().lanes(item, detected)
 
 
 @dataclass(frozen=True)

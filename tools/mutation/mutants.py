@@ -430,8 +430,8 @@ C = [
     Mutant(
         "O02",
         "lane_ratio (the horizon) ignored",
-        "float top = height * (1.0f - t->cfg.lane_ratio);",
-        "float top = height;",
+        "return height * (1.0f - cfg->lane_ratio);",
+        "return height;",
     ),
     Mutant(
         "O03",
