@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ldw_demo import __version__
+from ldw_demo.annotation_eval import annotation_table
 from ldw_demo.calibration import DEFAULT_ASSUMED_LANE_WIDTH_M, CalibrationError, load_calibration
 from ldw_demo.can_output import DEFAULT_CHANNEL, DEFAULT_INTERFACE
 from ldw_demo.drive import DEFAULT_DRIVE, SMOKE, drive_names, segments_for
@@ -63,7 +64,8 @@ def build_parser() -> argparse.ArgumentParser:
         type=float,
         default=DEFAULT_CLIP_SPEED_KMH,
         metavar="KMH",
-        help="vehicle speed for a clip without one (default %(default)s km/h)",
+        help="vehicle speed for a clip without a speed signal (km/h); without it such a clip "
+        "runs in standby (no warnings)",
     )
     p.add_argument(
         "--clip-fps",
@@ -185,6 +187,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     s = result.summary
     print(summary_table(result.segments))
+    for judged in s.get("annotation_truth", []):
+        print(annotation_table(judged))
     c = s["can"]
     print(
         f"CAN: {c['frames_sent']} frames sent on {c['interface']} {c['channel']}, "

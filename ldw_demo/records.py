@@ -16,7 +16,8 @@ from ldw_demo.pipeline import Cycle
 
 @dataclass(frozen=True)
 class FrameRecord:
-    """One cycle (m, m/s, s; None where there is no estimate or no truth)."""
+    """One cycle (m, m/s, s; None where there is no estimate or no truth: the truth is the
+    simulator's, or on a real clip the one derived from its lane annotations)."""
 
     segment: int
     index: int
@@ -37,7 +38,7 @@ class FrameRecord:
     tlc_left: float | None
     tlc_right: float | None
     lane_shift: int | None
-    speed: float
+    speed: float | None
     turn_signal: str
     fault: str | None
     frames_sent: int
@@ -49,6 +50,8 @@ class FrameRecord:
     truth_dlc_right: float | None = None
     truth_rate_left: float | None = None
     truth_lane_index: int | None = None
+    annotated: bool = False
+    annotated_marking: bool = False
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -77,6 +80,11 @@ def record_cycle(
 ) -> FrameRecord:
     """The record of one cycle (see :class:`FrameRecord`)."""
     fr, lane, out, truth = cycle.frame, cycle.lane, cycle.rules, cycle.frame.truth
+    ann = fr.annotation  # a real clip's truth from its lane annotations
+    ann_offset = None if ann is None else ann.offset
+    ann_width = None if ann is None else ann.lane_width
+    ann_dlc_left = None if ann is None else ann.dlc_left
+    ann_dlc_right = None if ann is None else ann.dlc_right
     return FrameRecord(
         segment=segment,
         index=fr.index,
@@ -103,12 +111,14 @@ def record_cycle(
         frames_sent=sent,
         frames_failed=failed,
         latency_ms=latency_ms,
-        truth_offset=None if truth is None else truth.lateral_offset,
-        truth_lane_width=None if truth is None else truth.lane_width,
-        truth_dlc_left=None if truth is None else truth.dlc_left,
-        truth_dlc_right=None if truth is None else truth.dlc_right,
+        truth_offset=truth.lateral_offset if truth is not None else ann_offset,
+        truth_lane_width=truth.lane_width if truth is not None else ann_width,
+        truth_dlc_left=truth.dlc_left if truth is not None else ann_dlc_left,
+        truth_dlc_right=truth.dlc_right if truth is not None else ann_dlc_right,
         truth_rate_left=None if truth is None else truth.departure_rate_left,
         truth_lane_index=None if truth is None else truth.lane_index,
+        annotated=fr.annotated,
+        annotated_marking=ann is not None,
     )
 
 

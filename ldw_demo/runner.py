@@ -23,6 +23,7 @@ import numpy as np
 from tqdm import tqdm
 
 from ldw_demo import __version__
+from ldw_demo.annotation_eval import evaluate_annotations
 from ldw_demo.calibration import write_calibration
 from ldw_demo.can_output import DEFAULT_CHANNEL, DEFAULT_INTERFACE, CanOutput
 from ldw_demo.codec import LdwCodec
@@ -158,16 +159,21 @@ def run(
     if video is not None:
         video.close()
     summaries = []
+    annotation_truth: list[dict[str, Any]] = []
     for k, seg in enumerate(segments):
         seg_records = [r for r in records if r.segment == k]
         seg_warnings = [w for w in warnings if w.segment == k]
         summaries.append(evaluate_segment(seg, seg_records, seg_warnings, options.rules))
+        judged = evaluate_annotations(seg_records, seg_warnings)
+        if judged is not None:
+            horizon = seg.info.get("horizon_check")
+            annotation_truth.append({"segment": seg.name, "horizon_check": horizon, **judged})
     if options.plot:
         from ldw_demo.report import plot_report
 
         plot_report(records, [s.name for s in segments], out / REPORT_NAME)
     write_calibration(segments[-1].calibration, out / CAMERA_NAME)
-    summary = {
+    summary: dict[str, Any] = {
         "ldw_demo": __version__,
         "input": input_info or {},
         "calibration": [{"segment": s.name, **s.calibration.to_dict()} for s in segments],
@@ -198,5 +204,7 @@ def run(
             "summary": str(out / SUMMARY_NAME),
         },
     }
+    if annotation_truth:
+        summary["annotation_truth"] = annotation_truth
     (out / SUMMARY_NAME).write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
     return RunResult(records, warnings, summaries, summary, out)

@@ -25,6 +25,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from ldw_demo.annotation_truth import AnnotationTruth, annotation_truth, horizon_check
 from ldw_demo.calibration import (
     DEFAULT_ASSUMED_LANE_WIDTH_M,
     Calibration,
@@ -41,8 +42,9 @@ KMH = 1.0 / 3.6  # m/s per km/h
 # CULane frames are numbered by their index in the 30 frames/s source video (the sample's
 # names step by 30: one frame per second).
 CULANE_VIDEO_FPS = 30.0
-# Speed assumed for a clip without a vehicle bus (km/h): motorway driving, above the gate.
-DEFAULT_CLIP_SPEED_KMH = 100.0
+# A clip without a vehicle bus has no speed: the LDW stays in standby unless one is given
+# (``--speed``); assuming one kept the LDW active while the car stood in traffic.
+DEFAULT_CLIP_SPEED_KMH: float | None = None
 
 Image = NDArray[np.uint8]
 
@@ -51,15 +53,23 @@ Image = NDArray[np.uint8]
 class FrameInput:
     """One frame: ``index`` within its segment, time ``t`` (s from the segment start), the
     (K, H, W) maps, the vehicle's speed (m/s) and turn signal ("off", "left", "right"), the
-    ground truth if known, and ``image()`` rendering or loading the camera image (BGR)."""
+    ground truth if known, and ``image()`` rendering or loading the camera image (BGR).
+
+    Real clips add ``annotated`` (the frame has human lane annotations, possibly none),
+    ``annotation`` (the truth derived from them, :mod:`ldw_demo.annotation_truth`) and
+    ``exist`` (the network's lane-existence flags, one per map, when it gives them). ``speed``
+    is None when the clip has no speed signal and none was given."""
 
     index: int
     t: float
     maps: NDArray[np.generic]
-    speed: float
+    speed: float | None
     turn_signal: str
     truth: FrameTruth | None
     image: Callable[[], Image | None]
+    annotated: bool = False
+    annotation: AnnotationTruth | None = None
+    exist: tuple[bool, ...] | None = None
 
 
 @dataclass
@@ -153,11 +163,15 @@ def clip_segment(
     *,
     camera_file: str | Path | None = None,
     lane_width: float = DEFAULT_ASSUMED_LANE_WIDTH_M,
-    speed_kmh: float = DEFAULT_CLIP_SPEED_KMH,
+    speed_kmh: float | None = DEFAULT_CLIP_SPEED_KMH,
     fps: float = CULANE_VIDEO_FPS,
     preset: str = "roneldv2",
 ) -> Segment:
-    """A segment over a CULane-layout clip; auto-calibrated unless ``camera_file`` is given."""
+    """A segment over a CULane-layout clip; auto-calibrated unless ``camera_file`` is given.
+
+    ``speed_kmh``: the vehicle's speed for a clip without one (None: no speed, standby).
+    Frames with ``.lines.txt`` carry the truth derived from it with the calibration's camera.
+    """
     folder = Path(clip_dir)
     frames_meta = read_clip(folder)
     truths: dict[str, FrameTruth] = {}
@@ -183,15 +197,31 @@ def clip_segment(
             preset=preset,
         )
     first_t = _frame_time(frames_meta[0], 0, fps)
+    annotated = [f.lanes for f in frames_meta]
+    cam = calibration.camera
+    annotations = {
+        f.name: annotation_truth(f.lanes, cam, calibration.track_width, calibration.marking_width)
+        for f in frames_meta
+        if f.lanes is not None
+    }
+    info: dict[str, object] = {"clip": str(folder), "ground_truth": bool(truths)}
+    if annotations:
+        info["annotations"] = {
+            "frames_annotated": len(annotations),
+            "frames_without_marking": sum(1 for a in annotations.values() if a is None),
+        }
+        info["horizon_check"] = horizon_check(annotated, cam)
 
     def frames(with_images: bool) -> Iterator[FrameInput]:
         for i, fr in enumerate(frames_meta):
             truth = truths.get(fr.name)
+            speed: float | None
             if truth is not None:
                 t, speed, signal = truth.t, truth.speed, truth.turn_signal.value
             else:
                 t = _frame_time(fr, i, fps) - first_t
-                speed, signal = speed_kmh * KMH, "off"
+                speed = None if speed_kmh is None else speed_kmh * KMH
+                signal = "off"
             path = fr.image_path
 
             def image(p: Path = path) -> Image | None:
@@ -200,7 +230,18 @@ def clip_segment(
                 img = cv2.imread(str(p), cv2.IMREAD_COLOR)
                 return None if img is None else np.asarray(img, dtype=np.uint8)
 
-            yield FrameInput(i, t, load_maps(fr), speed, signal, truth, image)
+            yield FrameInput(
+                i,
+                t,
+                load_maps(fr),
+                speed,
+                signal,
+                truth,
+                image,
+                annotated=fr.lanes is not None,
+                annotation=annotations.get(fr.name),
+                exist=fr.exist,
+            )
 
     return Segment(
         name=folder.name,
@@ -211,5 +252,5 @@ def clip_segment(
         frames=frames,
         crossings=crossings,
         synthetic=False,
-        info={"clip": str(folder), "ground_truth": bool(truths)},
+        info=info,
     )
