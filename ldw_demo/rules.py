@@ -181,12 +181,13 @@ class WarningRules:
     def step(
         self,
         t: float,
-        speed_mps: float,
+        speed_mps: float | None,
         turn_signal: str,
         sides: dict[str, SideInput] | None,
         fault: bool = False,
     ) -> RuleOutput:
-        """One cycle at time ``t`` (s); ``sides`` None when there is no lane estimate yet."""
+        """One cycle at time ``t`` (s); ``sides`` None when there is no lane estimate yet;
+        ``speed_mps`` None without a speed signal (standby)."""
         if turn_signal not in ("off", *SIDES):
             raise ValueError(f"turn_signal must be 'off', 'left' or 'right', got {turn_signal!r}")
         cfg = self.config
@@ -231,7 +232,11 @@ class WarningRules:
         return RuleOutput(state, warning, status, available, tuple(onsets))
 
     # ------------------------------------------------------------------ pieces
-    def _update_gate(self, speed_mps: float) -> None:
+    def _update_gate(self, speed_mps: float | None) -> None:
+        if speed_mps is None:
+            # No speed signal: the gate cannot be judged open (standby).
+            self._gate_open = False
+            return
         kmh = speed_mps / KMH
         gate = self.config.speed_gate_kmh
         if self._gate_open:

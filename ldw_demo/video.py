@@ -130,7 +130,9 @@ def _draw_panel(panel: Image, cycle: Cycle, title: str, track_width: float) -> N
     state = out.state.name + (f"  ({cycle.fault})" if cycle.fault else "")
     _text(
         panel,
-        f"{state}  {fr.speed * KMH:.0f} km/h  signal {fr.turn_signal}",
+        f"{state}  "
+        + ("no speed" if fr.speed is None else f"{fr.speed * KMH:.0f} km/h")
+        + f"  signal {fr.turn_signal}",
         (MARGIN, TEXT_ROWS[1]),
     )
     # Warning lamps at both ends: filled while warning, outlined in the side's status colour.

@@ -123,3 +123,21 @@ def test_a_clip_run_reports_estimate_against_annotation_truth(
 )
 def test_warning_verdicts_by_hand(dlc: float | None, rate: float | None, verdict: str) -> None:
     assert judge_warning("left", dlc, rate, True)[0] == verdict
+
+
+def test_a_clip_without_speed_stays_in_standby(
+    synthetic_clip: tuple[Path, Path], tmp_path: Path
+) -> None:
+    clip, camera_file = synthetic_clip
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    for f in clip.iterdir():
+        if f.name != "synth_truth.json":
+            (bare / f.name).symlink_to(f)
+    quiet = run_drive([clip_segment(bare, camera_file=camera_file)], tmp_path / "a")
+    assert {r.state for r in quiet.records} == {"STANDBY"}
+    assert all(r.speed is None for r in quiet.records)
+    given = run_drive(
+        [clip_segment(bare, camera_file=camera_file, speed_kmh=100.0)], tmp_path / "b"
+    )
+    assert "ACTIVE" in {r.state for r in given.records}
