@@ -27,6 +27,11 @@ STATUS_MESSAGE = "LDW_Status"
 LANE_MESSAGES = {"left": "LDW_LaneLeft", "right": "LDW_LaneRight"}
 # The DBC's name of the TLC value meaning "no crossing predicted" (VAL_ of TLCLeft/TLCRight).
 NO_CROSSING = "NoCrossing"
+# What a value that is not available (None: an unavailable side, no estimate) is sent as. The
+# DBC has no raw invalid values for these signals yet; the side's Quality 0 (Unavailable) says
+# that its values carry no meaning, and they are sent as 0 (physical). Every not-available
+# value goes through _physical, so reserving an invalid raw value is a change here only.
+NOT_AVAILABLE_PHYSICAL = 0.0
 
 
 def load_database() -> cantools.database.can.Database:
@@ -104,6 +109,11 @@ class LdwCodec:
         payload = e2e.protect(msg, msg.encode(signals, strict=True))
         return can.Message(arbitration_id=msg.frame_id, data=payload, is_extended_id=False)
 
+    @staticmethod
+    def _physical(value: float | None) -> float:
+        """A signal's physical value; None (not available) as NOT_AVAILABLE_PHYSICAL."""
+        return NOT_AVAILABLE_PHYSICAL if value is None else float(value)
+
     def _tlc(self, msg: Message, name: str, tlc: float | None) -> float | str:
         sig = msg.get_signal_by_name(name)
         last_value = (sig.maximum or 0.0) - sig.scale  # the step below NoCrossing
@@ -121,12 +131,12 @@ class LdwCodec:
                 "WarningRight": int(v.warning_right),
                 "QualityLeft": int(v.quality_left),
                 "QualityRight": int(v.quality_right),
-                "DLCLeft": float(v.dlc_left or 0.0),
-                "DLCRight": float(v.dlc_right or 0.0),
+                "DLCLeft": self._physical(v.dlc_left),
+                "DLCRight": self._physical(v.dlc_right),
                 "TLCLeft": self._tlc(msg, "TLCLeft", v.tlc_left),
                 "TLCRight": self._tlc(msg, "TLCRight", v.tlc_right),
-                "LateralOffset": float(v.lateral_offset or 0.0),
-                "LaneWidth": float(v.lane_width or 0.0),
+                "LateralOffset": self._physical(v.lateral_offset),
+                "LaneWidth": self._physical(v.lane_width),
             },
         )
 
@@ -136,10 +146,10 @@ class LdwCodec:
             {
                 "Quality": int(v.quality),
                 "Seen": int(v.seen),
-                "C0": float(v.c0 or 0.0),
-                "C1": float(v.c1 or 0.0),
-                "C2": float(v.c2 or 0.0),
-                "ViewRange": float(v.view_range or 0.0),
+                "C0": self._physical(v.c0),
+                "C1": self._physical(v.c1),
+                "C2": self._physical(v.c2),
+                "ViewRange": self._physical(v.view_range),
             },
         )
 

@@ -17,7 +17,7 @@ Robustness:
   steady lane for a few frames (a single frame can pair a marking with a false line);
 - outliers: a marking farther from every grid marking than the gate is not used (nor is the
   heading it gives); two markings on one grid marking keep the nearer; a marking that keeps
-  disagreeing for ``REINIT_AFTER_REJECTED`` frames restarts the filter (as at start-up) - the
+  disagreeing for ``REINIT_AFTER_REJECTED_S`` restarts the filter (as at start-up) - the
   filter itself may have been wrong;
 - lane changes: when the vehicle centre crosses a grid marking (``|o| > W/2`` by a small
   hysteresis), the lane it is in changes: ``o -= W`` (left) or ``o += W`` (right) and
@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ldw_demo.geometry import DEFAULT_MARKING_WIDTH_M, MarkingFit, lane_position
+from ldw_demo.timing import FrameClock, frames_for
 
 FloatArray = NDArray[np.float64]
 
@@ -71,38 +72,65 @@ ONE_SIDED_WIDTH_SIGMA = 0.5
 DEFAULT_LANE_WIDTH_M = 3.6
 # Plausible lane widths (m): narrow road-works lanes (2.5 m) to wide rural lanes (5 m).
 LANE_WIDTH_RANGE_M = (2.5, 5.0)
-# Association gate (m): a marking farther than this from its grid marking (or than GATE_SIGMAS
-# innovation sigmas, whichever is larger) is an outlier.
+# Association gate (m): a marking farther than this from its grid marking is an outlier. The
+# gate is fixed: it does not widen with the filter's uncertainty (after a 2 s gap on real road
+# a 4-sigma gate had grown to 6.4 m and took an intersection's clutter for the marking); it
+# only adds what an unmodelled lateral acceleration of up to MAX_LATERAL_ACCEL_MPS2 can move
+# the vehicle in one frame interval, 0.5 a dt^2 (2 mm at 20 frames/s, 0.65 m at 1 frame/s: the
+# largest step of a drift without a lane change).
 OUTLIER_GATE_M = 0.35
-GATE_SIGMAS = 4.0
-# Gate of the rate-from-heading measurement (m/s), the same way.
+# The drifts' cosine ramps peak at 1.3 m/s^2 (see LATERAL_ACCEL_SIGMA).
+MAX_LATERAL_ACCEL_MPS2 = 1.3
+# Gate of the rate-from-heading measurement (m/s), plus MAX_LATERAL_ACCEL_MPS2 * dt.
 RATE_GATE_MPS = 0.3
 # Two parallel markings whose headings differ by more than this (rad, 2.5 heading sigmas) do
 # not both give the vehicle's heading.
 HEADING_AGREEMENT_RAD = 0.01
 # A marking more than this off the expected heading (rad, 7.5 heading sigmas) is an outlier:
 # a 0.9 m/s lane change at 100 km/h turns the vehicle only 32 mrad, and the rate the filter
-# predicts follows it within a few mrad.
+# predicts follows it within a few mrad. Fixed as the offset gate, plus the heading change
+# MAX_LATERAL_ACCEL_MPS2 * dt / speed one frame interval can bring.
 HEADING_GATE_RAD = 0.03
+# The heading noise is learnt, with this time constant (s), never below HEADING_SIGMA_RAD: from
+# how far the two ego markings' headings disagree (each one measurement of the same heading:
+# variance (h_left - h_right)^2 / 2) and from how far the frame's heading is off the one the
+# filter predicts (its squared error less the prediction's own variance). On the CULane sample
+# the network's headings are off by 10-30 mrad; taken for 4 mrad, they made the rate flip by
+# +-0.4 m/s at one frame a second, where the offsets a second apart tell the rate far better.
+HEADING_NOISE_MEMORY_S = 5.0
 # Grid markings considered: the ego lane's two and this many more on each side.
 OUTER_MARKINGS = 2
 # The vehicle has changed lanes once its centre is this far past the marking (m): no flicker
 # while it drives along a line.
 REINDEX_HYSTERESIS_M = 0.05
-# Frames in a row a detected marking may disagree with the filter before the filter restarts
-# (0.5 s at 20 frames/s); and with nothing at all accepted, it then restarts from one marking.
-REINIT_AFTER_REJECTED = 10
-# A start needs both ego markings in this many frames in a row, their lane width and the offset
-# each within START_CONSISTENCY_M (m) over them; with only one marking in view, the filter
-# starts from it after ONE_SIDED_START_FRAMES frames.
-START_CONFIRM_FRAMES = 3
+# Every count of frames below is a time (s) converted for the frame interval the filter sees
+# (ldw_demo.timing; 20 frames/s gives the counts in brackets), and never fewer than
+# MIN_CONFIRM_FRAMES frames: one frame confirms nothing.
+MIN_CONFIRM_FRAMES = 2
+# Time a detected marking may disagree with the filter before the filter restarts (10 frames);
+# with nothing at all accepted, it then restarts from one marking.
+REINIT_AFTER_REJECTED_S = 0.5
+# A start needs both ego markings over this long in a row (3 frames), their lane width and the
+# offset each within START_CONSISTENCY_M (m) over them, and the two markings parallel within
+# START_PARALLEL_RAD in each frame (a marking paired with clutter, a crosswalk stripe or a line
+# invented in an intersection is not: on the CULane sample such pairs disagree by 30-60 mrad,
+# its markings by 3-25 mrad). With only one marking in view, the filter starts from it after
+# ONE_SIDED_START_S (10 frames), and no fewer than ONE_SIDED_MIN_FRAMES frames.
+START_CONFIRM_S = 0.15
 START_CONSISTENCY_M = 0.2
-ONE_SIDED_START_FRAMES = 10
-# Once both ego markings have been accepted together for WIDTH_MEMORY_MIN_FRAMES frames, a
+START_PARALLEL_RAD = 0.025
+ONE_SIDED_START_S = 0.5
+ONE_SIDED_MIN_FRAMES = 5
+# Coasting limit (s): with no marking accepted for longer, the lane estimate is dropped (the
+# LDW unavailable, nothing sent as valid) and the filter restarts as at start-up: dead
+# reckoning for 2 s on real road carried a stale rate into a phantom lane change.
+COAST_LIMIT_S = 0.5
+# Once both ego markings have been accepted together for WIDTH_MEMORY_MIN_S (20 frames), a
 # restart must come within RESTART_WIDTH_TOL_M (m) of the lane width remembered over
 # WIDTH_MEMORY_S (s, time constant): a marking and an old, parallel line beside the next one
-# (road works) also make a plausible lane, just not this road's.
-WIDTH_MEMORY_MIN_FRAMES = 20
+# (road works) also make a plausible lane, just not this road's. Only the ego pair teaches
+# the lane width: a marking further out measures the offset with the width as it is.
+WIDTH_MEMORY_MIN_S = 1.0
 WIDTH_MEMORY_S = 10.0
 RESTART_WIDTH_TOL_M = 0.4
 # Below this rate of departure (m/s) no time to line crossing is predicted.
@@ -159,8 +187,13 @@ class _Obs:
     index: int = 0
 
     @property
+    def ego(self) -> bool:
+        return self.index in (EGO_LEFT, EGO_RIGHT)
+
+    @property
     def row(self) -> FloatArray:
-        return np.array([-1.0, 0.0, self.index + 0.5])
+        """Observation row of [offset, rate, width]: only the ego markings measure the width."""
+        return np.array([-1.0, 0.0, self.index + 0.5 if self.ego else 0.0])
 
     @property
     def variance(self) -> float:
@@ -201,6 +234,12 @@ class LaneFilter:
     _candidates: list[tuple[float, float]] = field(default_factory=list)
     _width_memory: float = DEFAULT_LANE_WIDTH_M
     _width_frames: int = 0
+    _clock: FrameClock = field(default_factory=FrameClock)
+    _t_accepted: float | None = None
+    _heading_var: float = HEADING_SIGMA_RAD**2
+
+    def _frames(self, seconds: float, minimum: int = MIN_CONFIRM_FRAMES) -> int:
+        return frames_for(seconds, self._clock.interval, minimum)
 
     def reset(self) -> None:
         """Forget the lane (a new clip)."""
@@ -214,6 +253,9 @@ class LaneFilter:
         self._candidates.clear()
         self._width_memory = DEFAULT_LANE_WIDTH_M
         self._width_frames = 0
+        self._clock.reset()
+        self._t_accepted = None
+        self._heading_var = HEADING_SIGMA_RAD**2
 
     # ------------------------------------------------------------------ one frame
     def update(
@@ -225,39 +267,55 @@ class LaneFilter:
     ) -> LaneState | None:
         """Advance to time ``t`` (s) and take this frame's markings; ``speed`` (m/s) or None.
 
-        Returns None until the filter has started (START_CONFIRM_FRAMES consistent frames of
-        both ego markings, or ONE_SIDED_START_FRAMES frames with only one).
+        Returns None until the filter has started (START_CONFIRM_S of consistent frames of
+        both ego markings, or ONE_SIDED_START_S with only one), and again from the frame in
+        which it has coasted COAST_LIMIT_S without an accepted marking until it restarts.
         """
         obs = _observations(left, right)
         detected = {o.side for o in obs}
+        self._clock.tick(t)
+        one_sided_after = self._frames(ONE_SIDED_START_S, ONE_SIDED_MIN_FRAMES)
         if not self.started:
             self.t_last = t
-            if not self._try_start(obs, one_sided=self._waiting >= ONE_SIDED_START_FRAMES):
+            if not self._try_start(obs, one_sided=self._waiting >= one_sided_after):
                 self._waiting += 1
                 return None
-            self._take_heading(obs, speed)
+            self._t_accepted = t
+            self._take_heading(obs, speed, start=True)
             return self._state(detected, obs, 0)
         dt = 0.0 if self.t_last is None else max(t - self.t_last, 0.0)
         self.t_last = t
         self._predict(dt)
-        kept = self._associate(obs, speed)
+        kept = self._associate(obs, speed, dt)
         kept_sides = {o.side for o in kept}
         for side in detected:
             self._rejected[side] = 0 if side in kept_sides else self._rejected[side] + 1
         self._nothing_run = self._nothing_run + 1 if obs and not kept else 0
-        if max(self._rejected.values()) >= REINIT_AFTER_REJECTED:
+        reinit_after = self._frames(REINIT_AFTER_REJECTED_S)
+        if max(self._rejected.values()) >= reinit_after:
             # A marking disagrees frame after frame: the filter itself may be wrong (a false
             # start, a lane width taken from a wrong line). Restart once the markings agree.
-            one_sided = self._nothing_run >= REINIT_AFTER_REJECTED
+            one_sided = self._nothing_run >= reinit_after
             if self._try_start(obs, one_sided=one_sided):
-                self._take_heading(obs, speed)
+                self._t_accepted = t
+                self._take_heading(obs, speed, start=True)
                 return self._state(detected, obs, 0)
         else:
             self._candidates.clear()
+        if kept:
+            self._t_accepted = t
+        elif self._t_accepted is not None and t - self._t_accepted > COAST_LIMIT_S:
+            # Coasted too long: no estimate until the filter has restarted from the markings
+            # (this frame's pair, if any, counts towards the restart).
+            self._lost()
+            self._try_start(obs, one_sided=False)
+            self._waiting += 1
+            return None
         for o in kept:
-            self._correct(o.fit.distance, o.row, o.variance)
+            self._measure(o)
         self._remember_width(kept, dt)
-        self._take_heading(kept, speed)
+        self._learn_heading_noise(kept, speed, dt)
+        self._take_heading(kept, speed, dt)
         changed = self._reindex()
         shifted = [_Obs(o.side, o.fit, o.index - changed) for o in kept]
         return self._state(detected, shifted, changed)
@@ -266,27 +324,31 @@ class LaneFilter:
     def _try_start(self, obs: list[_Obs], *, one_sided: bool) -> bool:
         """(Re)start from the tracker's ego lanes once they are plausible and consistent.
 
-        Both markings: a lane width in LANE_WIDTH_RANGE_M, the same (within
-        START_CONSISTENCY_M) for START_CONFIRM_FRAMES frames in a row, and so the offset.
+        Both markings: parallel (START_PARALLEL_RAD), a lane width in LANE_WIDTH_RANGE_M, the
+        same (within START_CONSISTENCY_M) for START_CONFIRM_S in a row, and so the offset.
         ``one_sided``: with no such pair, start from the single marking that best fits a lane
         of the current (or default) width.
         """
         lo, hi = LANE_WIDTH_RANGE_M
         sides = {o.side: o.fit for o in obs}
+        n_confirm = self._frames(START_CONFIRM_S)
         if "left" in sides and "right" in sides:
             d_left, d_right = sides["left"].distance, sides["right"].distance
             width = d_left - d_right
-            known = self._width_frames >= WIDTH_MEMORY_MIN_FRAMES
-            if lo <= width <= hi and (
-                not known or abs(width - self._width_memory) <= RESTART_WIDTH_TOL_M
+            parallel = abs(sides["left"].heading - sides["right"].heading) <= START_PARALLEL_RAD
+            known = self._width_frames >= self._frames(WIDTH_MEMORY_MIN_S, 3)
+            if (
+                parallel
+                and lo <= width <= hi
+                and (not known or abs(width - self._width_memory) <= RESTART_WIDTH_TOL_M)
             ):
                 self._candidates.append((d_left, d_right))
-                del self._candidates[:-START_CONFIRM_FRAMES]
+                del self._candidates[:-n_confirm]
             else:
                 self._candidates.clear()
         else:
             self._candidates.clear()
-        if len(self._candidates) == START_CONFIRM_FRAMES:
+        if len(self._candidates) >= n_confirm:
             pairs = np.asarray(self._candidates)
             widths = pairs[:, 0] - pairs[:, 1]
             offsets = -(pairs[:, 0] + pairs[:, 1]) / 2.0
@@ -317,6 +379,34 @@ class LaneFilter:
                 self._width_memory += gain * (width - self._width_memory)
             self._width_frames += 1
 
+    def _lost(self) -> None:
+        """Coasted too long: drop the estimate and start again as at start-up (the lane width
+        remembered from the ego pair stays, the rate does not)."""
+        self.started = False
+        self._candidates.clear()
+        self._waiting = 0
+        self._t_accepted = None
+
+    def _learn_heading_noise(self, kept: list[_Obs], speed: float | None, dt: float) -> None:
+        """The heading noise of one marking, learnt over HEADING_NOISE_MEMORY_S."""
+        if not kept:
+            return
+        heads = {o.index: -o.fit.heading for o in kept}
+        var = 0.0
+        if EGO_LEFT in heads and EGO_RIGHT in heads:
+            var = (heads[EGO_LEFT] - heads[EGO_RIGHT]) ** 2 / 2.0
+        if speed is not None and speed >= MIN_HEADING_SPEED_MPS:
+            predicted = float(np.arcsin(np.clip(float(self.x[1]) / speed, -1.0, 1.0)))
+            err = float(np.mean(list(heads.values()))) - predicted
+            var = max(var, err * err - float(self.p[1, 1]) / speed**2)
+        gain = min(dt / HEADING_NOISE_MEMORY_S, 1.0)
+        self._heading_var += gain * (var - self._heading_var)
+
+    @property
+    def heading_sigma(self) -> float:
+        """Heading noise of one marking (rad): learnt, at least HEADING_SIGMA_RAD."""
+        return float(max(HEADING_SIGMA_RAD, np.sqrt(self._heading_var)))
+
     def _started(self) -> None:
         self.started = True
         self._candidates.clear()
@@ -338,21 +428,36 @@ class LaneFilter:
         self.p = f @ self.p @ f.T + q
 
     def _innovation(self, o: _Obs) -> float:
-        return o.fit.distance - float(o.row @ self.x)
+        return o.fit.distance - self._predicted(o)
 
-    def _associate(self, obs: list[_Obs], speed: float | None) -> list[_Obs]:
+    def _predicted(self, o: _Obs) -> float:
+        """Where the filter expects grid marking ``o.index`` (m)."""
+        return float(-self.x[0] + (o.index + 0.5) * self.x[2])
+
+    def _measure(self, o: _Obs) -> None:
+        """Correct with a marking: an ego marking measures offset and width, one further out
+        the offset with the width as it is (its uncertainty added to the noise)."""
+        if o.ego:
+            self._correct(o.fit.distance, o.row, o.variance)
+            return
+        k = o.index + 0.5
+        z = o.fit.distance - k * float(self.x[2])
+        self._correct(z, o.row, o.variance + k * k * float(self.p[2, 2]))
+
+    def _associate(self, obs: list[_Obs], speed: float | None, dt: float) -> list[_Obs]:
         """The detected markings on their nearest grid marking, outliers dropped.
 
         With the speed known, a marking whose direction is further off the heading the filter's
-        rate implies than HEADING_GATE_RAD (or GATE_SIGMAS sigmas of that heading) is no lane
-        marking either (a tar seam, a merged false line).
+        rate implies than the heading gate is no lane marking either (a tar seam, a merged
+        false line). Both gates are fixed (OUTLIER_GATE_M, HEADING_GATE_RAD) but for what one
+        frame interval ``dt`` (s) of lateral acceleration can add.
         """
         offset, width = float(self.x[0]), float(self.x[2])
         expected_heading = heading_gate = None
         if speed is not None and speed >= MIN_HEADING_SPEED_MPS:
             expected_heading = float(np.arcsin(np.clip(float(self.x[1]) / speed, -1.0, 1.0)))
-            sigma = np.sqrt(float(self.p[1, 1]) / speed**2 + HEADING_SIGMA_RAD**2)
-            heading_gate = max(HEADING_GATE_RAD, GATE_SIGMAS * float(sigma))
+            heading_gate = HEADING_GATE_RAD + MAX_LATERAL_ACCEL_MPS2 * dt / speed
+        gate = OUTLIER_GATE_M + 0.5 * MAX_LATERAL_ACCEL_MPS2 * dt * dt
         kept: dict[int, _Obs] = {}
         for o in obs:
             if expected_heading is not None and heading_gate is not None:
@@ -361,9 +466,8 @@ class LaneFilter:
             index = round((o.fit.distance + offset) / width - 0.5)
             index = min(max(index, EGO_RIGHT - OUTER_MARKINGS), EGO_LEFT + OUTER_MARKINGS)
             cand = _Obs(o.side, o.fit, index)
-            s = float(cand.row @ self.p @ cand.row) + cand.variance
             nu = abs(self._innovation(cand))
-            if nu > max(OUTLIER_GATE_M, GATE_SIGMAS * np.sqrt(s)):
+            if nu > gate:
                 continue
             other = kept.get(index)
             if other is None or nu < abs(self._innovation(other)):
@@ -377,7 +481,9 @@ class LaneFilter:
                 out = out[:1]
         return out
 
-    def _take_heading(self, kept: list[_Obs], speed: float | None) -> None:
+    def _take_heading(
+        self, kept: list[_Obs], speed: float | None, dt: float = 0.0, *, start: bool = False
+    ) -> None:
         """Heading from the accepted markings; with the speed, a measurement of the rate.
 
         The markings are parallel: two headings further apart than HEADING_AGREEMENT_RAD mean
@@ -396,9 +502,9 @@ class LaneFilter:
             return
         v_meas = float(speed * np.sin(self.heading))
         row = np.array([0.0, 1.0, 0.0])
-        r = (max(speed, MIN_HEADING_SPEED_MPS) * HEADING_SIGMA_RAD) ** 2 / len(headings)
-        s = float(row @ self.p @ row) + r
-        if abs(v_meas - float(self.x[1])) <= max(RATE_GATE_MPS, GATE_SIGMAS * np.sqrt(s)):
+        r = (max(speed, MIN_HEADING_SPEED_MPS) * self.heading_sigma) ** 2 / len(headings)
+        # At a (re)start the rate is unknown: the heading gives it, ungated.
+        if start or abs(v_meas - float(self.x[1])) <= RATE_GATE_MPS + MAX_LATERAL_ACCEL_MPS2 * dt:
             self._correct(v_meas, row, r)
 
     def _correct(self, z: float, h: FloatArray, r: float) -> None:

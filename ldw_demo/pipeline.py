@@ -16,6 +16,7 @@ import numpy as np
 
 from ldw_demo.calibration import Calibration
 from ldw_demo.codec import LaneValues, LdwCodec, StatusValues
+from ldw_demo.gating import MeasurementGate
 from ldw_demo.geometry import MarkingFit, fit_lane
 from ldw_demo.motion import LaneFilter, LaneState
 from ldw_demo.rules import SIDES, RuleConfig, RuleOutput, SideInput, WarningRules
@@ -73,6 +74,7 @@ class LdwPipeline:
         self.filter = LaneFilter(calibration.track_width, calibration.marking_width)
         self.rules = WarningRules(rules or RuleConfig())
         self.codec = codec or LdwCodec()
+        self.gate = MeasurementGate()
         self._map_camera: CameraModel | None = None
 
     def reset(self, calibration: Calibration | None = None) -> None:
@@ -84,6 +86,7 @@ class LdwPipeline:
         self.tracker.reset()
         self.filter.reset()
         self.rules.reset()
+        self.gate.reset()
 
     def map_camera(self, width: int, height: int) -> CameraModel:
         cam = self._map_camera
@@ -103,7 +106,8 @@ class LdwPipeline:
             cam = self.map_camera(int(w), int(h))
             lanes = (res.left, res.right)
             fits = (fit_lane(res.left, cam), fit_lane(res.right, cam))
-            lane = self.filter.update(frame.t, fits[0], fits[1], frame.speed)
+            measured = self.gate.select(lanes, fits, frame.exist)
+            lane = self.filter.update(frame.t, measured[0], measured[1], frame.speed)
         except (RoneldError, ValueError) as error:
             fault = f"{type(error).__name__}: {error}"
         sides = None
@@ -133,23 +137,29 @@ class LdwPipeline:
         fits: tuple[MarkingFit | None, MarkingFit | None],
         quality: tuple[int, int],
     ) -> tuple[can.Message, ...]:
+        # A side of quality 0 is unavailable: its values go out as not available (None), and
+        # so do offset and lane width when neither side is available.
+        valid = (quality[0] > QUALITY_UNAVAILABLE, quality[1] > QUALITY_UNAVAILABLE)
+        left = None if lane is None or not valid[0] else lane.left
+        right = None if lane is None or not valid[1] else lane.right
+        both = None if lane is None or not any(valid) else lane
         status = StatusValues(
             state=out.state,
             warning_left=out.warning["left"],
             warning_right=out.warning["right"],
             quality_left=quality[0],
             quality_right=quality[1],
-            dlc_left=None if lane is None else lane.left.dlc,
-            dlc_right=None if lane is None else lane.right.dlc,
-            tlc_left=None if lane is None else lane.left.tlc,
-            tlc_right=None if lane is None else lane.right.tlc,
-            lateral_offset=None if lane is None else lane.offset,
-            lane_width=None if lane is None else lane.lane_width,
+            dlc_left=None if left is None else left.dlc,
+            dlc_right=None if right is None else right.dlc,
+            tlc_left=None if left is None else left.tlc,
+            tlc_right=None if right is None else right.tlc,
+            lateral_offset=None if both is None else both.offset,
+            lane_width=None if both is None else both.lane_width,
         )
         frames = [self.codec.status_frame(status)]
         for k, side in enumerate(SIDES):
             fit = fits[k]
-            if fit is None:
+            if fit is None or not valid[k]:
                 values = LaneValues(None, None, None, quality[k], False, None)
             else:
                 values = LaneValues(fit.c0, fit.c1, fit.c2, quality[k], fit.seen, fit.x_max)

@@ -5,8 +5,9 @@ filtered distance to line crossing (DLC), rate of departure and TLC, and decides
 
 - the system state: FAULT (the frame could not be processed), STANDBY (below the speed gate,
   with a small hysteresis), UNAVAILABLE (neither marking seen recently), else ACTIVE;
-- per side: UNAVAILABLE (that marking not seen within ``unseen_timeout_s``: no warning there,
-  and the status says so), SUPPRESSED (turn signal on that side, and for
+- per side: UNAVAILABLE (that marking not seen within ``unseen_timeout_s``, the coasting
+  limit, or not yet seen again in consecutive frames spanning RECONFIRM_S since: no warning
+  there, and the status says so), SUPPRESSED (turn signal on that side, and for
   ``turn_signal_cooldown_s`` after it goes off), LATCHED (warned; waiting to re-arm), ARMED, or
   WARNING;
 - a warning starts when an armed side departs (rate > 0) and either the time to line crossing
@@ -24,6 +25,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
 from enum import Enum, IntEnum
+
+from ldw_demo.timing import FrameClock, frames_for
 
 KMH = 1.0 / 3.6  # m/s per km/h
 
@@ -56,6 +59,11 @@ DEFAULT_UNSEEN_TIMEOUT_S = 0.5
 DEFAULT_REARM_DLC_M = 0.3
 # ... and no longer about to cross: TLC at least this many times the threshold.
 REARM_TLC_FACTOR = 2.0
+# A side that was unavailable comes back only once its marking has been seen in consecutive
+# frames spanning this long (3 frames at 20 frames/s), and in no fewer than
+# MIN_CONFIRM_FRAMES frames: one frame after a gap (an intersection) arms nothing.
+RECONFIRM_S = 0.15
+MIN_CONFIRM_FRAMES = 2
 # Warning duration (s): long enough to be seen on the 50 ms status stream and in the cluster;
 # at most 2.5 s, as production systems do (e.g. BMW/MINI lane departure warning manual).
 DEFAULT_WARNING_MIN_S = 1.0
@@ -164,6 +172,8 @@ class _Side:
     signal_on: bool = False
     warning_since: float | None = None
     latched: bool = False
+    seen_run: int = 0  # consecutive frames seen
+    confirmed: bool = False  # seen in enough consecutive frames since it was last unavailable
 
 
 @dataclass
@@ -173,10 +183,12 @@ class WarningRules:
     config: RuleConfig = field(default_factory=RuleConfig)
     _sides: dict[str, _Side] = field(default_factory=lambda: {s: _Side() for s in SIDES})
     _gate_open: bool = False
+    _clock: FrameClock = field(default_factory=FrameClock)
 
     def reset(self) -> None:
         self._sides = {s: _Side() for s in SIDES}
         self._gate_open = False
+        self._clock.reset()
 
     def step(
         self,
@@ -191,6 +203,9 @@ class WarningRules:
         if turn_signal not in ("off", *SIDES):
             raise ValueError(f"turn_signal must be 'off', 'left' or 'right', got {turn_signal!r}")
         cfg = self.config
+        self._clock.tick(t)
+        n_confirm = frames_for(RECONFIRM_S, self._clock.interval, MIN_CONFIRM_FRAMES)
+        available: dict[str, bool] = {}
         for name, side in self._sides.items():
             on = turn_signal == name
             if side.signal_on and not on:
@@ -198,11 +213,16 @@ class WarningRules:
             side.signal_on = on
             if sides is not None and sides[name].seen:
                 side.last_seen = t
+                side.seen_run += 1
+            else:
+                side.seen_run = 0
+            recent = side.last_seen is not None and t - side.last_seen <= cfg.unseen_timeout_s
+            if not recent:
+                side.confirmed = False
+            elif side.seen_run >= n_confirm:
+                side.confirmed = True
+            available[name] = recent and side.confirmed
         self._update_gate(speed_mps)
-        available = {
-            name: side.last_seen is not None and t - side.last_seen <= cfg.unseen_timeout_s
-            for name, side in self._sides.items()
-        }
         if fault:
             state = SystemState.FAULT
         elif not self._gate_open:

@@ -10,12 +10,20 @@ import numpy as np
 import pytest
 
 from ldw_demo.geometry import MarkingFit
-from ldw_demo.motion import START_CONFIRM_FRAMES, LaneFilter, LaneState, time_to_line_crossing
+from ldw_demo.motion import (
+    MIN_CONFIRM_FRAMES,
+    START_CONFIRM_S,
+    LaneFilter,
+    LaneState,
+    time_to_line_crossing,
+)
+from ldw_demo.timing import frames_for
 
 W = 3.6
 TRACK = 1.755
 DT = 0.05
 SPEED = 27.8  # m/s
+START_CONFIRM_FRAMES = frames_for(START_CONFIRM_S, DT, MIN_CONFIRM_FRAMES)
 
 
 def _marking(distance: float, heading: float = 0.0, seen: bool = True) -> MarkingFit:

@@ -9,6 +9,8 @@ import pytest
 
 from ldw_demo.rules import (
     KMH,
+    MIN_CONFIRM_FRAMES,
+    RECONFIRM_S,
     RuleConfig,
     RuleOutput,
     SideInput,
@@ -17,6 +19,7 @@ from ldw_demo.rules import (
     WarningRules,
     earliest_warning_line,
 )
+from ldw_demo.timing import frames_for
 
 from .conftest import iso_earliest_m
 
@@ -41,6 +44,15 @@ def step(
     return rules.step(t, speed, signal, {"left": left, "right": right})
 
 
+def primed(rules: WarningRules, speed: float = FAST) -> WarningRules:
+    """``rules`` after both markings were seen in the frames a side needs to become available
+    (RECONFIRM_S at 20 frames/s), ending one cycle before t = 0."""
+    n = frames_for(RECONFIRM_S, DT, MIN_CONFIRM_FRAMES)
+    for k in range(n, 0, -1):
+        step(rules, -k * DT, speed=speed)
+    return rules
+
+
 def departure(
     rules: WarningRules, t0: float, rate: float, dlc0: float, signal: str = "off"
 ) -> list[tuple[float, RuleOutput]]:
@@ -63,7 +75,7 @@ def test_earliest_warning_line_is_iso_17361s(rate: float) -> None:
 
 @pytest.mark.parametrize("rate", [0.1, 0.3, 0.5, 0.8])
 def test_one_warning_per_departure_at_the_tlc_threshold(rate: float) -> None:
-    rules = WarningRules()
+    rules = primed(WarningRules())
     trace = departure(rules, 0.0, rate, 0.85)
     onsets = [(dlc_now, onset) for dlc_now, out in trace for onset in out.onsets]
     assert len(onsets) == 1
@@ -76,7 +88,7 @@ def test_one_warning_per_departure_at_the_tlc_threshold(rate: float) -> None:
 
 def test_never_earlier_than_the_earliest_line() -> None:
     # A 5 s TLC threshold would warn at DLC 1.0 for 0.2 m/s; the zone holds it to 0.75 m.
-    rules = WarningRules(RuleConfig(tlc_threshold_s=5.0))
+    rules = primed(WarningRules(RuleConfig(tlc_threshold_s=5.0)))
     trace = departure(rules, 0.0, 0.2, 1.2)
     first = next(d for d, out in trace if out.onsets)
     assert first <= 0.75 + 1e-9
@@ -85,14 +97,14 @@ def test_never_earlier_than_the_earliest_line() -> None:
 
 def test_reaching_the_line_warns_whatever_the_tlc() -> None:
     # 0.015 m/s: too slow for a TLC (below 0.02 m/s); the line itself triggers.
-    rules = WarningRules()
+    rules = primed(WarningRules())
     trace = departure(rules, 0.0, 0.015, 0.05)
     first = next((d, out) for d, out in trace if out.onsets)
     assert first[0] <= 0.0 + 1e-9 and first[1].onsets[0].reason == "line"
 
 
 def test_below_the_speed_gate_nothing_warns_and_the_gate_has_hysteresis() -> None:
-    rules = WarningRules()
+    rules = primed(WarningRules(), speed=59.0 * KMH)
     out = step(rules, 0.0, left=side(-0.2, 0.5), speed=59.0 * KMH)
     assert out.state is SystemState.STANDBY and not out.warning["left"]
     assert out.status["left"] is SideStatus.INACTIVE
@@ -103,7 +115,7 @@ def test_below_the_speed_gate_nothing_warns_and_the_gate_has_hysteresis() -> Non
 
 def test_the_turn_signal_suppresses_its_side_and_a_cooldown_follows() -> None:
     cooldown = 5.0
-    rules = WarningRules(RuleConfig(turn_signal_cooldown_s=cooldown))
+    rules = primed(WarningRules(RuleConfig(turn_signal_cooldown_s=cooldown)))
     on = step(rules, 0.0, left=side(0.1, 0.5), right=side(0.1, 0.5), signal="left")
     assert on.status["left"] is SideStatus.SUPPRESSED and not on.warning["left"]
     assert on.warning["right"]  # the other side still warns
@@ -116,7 +128,7 @@ def test_the_turn_signal_suppresses_its_side_and_a_cooldown_follows() -> None:
 
 
 def test_a_side_not_seen_recently_is_unavailable_not_silent() -> None:
-    rules = WarningRules(RuleConfig(unseen_timeout_s=0.5))
+    rules = primed(WarningRules(RuleConfig(unseen_timeout_s=0.5)))
     step(rules, 0.0)
     t = 0.0
     for _ in range(10):  # left not seen for 0.5 s: still available
@@ -136,7 +148,7 @@ def test_a_side_not_seen_recently_is_unavailable_not_silent() -> None:
 
 
 def test_rearm_only_back_well_inside_and_then_a_new_departure_warns() -> None:
-    rules = WarningRules()
+    rules = primed(WarningRules())
     trace = departure(rules, 0.0, 0.5, 0.85)
     assert sum(len(o.onsets) for _, o in trace) == 1
     t = len(trace) * DT
@@ -157,21 +169,21 @@ def test_rearm_only_back_well_inside_and_then_a_new_departure_warns() -> None:
 
 def test_a_warning_lasts_between_its_minimum_and_maximum() -> None:
     cfg = RuleConfig(warning_min_s=1.0, warning_max_s=2.5)
-    rules = WarningRules(cfg)
+    rules = primed(WarningRules(cfg))
     out = step(rules, 0.0, left=side(0.4, 0.5))
     assert out.warning["left"]
     # Moving back at once: the warning still lasts 1 s.
     assert step(rules, 0.95, left=side(0.5, -0.2)).warning["left"]
     assert not step(rules, 1.05, left=side(0.5, -0.2)).warning["left"]
     # Still departing: on until 2.5 s.
-    rules = WarningRules(cfg)
+    rules = primed(WarningRules(cfg))
     step(rules, 0.0, left=side(0.4, 0.5))
     assert step(rules, 2.45, left=side(-0.2, 0.1)).warning["left"]
     assert not step(rules, 2.55, left=side(-0.25, 0.1)).warning["left"]
 
 
 def test_a_fault_is_reported() -> None:
-    rules = WarningRules()
+    rules = primed(WarningRules())
     out = rules.step(0.0, FAST, "off", None, fault=True)
     assert out.state is SystemState.FAULT and not any(out.warning.values())
 
