@@ -119,6 +119,9 @@ REINIT_AFTER_REJECTED_S = 0.5
 START_CONFIRM_S = 0.15
 START_CONSISTENCY_M = 0.2
 START_PARALLEL_RAD = 0.025
+# ... and, with the speed known, a heading that means at most this rate of departure (m/s): a
+# lane change's 0.9 m/s, not the 2 m/s a pair of lines askew across an intersection gives.
+MAX_START_RATE_MPS = 1.0
 ONE_SIDED_START_S = 0.5
 ONE_SIDED_MIN_FRAMES = 5
 # Coasting limit (s): with no marking accepted for longer, the lane estimate is dropped (the
@@ -237,6 +240,8 @@ class LaneFilter:
     _clock: FrameClock = field(default_factory=FrameClock)
     _t_accepted: float | None = None
     _heading_var: float = HEADING_SIGMA_RAD**2
+    _single_last: tuple[str, float] | None = None
+    _single_run: int = 0
 
     def _frames(self, seconds: float, minimum: int = MIN_CONFIRM_FRAMES) -> int:
         return frames_for(seconds, self._clock.interval, minimum)
@@ -256,6 +261,8 @@ class LaneFilter:
         self._clock.reset()
         self._t_accepted = None
         self._heading_var = HEADING_SIGMA_RAD**2
+        self._single_last = None
+        self._single_run = 0
 
     # ------------------------------------------------------------------ one frame
     def update(
@@ -277,7 +284,7 @@ class LaneFilter:
         one_sided_after = self._frames(ONE_SIDED_START_S, ONE_SIDED_MIN_FRAMES)
         if not self.started:
             self.t_last = t
-            if not self._try_start(obs, one_sided=self._waiting >= one_sided_after):
+            if not self._try_start(obs, one_sided=self._waiting >= one_sided_after, speed=speed):
                 self._waiting += 1
                 return None
             self._t_accepted = t
@@ -296,7 +303,7 @@ class LaneFilter:
             # A marking disagrees frame after frame: the filter itself may be wrong (a false
             # start, a lane width taken from a wrong line). Restart once the markings agree.
             one_sided = self._nothing_run >= reinit_after
-            if self._try_start(obs, one_sided=one_sided):
+            if self._try_start(obs, one_sided=one_sided, speed=speed):
                 self._t_accepted = t
                 self._take_heading(obs, speed, start=True)
                 return self._state(detected, obs, 0)
@@ -308,7 +315,7 @@ class LaneFilter:
             # Coasted too long: no estimate until the filter has restarted from the markings
             # (this frame's pair, if any, counts towards the restart).
             self._lost()
-            self._try_start(obs, one_sided=False)
+            self._try_start(obs, one_sided=False, speed=speed)
             self._waiting += 1
             return None
         for o in kept:
@@ -321,10 +328,11 @@ class LaneFilter:
         return self._state(detected, shifted, changed)
 
     # ------------------------------------------------------------------ pieces
-    def _try_start(self, obs: list[_Obs], *, one_sided: bool) -> bool:
+    def _try_start(self, obs: list[_Obs], *, one_sided: bool, speed: float | None = None) -> bool:
         """(Re)start from the tracker's ego lanes once they are plausible and consistent.
 
-        Both markings: parallel (START_PARALLEL_RAD), a lane width in LANE_WIDTH_RANGE_M, the
+        Both markings: parallel (START_PARALLEL_RAD) and, with the ``speed`` (m/s), along
+        the lane (MAX_START_RATE_MPS), a lane width in LANE_WIDTH_RANGE_M, the
         same (within START_CONSISTENCY_M) for START_CONFIRM_S in a row, and so the offset.
         ``one_sided``: with no such pair, start from the single marking that best fits a lane
         of the current (or default) width.
@@ -335,7 +343,11 @@ class LaneFilter:
         if "left" in sides and "right" in sides:
             d_left, d_right = sides["left"].distance, sides["right"].distance
             width = d_left - d_right
-            parallel = abs(sides["left"].heading - sides["right"].heading) <= START_PARALLEL_RAD
+            h_left, h_right = sides["left"].heading, sides["right"].heading
+            parallel = abs(h_left - h_right) <= START_PARALLEL_RAD
+            if speed is not None:
+                rate = speed * abs(np.sin((h_left + h_right) / 2.0))
+                parallel = parallel and rate <= MAX_START_RATE_MPS
             known = self._width_frames >= self._frames(WIDTH_MEMORY_MIN_S, 3)
             if (
                 parallel
@@ -357,10 +369,25 @@ class LaneFilter:
                 self.p = np.diag([INIT_OFFSET_SIGMA, INIT_RATE_SIGMA, INIT_WIDTH_SIGMA]) ** 2
                 self._started()
                 return True
-        if not (one_sided and obs):
+        if not obs:
+            self._single_run = 0
             return False
-        width = float(self.x[2]) if self.started else DEFAULT_LANE_WIDTH_M
+        # The lane width remembered from the ego pair (the default before one was seen).
+        width = float(self.x[2]) if self.started else self._width_memory
         one = min(obs, key=lambda o: abs(abs(o.fit.distance) - width / 2.0))
+        # A single marking must itself be steady over the start's frames and lie along the
+        # lane, as a pair must.
+        last = self._single_last
+        steady = (
+            last is not None
+            and last[0] == one.side
+            and abs(last[1] - one.fit.distance) <= START_CONSISTENCY_M
+        )
+        along = speed is None or speed * abs(np.sin(one.fit.heading)) <= MAX_START_RATE_MPS
+        self._single_run = self._single_run + 1 if steady and along else int(along)
+        self._single_last = (one.side, one.fit.distance)
+        if not one_sided or self._single_run < n_confirm:
+            return False
         sign = 1.0 if one.side == "left" else -1.0
         self.x = np.array([sign * width / 2.0 - one.fit.distance, 0.0, width])
         self.p = np.diag([ONE_SIDED_WIDTH_SIGMA, INIT_RATE_SIGMA, ONE_SIDED_WIDTH_SIGMA]) ** 2
