@@ -123,6 +123,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="tracker preset (default %(default)s)",
     )
     p.add_argument("--seed", type=int, default=0, help="synthetic drive seed (default 0)")
+    p.add_argument(
+        "--fps",
+        type=float,
+        default=None,
+        metavar="HZ",
+        help="render the synthetic drive at this frame rate (1-30; default the scenarios' 20)",
+    )
     p.add_argument("--list-scenarios", action="store_true", help="list --scenario names")
     p.add_argument("--version", action="version", version=f"ldw-demo {__version__}")
     return p
@@ -139,7 +146,7 @@ def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
             preset=args.preset,
         )
         return [seg], {"kind": "clip", "clip": str(args.clip)}
-    segments = segments_for(args.scenario, args.seed)
+    segments = segments_for(args.scenario, args.seed, args.fps)
     if args.camera is not None:
         calibration = load_calibration(args.camera)
         for seg in segments:
@@ -149,7 +156,10 @@ def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
         if args.scenario is None
         else args.scenario
     )
-    return segments, {"kind": "synthetic", "drive": drive, "seed": args.seed}
+    info = {"kind": "synthetic", "drive": drive, "seed": args.seed}
+    if args.fps is not None:
+        info["fps"] = args.fps
+    return segments, info
 
 
 def main(argv: Sequence[str] | None = None) -> int:

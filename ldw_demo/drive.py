@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ldw_demo.sources import Segment, synthetic_segment
-from pyroneld.synth.scenarios import make_scenario, scenario_names
+from pyroneld.synth.scenarios import make_scenario, scenario_names, with_fps
 
 SMOKE = "smoke"
 
@@ -49,18 +49,26 @@ def drive_names() -> list[str]:
     return [SMOKE, *scenario_names()]
 
 
-def build_drive(entries: tuple[DriveEntry, ...], seed: int = 0) -> list[Segment]:
-    return [synthetic_segment(make_scenario(e.scenario, seed), e.seconds) for e in entries]
+def build_drive(
+    entries: tuple[DriveEntry, ...], seed: int = 0, fps: float | None = None
+) -> list[Segment]:
+    """The entries' scenarios, rendered at ``fps`` frames/s (None: their own 20)."""
+    out = []
+    for e in entries:
+        sc = make_scenario(e.scenario, seed)
+        out.append(synthetic_segment(sc if fps is None else with_fps(sc, fps), e.seconds))
+    return out
 
 
-def segments_for(scenario: str | None, seed: int = 0) -> list[Segment]:
-    """The default drive (None), the smoke drive, or one named scenario in full."""
+def segments_for(scenario: str | None, seed: int = 0, fps: float | None = None) -> list[Segment]:
+    """The default drive (None), the smoke drive, or one named scenario in full; at ``fps``
+    frames/s when given."""
     if scenario is None:
-        return build_drive(DEFAULT_DRIVE, seed)
+        return build_drive(DEFAULT_DRIVE, seed, fps)
     if scenario == SMOKE:
-        return build_drive(SMOKE_DRIVE, seed)
+        return build_drive(SMOKE_DRIVE, seed, fps)
     if scenario not in scenario_names():
         raise ValueError(
             f"unknown scenario {scenario!r}; choose one of: {', '.join(drive_names())}"
         )
-    return build_drive((DriveEntry(scenario),), seed)
+    return build_drive((DriveEntry(scenario),), seed, fps)

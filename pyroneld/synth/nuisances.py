@@ -46,6 +46,9 @@ ARROW_WIDTH_M = 0.30
 # Tar seams: crack sealant lines tens of metres long, slightly askew to the lane.
 SEAM_LENGTH_M = 60.0
 SEAM_MAX_SLOPE = 0.03
+# A false line more than this many lane widths outside the outermost marking is taken as the
+# marking of a lane beyond the road's edge (false_line_map).
+OUTSIDE_ROAD_LANES = 0.75
 # Salts that keep the random streams of different effects apart.
 _SALT_FRAME = 0x5EED
 _SALT_WORN = 0x3011
@@ -114,6 +117,29 @@ class MarkingMiss:
 
 
 @dataclass(frozen=True)
+class MarkingGap:
+    """A stretch of road ``s_start .. s_end`` (m) where road markings are not painted (an
+    intersection, a crosswalk, a lane opening): the markings ``markings`` (0 = leftmost; empty:
+    all of them) give no response there at all."""
+
+    s_start: float
+    s_end: float
+    markings: tuple[int, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.s_end > self.s_start:
+            raise ValueError(
+                f"marking gap must end after it starts, got {self.s_start} .. {self.s_end} m"
+            )
+
+    def covers(self, marking_id: int, s: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Where along ``s`` (m) marking ``marking_id`` is unpainted."""
+        if self.markings and marking_id not in self.markings:
+            return np.zeros(np.shape(s), dtype=bool)
+        return (s >= self.s_start) & (s <= self.s_end)
+
+
+@dataclass(frozen=True)
 class FalseLine:
     """A line on the road that the network responds to although it is not a lane marking.
 
@@ -166,6 +192,12 @@ class Nuisances:
     missed_markings
         Road markings the network misses over an interval of time (drawn with ``miss_gain``),
         e.g. the crossed marking of a lane change while it passes under the camera.
+    marking_gaps
+        Stretches of road without painted markings (intersections, crosswalks, lane openings).
+    extra_lines
+        Further lines the network responds to, placed on the road: crosswalk stripes, lines
+        invented inside an intersection, the taper line of an opening lane
+        (:func:`intersection_lines`, :func:`lane_opening`).
     """
 
     pixel_noise: float = 0.0
@@ -186,6 +218,8 @@ class Nuisances:
     ghost_gain: float = 0.55
     occluders: tuple[Occluder, ...] = ()
     missed_markings: tuple[MarkingMiss, ...] = ()
+    marking_gaps: tuple[MarkingGap, ...] = ()
+    extra_lines: tuple[FalseLine, ...] = ()
 
     def __post_init__(self) -> None:
         for name in ("worn_prob", "dropout_prob"):
@@ -286,7 +320,76 @@ def false_lines(
         for d in road.marking_offsets():
             mk = Marking(float(d - knobs.ghost_offset_m), style, s_start=s_from, s_end=s_to)
             out.append(FalseLine(mk, knobs.ghost_gain))
+    out.extend(
+        fl for fl in knobs.extra_lines if fl.marking.s_end >= s_from and fl.marking.s_start <= s_to
+    )
     return out
+
+
+# Zebra crossings: bars along the direction of travel, 0.3 m wide here (the synthetic marking
+# maximum; real bars are 0.4-0.6 m, MUTCD 3B.18 12-24 in.) at 1.0 m pitch, 3 m long (the
+# crossing's width).
+CROSSWALK_BAR_M = 0.30
+CROSSWALK_PITCH_M = 1.0
+CROSSWALK_LENGTH_M = 3.0
+# The network's response to crosswalk bars and to the lines it invents inside an intersection
+# (relative): as strong as to worn paint, enough for the tracker to call a lane.
+CROSSWALK_GAIN = 0.7
+INVENTED_LINE_GAIN = (0.4, 0.7)
+# Lines invented inside an intersection run askew across it (slope, m per m).
+INVENTED_LINE_MAX_SLOPE = 0.08
+_SALT_INTERSECTION = 0x1A7E
+
+
+def crosswalk_lines(road: Road, s_start: float) -> tuple[FalseLine, ...]:
+    """The bars of a zebra crossing over the whole road from ``s_start`` (m)."""
+    half = road.n_lanes * road.lane_width / 2.0
+    style = MarkingStyle(MarkingKind.SOLID, width=CROSSWALK_BAR_M)
+    offsets = np.arange(-half + CROSSWALK_PITCH_M / 2.0, half, CROSSWALK_PITCH_M)
+    return tuple(
+        FalseLine(
+            Marking(float(d), style, s_start=s_start, s_end=s_start + CROSSWALK_LENGTH_M),
+            CROSSWALK_GAIN,
+        )
+        for d in offsets
+    )
+
+
+def intersection_lines(
+    road: Road, s_start: float, length: float, seed: int, n_invented: int = 3
+) -> tuple[MarkingGap, tuple[FalseLine, ...]]:
+    """An intersection ``length`` m long from ``s_start``: no markings over it, a crosswalk at
+    either end, and ``n_invented`` lines askew inside it (what a network reports there)."""
+    gap = MarkingGap(s_start, s_start + length)
+    lines = list(crosswalk_lines(road, s_start))
+    lines += crosswalk_lines(road, s_start + length - CROSSWALK_LENGTH_M)
+    half = road.n_lanes * road.lane_width / 2.0
+    style = MarkingStyle(MarkingKind.SOLID)
+    lo, hi = INVENTED_LINE_GAIN
+    for n in range(n_invented):
+        u = hash_uniform(seed, _SALT_INTERSECTION, np.arange(4 * n, 4 * n + 4))
+        s0 = s_start + CROSSWALK_LENGTH_M + u[0] * length / 2.0
+        d0 = (2.0 * u[1] - 1.0) * half
+        slope = (2.0 * u[2] - 1.0) * INVENTED_LINE_MAX_SLOPE
+        mk = Marking(float(d0), style, s_start=s0, s_end=s_start + length, slope=float(slope))
+        lines.append(FalseLine(mk, float(lo + (hi - lo) * u[3])))
+    return gap, tuple(lines)
+
+
+def lane_opening(
+    road: Road, s_start: float, taper: float
+) -> tuple[MarkingGap, tuple[FalseLine, ...]]:
+    """A lane opening on the right from ``s_start`` (m): the right edge line turns off along a
+    ``taper`` m taper to one lane width further right and carries on there, and the old edge
+    line is not painted over the taper (it resumes after it as the new lane's line)."""
+    edge = road.n_markings - 1
+    d_edge = float(road.marking_offsets()[edge])
+    gap = MarkingGap(s_start, s_start + taper, (edge,))
+    style = road.styles[edge]
+    slope = -road.lane_width / taper
+    diverging = Marking(d_edge, style, s_start=s_start, s_end=s_start + taper, slope=slope)
+    outer = Marking(d_edge - road.lane_width, style, s_start=s_start + taper)
+    return gap, (FalseLine(diverging, 1.0), FalseLine(outer, 1.0))
 
 
 def roadworks_road(road: Road) -> Road:
@@ -311,6 +414,11 @@ def false_line_map(road: Road, state: VehicleState, lane: int, line: FalseLine) 
     if right <= d <= left:
         return 1 if d > state.d else 2
     j = int(np.argmin(np.abs(offsets - d)))
+    # A line well beyond an edge of the road (the new edge of an opening lane) belongs to the
+    # marking the road would have there, one lane width further out.
+    beyond = max(d - offsets[0], offsets[-1] - d)
+    if beyond > OUTSIDE_ROAD_LANES * road.lane_width:
+        j = int(round((offsets[0] - d) / road.lane_width))
     k = j - lane + 1
     return k if 0 <= k <= 3 else None
 
@@ -342,6 +450,8 @@ def ridge_gain(
             index = np.floor(rows.s / WORN_STRETCH_M).astype(np.int64)
         u = hash_uniform(seed, _SALT_WORN + marking_id, index)
         gain = np.where(u < knobs.worn_prob, knobs.miss_gain * gain, gain)
+    for gap in knobs.marking_gaps:
+        gain = np.where(gap.covers(marking_id, rows.s), 0.0, gain)
     if knobs.dropout_prob > 0.0 and rng.random() < knobs.dropout_prob:
         lo, hi = knobs.dropout_length_m
         length = lo + (hi - lo) * rng.random()

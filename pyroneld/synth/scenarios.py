@@ -23,6 +23,16 @@ a three-lane road with 3.6 m lanes (the vehicle in the middle lane unless said o
 - ``noisy``: per-cell noise, blur, worn dashes, dropouts, spurious blobs, arrows and seams.
 - ``unfamiliar_road``: the degraded network response (lower peaks, wider ridges, weak far
   field) with its nuisances; weaving and a 0.3 m/s drift out right.
+- ``intersection``: 70 km/h through a 40 m intersection: the markings end, crosswalk stripes at
+  both ends, lines the network invents inside it and blobs; the vehicle comes out 0.5 m left
+  of where it went in (the markings resume offset) and steers back.
+- ``crosswalk``: 70 km/h over a mid-block zebra crossing: the markings end for 8 m around its
+  stripes and resume.
+- ``lane_opening``: 80 km/h in the right lane while a turn lane opens on the right: the edge
+  line tapers away over 60 m and the lane line of the new lane starts behind the taper.
+- ``stop_in_traffic``: 100 km/h down to a standstill behind a vehicle for 20 s, and away again.
+
+:func:`with_fps` renders any of them at another frame rate (1 to 30 frames/s).
 """
 
 from __future__ import annotations
@@ -38,6 +48,8 @@ from pyroneld.synth.crossing_miss import crossing_miss
 from pyroneld.synth.nuisances import (
     Nuisances,
     Occluder,
+    intersection_lines,
+    lane_opening,
     night_response,
     roadworks_road,
     unfamiliar_response,
@@ -49,6 +61,7 @@ from pyroneld.synth.simulator import Simulator
 from pyroneld.synth.vehicle import (
     LateralProfile,
     SignalInterval,
+    Stop,
     Trajectory,
     TurnSignal,
     VehicleParams,
@@ -168,8 +181,9 @@ def _scenario(
     night: bool = False,
     tags: frozenset[str] = frozenset(),
     camera: CameraModel | None = None,
+    stops: tuple[Stop, ...] = (),
 ) -> Scenario:
-    traj = Trajectory(road, profile, speed_kmh * KMH, s0=s0, signals=signals)
+    traj = Trajectory(road, profile, speed_kmh * KMH, s0=s0, signals=signals, stops=stops)
     renderer = MapRenderer(camera or CameraModel.culane(), response=response or ResponseModel())
     sim = Simulator(
         trajectory=traj,
@@ -485,6 +499,145 @@ def unfamiliar_road(seed: int = 0) -> Scenario:
     )
 
 
+# Intersections and crosswalks (urban-rural roads; above the 60 km/h LDW gate so that the LDW
+# is active through them).
+INTERSECTION_SPEED_KMH = 70.0
+INTERSECTION_LENGTH_M = 40.0
+CROSSWALK_GAP_M = 8.0
+# Where the markings end (m along the road, at the lead-in's end at 70 km/h plus a few s).
+INTERSECTION_S_M = 150.0
+# The markings resume this far off the vehicle's line (m): it drifts 0.5 m left while it
+# crosses (0.3 m/s), then steers back to the lane centre after 2 s (0.3 m/s).
+INTERSECTION_DRIFT_M = 0.5
+INTERSECTION_DRIFT_RATE_MPS = 0.3
+# The turn lane's taper (m): 60 m (MUTCD 3B.10 tapers for turn lanes, 50-100 ft per lane at low
+# speeds, much longer on rural roads; short enough to see here).
+LANE_OPENING_TAPER_M = 60.0
+LANE_OPENING_SPEED_KMH = 80.0
+# Stop in traffic: 4 s of braking, 20 s standing, 6 s pulling away.
+STOP_BRAKE_S = 4.0
+STOP_HOLD_S = 20.0
+STOP_PULL_AWAY_S = 6.0
+# Frame rates a scenario can be rendered at (frames/s): the CULane clips' 1 Hz to 30 Hz video.
+FPS_RANGE = (1.0, 30.0)
+
+
+def _offset_steps(t0: float, distance: float, rate: float) -> tuple[VelocityStep, ...]:
+    """A lateral move of ``distance`` m (signed, + left) at ``rate`` m/s starting at ``t0``."""
+    v = float(np.sign(distance)) * rate
+    hold = abs(distance) / rate - DRIFT_RAMP_S
+    t1 = t0 + DRIFT_RAMP_S + max(hold, 0.0)
+    return (VelocityStep(t0, DRIFT_RAMP_S, v), VelocityStep(t1, DRIFT_RAMP_S, -v))
+
+
+def _through_gap(
+    name: str,
+    description: str,
+    seed: int,
+    gap_length: float,
+    n_invented: int,
+    drift_m: float,
+) -> Scenario:
+    road = _road(seed)
+    speed = INTERSECTION_SPEED_KMH * KMH
+    gap, lines = intersection_lines(road, INTERSECTION_S_M, gap_length, seed, n_invented)
+    t_in = INTERSECTION_S_M / speed
+    t_out = (INTERSECTION_S_M + gap_length) / speed
+    steps: tuple[VelocityStep, ...] = ()
+    if drift_m:
+        steps = _offset_steps(t_in, drift_m, INTERSECTION_DRIFT_RATE_MPS)
+        steps += _offset_steps(t_out + 2.0, -drift_m, INTERSECTION_DRIFT_RATE_MPS)
+    profile = LateralProfile(road.lane_centre(1), weaves=_gentle_weave(seed, 0.5), steps=steps)
+    knobs = Nuisances(marking_gaps=(gap,), extra_lines=lines, blobs_per_map=1.0)
+    return _scenario(
+        name,
+        description,
+        seed,
+        road,
+        profile,
+        INTERSECTION_SPEED_KMH,
+        t_out + 12.0,
+        nuisances=knobs,
+        tags=frozenset({"urban", "no_departure", "markings_end"}),
+    )
+
+
+def intersection(seed: int = 0) -> Scenario:
+    return _through_gap(
+        "intersection",
+        f"{INTERSECTION_SPEED_KMH:g} km/h through a {INTERSECTION_LENGTH_M:g} m intersection: "
+        "markings end, crosswalks, invented lines, blobs; out 0.5 m left, then back",
+        seed,
+        INTERSECTION_LENGTH_M,
+        3,
+        INTERSECTION_DRIFT_M,
+    )
+
+
+def crosswalk(seed: int = 0) -> Scenario:
+    return _through_gap(
+        "crosswalk",
+        f"{INTERSECTION_SPEED_KMH:g} km/h over a zebra crossing: markings end for "
+        f"{CROSSWALK_GAP_M:g} m around its stripes",
+        seed,
+        CROSSWALK_GAP_M,
+        0,
+        0.0,
+    )
+
+
+def lane_opening_scenario(seed: int = 0) -> Scenario:
+    road = _road(seed)
+    speed = LANE_OPENING_SPEED_KMH * KMH
+    s_open = speed * (LEAD_IN_S + 4.0)
+    gap, lines = lane_opening(road, s_open, LANE_OPENING_TAPER_M)
+    lane = road.n_lanes - 1
+    profile = LateralProfile(road.lane_centre(lane), weaves=_gentle_weave(seed, 0.5))
+    knobs = Nuisances(marking_gaps=(gap,), extra_lines=lines)
+    return _scenario(
+        "lane_opening",
+        f"{LANE_OPENING_SPEED_KMH:g} km/h in the right lane while a turn lane opens on the "
+        f"right ({LANE_OPENING_TAPER_M:g} m taper)",
+        seed,
+        road,
+        profile,
+        LANE_OPENING_SPEED_KMH,
+        (s_open + LANE_OPENING_TAPER_M) / speed + 8.0,
+        nuisances=knobs,
+        tags=frozenset({"no_departure", "markings_end"}),
+    )
+
+
+def stop_in_traffic(seed: int = 0) -> Scenario:
+    road = _road(seed)
+    stop = Stop(LEAD_IN_S + 3.0, STOP_BRAKE_S, STOP_HOLD_S, STOP_PULL_AWAY_S)
+    profile = LateralProfile(road.lane_centre(1), weaves=_gentle_weave(seed, 0.5))
+    ahead = Occluder(gap=9.0, gap_amplitude=1.0, lateral=0.0, lateral_amplitude=0.2, period=13.0)
+    return _scenario(
+        "stop_in_traffic",
+        f"{HIGHWAY_SPEED_KMH:g} km/h, a stop behind a vehicle for {STOP_HOLD_S:g} s, and away "
+        "again",
+        seed,
+        road,
+        profile,
+        HIGHWAY_SPEED_KMH,
+        stop.t_end + 6.0,
+        nuisances=Nuisances(occluders=(ahead,)),
+        stops=(stop,),
+        tags=frozenset({"no_departure", "standstill"}),
+    )
+
+
+def with_fps(scenario: Scenario, fps: float) -> Scenario:
+    """The same drive rendered at ``fps`` frames per second (FPS_RANGE)."""
+    lo, hi = FPS_RANGE
+    if not lo <= fps <= hi:
+        raise ValueError(f"frame rate must be within {lo:g}-{hi:g} frames/s, got {fps}")
+    if fps == scenario.fps:
+        return scenario
+    return replace(scenario, fps=float(fps))
+
+
 def _check_side(side: str) -> None:
     if side not in ("left", "right"):
         raise ValueError(f"side must be 'left' or 'right', got {side!r}")
@@ -510,6 +663,10 @@ def _registry() -> dict[str, Callable[[int], Scenario]]:
     reg["occlusion"] = occlusion
     reg["noisy"] = noisy
     reg["unfamiliar_road"] = unfamiliar_road
+    reg["intersection"] = intersection
+    reg["crosswalk"] = crosswalk
+    reg["lane_opening"] = lane_opening_scenario
+    reg["stop_in_traffic"] = stop_in_traffic
     return reg
 
 

@@ -131,6 +131,59 @@ class SignalInterval:
 
 
 @dataclass(frozen=True)
+class Stop:
+    """A stop in traffic: from ``t_start`` (s) the speed falls to zero along a cosine ramp of
+    ``brake_s``, stays zero for ``hold_s`` and comes back along a ramp of ``pull_away_s``."""
+
+    t_start: float
+    brake_s: float
+    hold_s: float
+    pull_away_s: float
+
+    def __post_init__(self) -> None:
+        if not (self.brake_s > 0.0 and self.hold_s >= 0.0 and self.pull_away_s > 0.0):
+            raise ValueError(
+                f"a stop needs positive ramps and a hold >= 0 s, got {self.brake_s}, "
+                f"{self.hold_s}, {self.pull_away_s}"
+            )
+
+    @property
+    def t_end(self) -> float:
+        return self.t_start + self.brake_s + self.hold_s + self.pull_away_s
+
+    def factor(self, t: float) -> float:
+        """Speed as a fraction of the cruising speed at time ``t``."""
+        t1 = self.t_start + self.brake_s
+        t2 = t1 + self.hold_s
+        if t <= self.t_start or t >= self.t_end:
+            return 1.0
+        if t < t1:
+            return 0.5 * (1.0 + np.cos(np.pi * (t - self.t_start) / self.brake_s))
+        if t < t2:
+            return 0.0
+        return 0.5 * (1.0 - np.cos(np.pi * (t - t2) / self.pull_away_s))
+
+    def time_lost(self, t: float) -> float:
+        """Time (s) of cruising the stop has cost by ``t``: the integral of 1 - factor."""
+        t1 = self.t_start + self.brake_s
+        t2 = t1 + self.hold_s
+        if t <= self.t_start:
+            return 0.0
+        lost = 0.0
+        tb = min(t, t1) - self.t_start
+        # 1 - (1 + cos(pi u / B)) / 2 = (1 - cos) / 2, integrated over 0..tb.
+        lost += 0.5 * tb - 0.5 * self.brake_s / np.pi * np.sin(np.pi * tb / self.brake_s)
+        if t > t1:
+            lost += min(t, t2) - t1
+        if t > t2:
+            tp = min(t, self.t_end) - t2
+            lost += 0.5 * tp + 0.5 * self.pull_away_s / np.pi * np.sin(
+                np.pi * tp / self.pull_away_s
+            )
+        return float(lost)
+
+
+@dataclass(frozen=True)
 class VehicleState:
     """Where the vehicle is at time ``t``.
 
@@ -154,7 +207,8 @@ class VehicleState:
 
 @dataclass(frozen=True)
 class Trajectory:
-    """The scripted drive: constant progress along the road plus a lateral profile.
+    """The scripted drive: constant progress along the road (but for ``stops``) plus a lateral
+    profile.
 
     The reference point advances along the road at ``ds/dt = speed`` (m/s) from ``s0`` and has
     lateral offset ``profile.offset(t)``; the heading follows from the two velocities.
@@ -165,10 +219,18 @@ class Trajectory:
     speed: float
     s0: float = 0.0
     signals: tuple[SignalInterval, ...] = ()
+    stops: tuple[Stop, ...] = ()
 
     def __post_init__(self) -> None:
         if not self.speed > 0.0:
             raise ValueError(f"trajectory speed must be positive, got {self.speed} m/s")
+
+    def speed_factor(self, t: float) -> float:
+        """Speed at ``t`` as a fraction of ``speed`` (1 except in a stop)."""
+        f = 1.0
+        for stop in self.stops:
+            f *= stop.factor(t)
+        return float(f)
 
     def turn_signal(self, t: float) -> TurnSignal:
         for sig in self.signals:
@@ -177,13 +239,19 @@ class Trajectory:
         return TurnSignal.OFF
 
     def state(self, t: float) -> VehicleState:
-        s = self.s0 + self.speed * t
+        if self.stops:
+            lost = sum(stop.time_lost(t) for stop in self.stops)
+            s = self.s0 + self.speed * (t - lost)
+            speed = self.speed * self.speed_factor(t)
+        else:
+            s = self.s0 + self.speed * t
+            speed = self.speed
         d = self.profile.offset(t)
         d_dot = self.profile.velocity(t)
         kappa = float(self.road.curvature(s))
         # Along the road, a point at lateral offset d moves (1 - kappa d) times as fast as the
         # centre line.
-        forward = self.speed * (1.0 - kappa * d)
+        forward = speed * (1.0 - kappa * d)
         heading = float(np.arctan2(d_dot, forward))
         x, y = self.road.point(s, d)
         _, _, road_heading = self.road.pose(s)
