@@ -83,6 +83,8 @@ OUTLIER_GATE_M = 0.35
 MAX_LATERAL_ACCEL_MPS2 = 1.3
 # Gate of the rate-from-heading measurement (m/s), plus MAX_LATERAL_ACCEL_MPS2 * dt.
 RATE_GATE_MPS = 0.3
+# The filtered rate changes by at most this many times MAX_LATERAL_ACCEL_MPS2 * dt per frame.
+RATE_STEP_MARGIN = 2.0
 # Two parallel markings whose headings differ by more than this (rad, 2.5 heading sigmas) do
 # not both give the vehicle's heading.
 HEADING_AGREEMENT_RAD = 0.01
@@ -293,6 +295,7 @@ class LaneFilter:
         dt = 0.0 if self.t_last is None else max(t - self.t_last, 0.0)
         self.t_last = t
         self._predict(dt)
+        rate_predicted = float(self.x[1])
         kept = self._associate(obs, speed, dt)
         kept_sides = {o.side for o in kept}
         for side in detected:
@@ -323,6 +326,11 @@ class LaneFilter:
         self._remember_width(kept, dt)
         self._learn_heading_noise(kept, speed, dt)
         self._take_heading(kept, speed, dt)
+        # The rate cannot change faster than the lateral acceleration allows (with a margin of
+        # RATE_STEP_MARGIN): a marking off by a few decimetres, inside the gate, moves the
+        # offset but is not read as a lateral speed of a metre a second.
+        step = RATE_STEP_MARGIN * MAX_LATERAL_ACCEL_MPS2 * dt
+        self.x[1] = float(np.clip(self.x[1], rate_predicted - step, rate_predicted + step))
         changed = self._reindex()
         shifted = [_Obs(o.side, o.fit, o.index - changed) for o in kept]
         return self._state(detected, shifted, changed)

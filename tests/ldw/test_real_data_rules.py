@@ -206,3 +206,16 @@ def test_no_speed_is_standby() -> None:
         out = rules.step(k * 0.05, None, "off", {"left": seen, "right": seen})
     assert out.state.name == "STANDBY"
     assert not any(out.warning.values())
+
+
+def test_an_offset_step_inside_the_gate_is_not_read_as_speed() -> None:
+    # 5 frames/s: one marking 0.25 m off (inside the 0.35 m gate) moves the rate by no more
+    # than the lateral acceleration allows in one frame (2 x 1.3 m/s^2 x 0.2 s).
+    dt = 0.2
+    f = started_filter(dt)
+    before = f.update(40 * dt, *pair(0.0), SPEED)
+    assert before is not None
+    left, _ = pair(0.25)
+    state = f.update(41 * dt, left, None, SPEED)
+    assert state is not None and state.left.accepted
+    assert abs(state.lateral_velocity - before.lateral_velocity) <= 2.0 * 1.3 * dt + 1e-9
