@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ldw_demo import __version__
+from ldw_demo.annotation_eval import annotation_table
 from ldw_demo.calibration import DEFAULT_ASSUMED_LANE_WIDTH_M, CalibrationError, load_calibration
 from ldw_demo.can_output import DEFAULT_CHANNEL, DEFAULT_INTERFACE
 from ldw_demo.drive import DEFAULT_DRIVE, SMOKE, drive_names, segments_for
@@ -29,6 +30,8 @@ from ldw_demo.sources import CULANE_VIDEO_FPS, DEFAULT_CLIP_SPEED_KMH, Segment, 
 from ldw_demo.summary import summary_table
 from pyroneld.argtypes import float_in, int_in, stdout_closed
 from pyroneld.culane import ClipFormatError
+from pyroneld.synth.scenario import DEFAULT_FPS
+from pyroneld.synth.scenarios import FPS_RANGE
 
 # Stated ranges of the numeric options (a value outside is a usage error, exit status 2).
 MAX_LANE_WIDTH_M = 10.0  # far wider than any road lane (3.5-3.75 m on motorways)
@@ -74,8 +77,8 @@ def build_parser() -> argparse.ArgumentParser:
         type=float_in(0.0, MAX_SPEED_KMH),
         default=DEFAULT_CLIP_SPEED_KMH,
         metavar="KMH",
-        help=f"vehicle speed for a clip without one, [0, {MAX_SPEED_KMH:g}] "
-        "(default %(default)s km/h)",
+        help=f"vehicle speed for a clip without a speed signal, [0, {MAX_SPEED_KMH:g}] km/h; "
+        "without it such a clip runs in standby (no warnings)",
     )
     p.add_argument(
         "--clip-fps",
@@ -142,6 +145,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=0,
         help=f"synthetic drive seed, 0..{MAX_SEED} (default 0)",
     )
+    p.add_argument(
+        "--fps",
+        type=float_in(*FPS_RANGE),
+        default=None,
+        metavar="HZ",
+        help=f"render the synthetic drive at this frame rate, [{FPS_RANGE[0]:g}, "
+        f"{FPS_RANGE[1]:g}] (default the scenarios' {DEFAULT_FPS:g})",
+    )
     p.add_argument("--list-scenarios", action="store_true", help="list --scenario names")
     p.add_argument("--version", action="version", version=f"ldw-demo {__version__}")
     return p
@@ -159,7 +170,7 @@ def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
         )
         # the list fills while the run reads the clip; summary.json shows it whole
         return [seg], {"kind": "clip", "clip": str(args.clip), "frames_skipped": seg.skipped}
-    segments = segments_for(args.scenario, args.seed)
+    segments = segments_for(args.scenario, args.seed, args.fps)
     if args.camera is not None:
         calibration = load_calibration(args.camera)
         for seg in segments:
@@ -169,7 +180,10 @@ def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
         if args.scenario is None
         else args.scenario
     )
-    return segments, {"kind": "synthetic", "drive": drive, "seed": args.seed}
+    info = {"kind": "synthetic", "drive": drive, "seed": args.seed}
+    if args.fps is not None:
+        info["fps"] = args.fps
+    return segments, info
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -224,6 +238,8 @@ def _main(args: argparse.Namespace) -> int:
         return 1
     s = result.summary
     print(summary_table(result.segments))
+    for judged in s.get("annotation_truth", []):
+        print(annotation_table(judged))
     c = s["can"]
     print(
         f"CAN: {c['frames_sent']} frames sent on {c['interface']} {c['channel']}, "

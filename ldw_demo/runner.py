@@ -24,6 +24,7 @@ import numpy as np
 from tqdm import tqdm
 
 from ldw_demo import __version__
+from ldw_demo.annotation_eval import evaluate_annotations
 from ldw_demo.calibration import write_calibration
 from ldw_demo.can_output import DEFAULT_CHANNEL, DEFAULT_INTERFACE, CanOutput, SimulatedClock
 from ldw_demo.codec import LdwCodec
@@ -163,12 +164,23 @@ def run(
         )
         for k, seg in enumerate(segments)
     ]
+    annotation_truth: list[dict[str, Any]] = []
+    for k, seg in enumerate(segments):
+        judged = evaluate_annotations(
+            [r for r in collected.records if r.segment == k],
+            [w for w in collected.warnings if w.segment == k],
+        )
+        if judged is not None:
+            horizon = seg.info.get("horizon_check")
+            annotation_truth.append({"segment": seg.name, "horizon_check": horizon, **judged})
     if options.plot:
         from ldw_demo.report import plot_report
 
         plot_report(collected.records, [s.name for s in segments], out / REPORT_NAME)
     write_calibration(segments[-1].calibration, out / CAMERA_NAME)
     summary = _summary(segments, options, input_info, can_info, collected, summaries, out)
+    if annotation_truth:
+        summary["annotation_truth"] = annotation_truth
     atomic.write_text(out / SUMMARY_NAME, json.dumps(summary, indent=1) + "\n")
     return RunResult(collected.records, collected.warnings, summaries, summary, out)
 

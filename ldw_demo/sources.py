@@ -28,6 +28,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
+from ldw_demo.annotation_truth import AnnotationTruth, annotation_truth, horizon_check
 from ldw_demo.calibration import (
     DEFAULT_ASSUMED_LANE_WIDTH_M,
     Calibration,
@@ -44,8 +45,9 @@ KMH = 1.0 / 3.6  # m/s per km/h
 # CULane frames are numbered by their index in the 30 frames/s source video (the sample's
 # names step by 30: one frame per second).
 CULANE_VIDEO_FPS = 30.0
-# Speed assumed for a clip without a vehicle bus (km/h): motorway driving, above the gate.
-DEFAULT_CLIP_SPEED_KMH = 100.0
+# A clip without a vehicle bus has no speed: the LDW stays in standby unless one is given
+# (``--speed``); assuming one kept the LDW active while the car stood in traffic.
+DEFAULT_CLIP_SPEED_KMH: float | None = None
 
 Image = NDArray[np.uint8]
 
@@ -54,15 +56,23 @@ Image = NDArray[np.uint8]
 class FrameInput:
     """One frame: ``index`` within its segment, time ``t`` (s from the segment start), the
     (K, H, W) maps, the vehicle's speed (m/s) and turn signal ("off", "left", "right"), the
-    ground truth if known, and ``image()`` rendering or loading the camera image (BGR)."""
+    ground truth if known, and ``image()`` rendering or loading the camera image (BGR).
+
+    Real clips add ``annotated`` (the frame has human lane annotations, possibly none),
+    ``annotation`` (the truth derived from them, :mod:`ldw_demo.annotation_truth`) and
+    ``exist`` (the network's lane-existence flags, one per map, when it gives them). ``speed``
+    is None when the clip has no speed signal and none was given."""
 
     index: int
     t: float
     maps: NDArray[np.generic]
-    speed: float
+    speed: float | None
     turn_signal: str
     truth: FrameTruth | None
     image: Callable[[], Image | None]
+    annotated: bool = False
+    annotation: AnnotationTruth | None = None
+    exist: tuple[bool, ...] | None = None
 
 
 @dataclass
@@ -198,11 +208,15 @@ def clip_segment(
     *,
     camera_file: str | Path | None = None,
     lane_width: float = DEFAULT_ASSUMED_LANE_WIDTH_M,
-    speed_kmh: float = DEFAULT_CLIP_SPEED_KMH,
+    speed_kmh: float | None = DEFAULT_CLIP_SPEED_KMH,
     fps: float = CULANE_VIDEO_FPS,
     preset: Preset = "roneldv2",
 ) -> Segment:
-    """A segment over a CULane-layout clip; auto-calibrated unless ``camera_file`` is given."""
+    """A segment over a CULane-layout clip; auto-calibrated unless ``camera_file`` is given.
+
+    ``speed_kmh``: the vehicle's speed for a clip without one (None: no speed, standby).
+    Frames with ``.lines.txt`` carry the truth derived from it with the calibration's camera.
+    """
     folder = Path(clip_dir)
     skipped: list[str] = []
     frames_meta = _readable_frames(folder, skipped)
@@ -231,6 +245,20 @@ def clip_segment(
             preset=preset,
         )
     first_t = _frame_time(frames_meta[0], 0, fps)
+    annotated = [f.lanes for f in frames_meta]
+    cam = calibration.camera
+    annotations = {
+        f.name: annotation_truth(f.lanes, cam, calibration.track_width, calibration.marking_width)
+        for f in frames_meta
+        if f.lanes is not None
+    }
+    info: dict[str, object] = {"clip": str(folder), "ground_truth": bool(truths)}
+    if annotations:
+        info["annotations"] = {
+            "frames_annotated": len(annotations),
+            "frames_without_marking": sum(1 for a in annotations.values() if a is None),
+        }
+        info["horizon_check"] = horizon_check(annotated, cam)
 
     def frames(with_images: bool) -> Iterator[FrameInput]:
         for i, fr in enumerate(frames_meta):
@@ -238,11 +266,13 @@ def clip_segment(
             if maps is None:
                 continue
             truth = truths.get(fr.name)
+            speed: float | None
             if truth is not None:
                 t, speed, signal = truth.t, truth.speed, truth.turn_signal.value
             else:
                 t = _frame_time(fr, i, fps) - first_t
-                speed, signal = speed_kmh * KMH, "off"
+                speed = None if speed_kmh is None else speed_kmh * KMH
+                signal = "off"
             path = fr.image_path
 
             def image(p: Path = path) -> Image | None:
@@ -253,7 +283,18 @@ def clip_segment(
                 except ClipFormatError:  # drawn on a blank frame, like a missing image
                     return None
 
-            yield FrameInput(i, t, maps, speed, signal, truth, image)
+            yield FrameInput(
+                i,
+                t,
+                maps,
+                speed,
+                signal,
+                truth,
+                image,
+                annotated=fr.lanes is not None,
+                annotation=annotations.get(fr.name),
+                exist=fr.exist,
+            )
 
     return Segment(
         name=folder.name,
@@ -264,6 +305,6 @@ def clip_segment(
         frames=frames,
         crossings=crossings,
         synthetic=False,
-        info={"clip": str(folder), "ground_truth": bool(truths)},
+        info=info,
         skipped=skipped,
     )
