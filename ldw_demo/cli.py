@@ -18,7 +18,14 @@ from ldw_demo import __version__
 from ldw_demo.annotation_eval import annotation_table
 from ldw_demo.calibration import DEFAULT_ASSUMED_LANE_WIDTH_M, CalibrationError, load_calibration
 from ldw_demo.can_output import DEFAULT_CHANNEL, DEFAULT_INTERFACE
-from ldw_demo.drive import DEFAULT_DRIVE, SMOKE, drive_names, segments_for
+from ldw_demo.drive import (
+    DEFAULT_DRIVE,
+    DRIVE_FPS,
+    DRIVE_FPS_RANGE,
+    SMOKE,
+    drive_names,
+    segments_for,
+)
 from ldw_demo.rules import (
     DEFAULT_SPEED_GATE_KMH,
     DEFAULT_TLC_THRESHOLD_S,
@@ -30,8 +37,6 @@ from ldw_demo.sources import CULANE_VIDEO_FPS, DEFAULT_CLIP_SPEED_KMH, Segment, 
 from ldw_demo.summary import summary_table
 from pyroneld.argtypes import float_in, int_in, stdout_closed
 from pyroneld.culane import ClipFormatError
-from pyroneld.synth.scenario import DEFAULT_FPS
-from pyroneld.synth.scenarios import FPS_RANGE
 
 # Stated ranges of the numeric options (a value outside is a usage error, exit status 2).
 MAX_LANE_WIDTH_M = 10.0  # far wider than any road lane (3.5-3.75 m on motorways)
@@ -147,11 +152,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--fps",
-        type=float_in(*FPS_RANGE),
+        type=float_in(*DRIVE_FPS_RANGE),
         default=None,
         metavar="HZ",
-        help=f"render the synthetic drive at this frame rate, [{FPS_RANGE[0]:g}, "
-        f"{FPS_RANGE[1]:g}] (default the scenarios' {DEFAULT_FPS:g})",
+        help=f"render the synthetic drive at this frame rate, [{DRIVE_FPS_RANGE[0]:g}, "
+        f"{DRIVE_FPS_RANGE[1]:g}] (default the scenarios' {DRIVE_FPS:g})",
     )
     p.add_argument("--list-scenarios", action="store_true", help="list --scenario names")
     p.add_argument("--version", action="version", version=f"ldw-demo {__version__}")

@@ -15,9 +15,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ldw_demo.sources import Segment, synthetic_segment
-from pyroneld.synth.scenarios import make_scenario, scenario_names, with_fps
+from pyroneld.synth.scenario import DEFAULT_FPS
+from pyroneld.synth.scenarios import FPS_RANGE, make_scenario, scenario_names, with_fps
 
 SMOKE = "smoke"
+# The frame rates a drive renders at (frames/s): by default the scenarios' own, any in range.
+DRIVE_FPS = DEFAULT_FPS
+DRIVE_FPS_RANGE = FPS_RANGE
 
 
 @dataclass(frozen=True)

@@ -61,6 +61,9 @@ LDW_BAD = [
     ["--tlc", "inf"],
     ["--cooldown", "-1"],
     ["--seed", "-1"],
+    ["--fps", "0.5"],
+    ["--fps", "31"],
+    ["--fps", "nan"],
 ]
 
 
@@ -79,7 +82,13 @@ def test_ldw_demo_rejects_the_value_before_running(
 
 @pytest.mark.parametrize(
     ("argv", "value"),
-    [(["--speed", "0"], 0.0), (["--clip-fps", "25"], 25.0), (["--tlc", "10"], 10.0)],
+    [
+        (["--speed", "0"], 0.0),
+        (["--clip-fps", "25"], 25.0),
+        (["--tlc", "10"], 10.0),
+        (["--fps", "1"], 1.0),
+        (["--fps", "30"], 30.0),
+    ],
 )
 def test_ldw_demo_takes_the_ends_of_its_ranges(argv: list[str], value: float) -> None:
     args = ldw_demo.cli.build_parser().parse_args(argv)
