@@ -15,9 +15,17 @@ from pathlib import Path
 from typing import Any
 
 from ldw_demo import __version__
+from ldw_demo.annotation_eval import annotation_table
 from ldw_demo.calibration import DEFAULT_ASSUMED_LANE_WIDTH_M, CalibrationError, load_calibration
 from ldw_demo.can_output import DEFAULT_CHANNEL, DEFAULT_INTERFACE
-from ldw_demo.drive import DEFAULT_DRIVE, SMOKE, drive_names, segments_for
+from ldw_demo.drive import (
+    DEFAULT_DRIVE,
+    DRIVE_FPS,
+    DRIVE_FPS_RANGE,
+    SMOKE,
+    drive_names,
+    segments_for,
+)
 from ldw_demo.rules import (
     DEFAULT_SPEED_GATE_KMH,
     DEFAULT_TLC_THRESHOLD_S,
@@ -74,8 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
         type=float_in(0.0, MAX_SPEED_KMH),
         default=DEFAULT_CLIP_SPEED_KMH,
         metavar="KMH",
-        help=f"vehicle speed for a clip without one, [0, {MAX_SPEED_KMH:g}] "
-        "(default %(default)s km/h)",
+        help=f"vehicle speed for a clip without a speed signal, [0, {MAX_SPEED_KMH:g}] km/h; "
+        "without it such a clip runs in standby (no warnings)",
     )
     p.add_argument(
         "--clip-fps",
@@ -142,6 +150,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=0,
         help=f"synthetic drive seed, 0..{MAX_SEED} (default 0)",
     )
+    p.add_argument(
+        "--fps",
+        type=float_in(*DRIVE_FPS_RANGE),
+        default=None,
+        metavar="HZ",
+        help=f"render the synthetic drive at this frame rate, [{DRIVE_FPS_RANGE[0]:g}, "
+        f"{DRIVE_FPS_RANGE[1]:g}] (default the scenarios' {DRIVE_FPS:g})",
+    )
     p.add_argument("--list-scenarios", action="store_true", help="list --scenario names")
     p.add_argument("--version", action="version", version=f"ldw-demo {__version__}")
     return p
@@ -159,7 +175,7 @@ def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
         )
         # the list fills while the run reads the clip; summary.json shows it whole
         return [seg], {"kind": "clip", "clip": str(args.clip), "frames_skipped": seg.skipped}
-    segments = segments_for(args.scenario, args.seed)
+    segments = segments_for(args.scenario, args.seed, args.fps)
     if args.camera is not None:
         calibration = load_calibration(args.camera)
         for seg in segments:
@@ -169,7 +185,10 @@ def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
         if args.scenario is None
         else args.scenario
     )
-    return segments, {"kind": "synthetic", "drive": drive, "seed": args.seed}
+    info = {"kind": "synthetic", "drive": drive, "seed": args.seed}
+    if args.fps is not None:
+        info["fps"] = args.fps
+    return segments, info
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -224,6 +243,8 @@ def _main(args: argparse.Namespace) -> int:
         return 1
     s = result.summary
     print(summary_table(result.segments))
+    for judged in s.get("annotation_truth", []):
+        print(annotation_table(judged))
     c = s["can"]
     print(
         f"CAN: {c['frames_sent']} frames sent on {c['interface']} {c['channel']}, "
