@@ -37,12 +37,16 @@ def readme_python_example() -> str:
 
 def test_readme_python_example_runs_from_the_repository_root() -> None:
     """`make test` / `make demo` leave a checkout whose source tree imports as the package."""
-    # The example iterates over `frames`, the network's output: give it two synthetic frames.
+    # The example iterates over `frames`, the network's output, and tracks `lanes`, a lane
+    # detector's: give it two synthetic frames and four straight lanes of a CULane frame.
     prelude = (
         "import numpy as np\n"
         "frames = [np.zeros((4, 351, 976), np.uint8) for _ in range(2)]\n"
         "for f in frames:\n"
         "    f[1, 120:, 300:303] = 250\n"
+        "rows = 300.0 + 10.0 * np.arange(29)\n"
+        "lanes = [np.column_stack([x + k * (rows - 300.0), rows])\n"
+        "         for x, k in ((600.0, -1.5), (760.0, -0.5), (880.0, 0.5), (1040.0, 1.5))]\n"
     )
     check = (
         "\nimport pathlib\n"
@@ -58,4 +62,6 @@ def test_readme_python_example_runs_from_the_repository_root() -> None:
     assert done.returncode == 0, done.stderr
     lines = done.stdout.strip().splitlines()
     assert lines[-2] == str(ROOT / "pyroneld")
-    assert lines[-1] == "2"  # the result of the second frame
+    assert lines[-1] == "1"  # the lanes-in frame, the first after reset()
+    # before it, the four lanes left to right with their places around the ego lanes
+    assert [line.split()[0] for line in lines[-6:-2]] == ["-2", "-1", "1", "2"]
