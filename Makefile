@@ -112,10 +112,14 @@ HAVE_VALGRIND := command -v valgrind >/dev/null
 HAVE_CMAKE := command -v cmake >/dev/null && command -v pkg-config >/dev/null \
 	&& command -v arm-none-eabi-gcc >/dev/null
 
+# The suite runs on every core (pytest-xdist); a test file stays on one worker, so its
+# module fixtures (the synthetic drives, the VM) are built once. PYTEST_PARALLEL= runs it serially.
+PYTEST_PARALLEL ?= -n auto --dist loadfile
+
 # The README's test command: every test and every check of the project's promises.
 test: lib check-heap sizeof venv
 	$(call optional_step,clang build,$(HAVE_CLANG),lib-clang,clang)
-	$(VENV)/bin/pytest
+	$(VENV)/bin/pytest $(PYTEST_PARALLEL)
 	$(MAKE) --no-print-directory py-checks
 	$(MAKE) --no-print-directory dist-check
 	$(call optional_step,cmake-check,$(HAVE_CMAKE),cmake-check,cmake pkg-config arm-none-eabi-gcc)
