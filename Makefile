@@ -116,18 +116,35 @@ HAVE_CMAKE := command -v cmake >/dev/null && command -v pkg-config >/dev/null \
 # module fixtures (the synthetic drives, the VM) are built once. PYTEST_PARALLEL= runs it serially.
 PYTEST_PARALLEL ?= -n auto --dist loadfile
 
-# The README's test command: every test and every check of the project's promises.
+# The README's test command: every test and every check of the project's promises. The
+# suite first, then the other checks side by side on every core (TEST_JOBS; each writes its
+# own build/ folder, and its output is printed whole when it ends); the longest go first.
+TEST_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+TEST_CHECKS := check-dist check-mutation check-fuzz check-static check-worst-case \
+  check-cmake check-m7 check-py
+.PHONY: test $(TEST_CHECKS)
+
 test: lib check-heap sizeof venv
 	$(call optional_step,clang build,$(HAVE_CLANG),lib-clang,clang)
 	$(VENV)/bin/pytest $(PYTEST_PARALLEL)
+	$(MAKE) --no-print-directory -j$(TEST_JOBS) --output-sync=target $(TEST_CHECKS)
+
+check-py:
 	$(MAKE) --no-print-directory py-checks
+check-dist:
 	$(MAKE) --no-print-directory dist-check
-	$(call optional_step,cmake-check,$(HAVE_CMAKE),cmake-check,cmake pkg-config arm-none-eabi-gcc)
+check-mutation:
 	$(MAKE) --no-print-directory mutation-ci
+check-cmake:
+	$(call optional_step,cmake-check,$(HAVE_CMAKE),cmake-check,cmake pkg-config arm-none-eabi-gcc)
+check-m7:
 	$(call optional_step,test-m7,$(HAVE_ARM),test-m7,arm-none-eabi-gcc qemu-system-arm)
+check-static:
 	$(call optional_step,static-analysis,$(HAVE_ANALYZERS),static-analysis,cppcheck clang-tidy)
+check-fuzz:
 	$(MAKE) --no-print-directory fuzz-regress
 	$(call optional_step,fuzz,$(HAVE_FUZZER),fuzz,clang with libFuzzer)
+check-worst-case:
 	$(call optional_step,worst-case,$(HAVE_VALGRIND),worst-case,valgrind)
 
 # Benchmarks (docs/BENCHMARKS.md): never part of `make test`.
