@@ -9,6 +9,10 @@ except under ``CI=true``: CI has the sample, so a missing sample there is a brok
 set-up and the tests fail instead of skipping quietly. The hook below turns every
 skip whose reason starts with "CULane sample not found" (this fixture's message and
 the few tests that locate the sample themselves) into a failure under ``CI=true``.
+
+It also puts the longest test files first: ``make test`` runs the suite with pytest-xdist,
+which hands out whole files in collection order, so a long file collected last would leave
+the other worker idle at the end.
 """
 
 from __future__ import annotations
@@ -25,6 +29,27 @@ if "RONELD_SAMPLE_DIR" not in os.environ and _SAMPLE.is_dir():
 
 
 SAMPLE_MISSING = "CULane sample not found"
+
+#: The files that take longest (``pytest --durations``: the VM boots under TCG, the synthetic
+#: drives), run first; the other files keep their order.
+LONGEST_FIRST = (
+    "tests/vcan/test_vcan_vm.py",
+    "tests/synth/test_tracking.py",
+    "tests/ldw/test_scenarios.py",
+)
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Longest files first (see the module docstring); a stable sort, so tests within a file
+    and the other files keep their order."""
+    root = Path(__file__).resolve().parents[1]
+
+    def rank(item: pytest.Item) -> int:
+        path = item.path.resolve()
+        rel = path.relative_to(root).as_posix() if root in path.parents else ""
+        return LONGEST_FIRST.index(rel) if rel in LONGEST_FIRST else len(LONGEST_FIRST)
+
+    items.sort(key=rank)
 
 
 @pytest.hookimpl(hookwrapper=True)
