@@ -16,6 +16,7 @@ Only the public API of pyroneld is used: Tracker, TrackerConfig and the Result /
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
@@ -25,13 +26,26 @@ import roneld_ref
 
 import pyroneld
 
+#: One frame of a lane-output detector: its lanes ((N, 2) x, y, rows increasing), slots,
+#: and per lane None or (N,) point confidences and point sigmas.
+LaneFrame = tuple[
+    list[npt.NDArray[np.float64]],
+    list[int | None],
+    list[npt.NDArray[np.float64] | None],
+    list[npt.NDArray[np.float64] | None],
+]
+
 FIELDS = ("line_px", "point_px", "sigma_px", "conf", "weight_rel", "top_px")
 
 
 @dataclass
 class Agreement:
     frames: int = 0
-    lanes: int = 0
+    lanes: int = 0  # track comparisons: every track in the cache, every frame
+    reported: int = 0  # lanes of Result.lanes compared
+    # lanes in: the smallest outlier-cut gap (px) and curve-test r^2 gap met (see run_lanes)
+    cut_margin: float = math.inf
+    curve_margin: float = math.inf
     worst: dict[str, float] = field(default_factory=lambda: dict.fromkeys(FIELDS, 0.0))
     mismatches: list[str] = field(default_factory=list)
 
@@ -41,9 +55,9 @@ class Agreement:
 
 
 def _lane_diff(
-    out: Agreement, where: str, lib: pyroneld.Lane, ref: roneld_ref.Lane, h: int
+    out: Agreement, where: str, lib: pyroneld.Lane, ref: roneld_ref.Lane, h: int, *, track=True
 ) -> None:
-    out.lanes += 1
+    out.lanes += 1 if track else 0
     for name, lv, rv in (
         ("n_points", lib.n_points, ref.n_points),
         ("is_curve", lib.is_curve, ref.is_curve),
@@ -109,6 +123,106 @@ def run(
                 continue
             if not drawn:
                 out.note("top_px", abs(lv.top_y - exp.top_y))
+        _all_lanes_diff(out, f"frame {f}", res, exp, h)
+        if len(out.mismatches) >= max_mismatches:
+            break
+    return out
+
+
+def _all_lanes_diff(
+    out: Agreement, where: str, res: pyroneld.Result, exp: roneld_ref.Output, h: int
+) -> None:
+    """Every reported lane (Result.lanes, ALGORITHM.md 6): the same tracks, left to right,
+    the same slots, drawn the same way; their values as for the tracks."""
+    lib_lanes, ref_lanes = res.lanes, exp.lanes
+    got = [(lane.track_id, lane.slot) for lane in lib_lanes]
+    want = [(r.lane.track_id, r.slot) for r in ref_lanes]
+    if got != want:
+        out.mismatches.append(f"{where}: lanes (id, slot) lib={got} ref={want}")
+        return
+    out.reported += len(got)
+    ego = {res.left.track_id if res.left else None, res.right.track_id if res.right else None}
+    for lv, rv in zip(lib_lanes, ref_lanes, strict=True):
+        if lv.drawn_as_curve != rv.drawn_as_curve:
+            out.mismatches.append(
+                f"{where}: lane {lv.track_id} curve lib={lv.drawn_as_curve} ref={rv.drawn_as_curve}"
+            )
+            continue
+        if lv.track_id in ego:
+            side = res.left if res.left and res.left.track_id == lv.track_id else res.right
+            same = (lv.a, lv.b, lv.top_y, lv.weight, lv.n_points) == (
+                side.a,
+                side.b,
+                side.top_y,
+                side.weight,
+                side.n_points,
+            )
+            if not same:
+                out.mismatches.append(f"{where}: ego lane {lv.track_id} differs from lanes[]")
+        _lane_diff(out, f"{where} lane {lv.track_id}", lv, rv.lane, h, track=False)
+        if rv.top_y is not None:
+            out.note("top_px", abs(lv.top_y - rv.top_y))
+
+
+HINTS = {
+    "none": lambda slots: None,
+    "all": list,
+    "ego": lambda slots: [s if s in (1, 2) else None for s in slots],
+}
+
+
+def run_lanes(
+    frames: Iterable[LaneFrame],
+    config: pyroneld.TrackerConfig,
+    *,
+    width: int,
+    height: int,
+    hints: str,
+    max_mismatches: int = 5,
+) -> Agreement:
+    """:func:`run` for the lanes-in entry: each frame a list of (lanes, slots), the lanes
+    (N, 2) x, y rows increasing. ``hints``: "none" (no slots passed), "all" (every lane's
+    slot) or "ego" (only the ego slots 1 and 2, the far lanes' slots unknown)."""
+    lib = pyroneld.Tracker(config=config)
+    ref = roneld_ref.Reference(config)
+    out = Agreement()
+
+    def f32(values):
+        return None if values is None else np.asarray(values, np.float32).astype(np.float64)
+
+    for f, (lanes, slots, confs, sigmas) in enumerate(frames):
+        # the library reads float32 values: give the reference the same ones
+        lanes32 = [f32(p) for p in lanes]
+        confs32 = [f32(c) for c in confs]
+        sigmas32 = [f32(s) for s in sigmas]
+        hint = HINTS[hints](slots)
+        res = lib.update_lanes(
+            lanes32, width=width, height=height, slots=hint, confidences=confs32, sigmas=sigmas32
+        )
+        exp = ref.update_lanes(lanes32, width, height, hint, confs32, sigmas32)
+        out.frames += 1
+        for d in exp.detections:
+            out.cut_margin = min(out.cut_margin, d.cut_margin)
+            out.curve_margin = min(out.curve_margin, d.curve_margin)
+        if res.curve_mode != exp.curve_mode:
+            out.mismatches.append(
+                f"frame {f}: curve_mode lib={res.curve_mode} ref={exp.curve_mode}"
+            )
+        tracks = lib.tracks
+        if len(tracks) != len(exp.tracks):
+            out.mismatches.append(
+                f"frame {f}: {len(tracks)} tracks in the library, {len(exp.tracks)} in the ref"
+                f" (ids {[t.track_id for t in tracks]} vs {[t.track_id for t in exp.tracks]})"
+            )
+        else:
+            for q, (lt, rt) in enumerate(zip(tracks, exp.tracks, strict=True)):
+                _lane_diff(out, f"frame {f} track {q}", lt, rt, height)
+        for side, lv, rv in (("left", res.left, exp.left), ("right", res.right, exp.right)):
+            if (lv is None) != (rv is None) or (lv is not None and lv.track_id != rv.track_id):
+                out.mismatches.append(
+                    f"frame {f}: {side} lib={lv and lv.track_id} ref={rv and rv.track_id}"
+                )
+        _all_lanes_diff(out, f"frame {f}", res, exp, height)
         if len(out.mismatches) >= max_mismatches:
             break
     return out
@@ -185,39 +299,193 @@ def load_data(name: str, sample: list[npt.NDArray[np.uint8]] | None):
     return [sc.maps(i) for i in range(0, step * n, step)]
 
 
-def main() -> int:
-    """Print the agreement table of the whole grid (docs/TESTING.md)."""
+# ----------------------------------------------------------------------------- lanes in
+# Lane-output data: the CULane sample's raw output as the stand-in detector (every flagged
+# map's prob2lines lane in camera pixels, docs/EVALUATION.md), and the simulated lane
+# detector on synthetic drives: (scenario, detector level, seed, frames from the start).
+LANE_DRIVES = {
+    "det straight clean": ("lane_keeping", "clean", 1, 60, 20.0),
+    "det straight noisy": ("lane_keeping", "noisy", 2, 60, 20.0),
+    "det curve clean": ("curve_r600_drift_left", "clean", 3, 60, 20.0),
+    "det change noisy": ("lane_change_left", "noisy", 5, 60, 20.0),
+    "det curve degraded": ("curve_r600_drift_left", "degraded", 5, 60, 20.0),
+    # a point every 4 rows: up to ~70 points a lane, so the 20 kept are a subsample
+    "det dense noisy": ("lane_change_left", "noisy", 6, 40, 4.0),
+}
+# "+cs": the same lanes with per-point confidences in [0.3, 1] and sigmas in [1, 30] px,
+# drawn from a generator seeded with the frame index (the detector does not give them).
+WITH_POINT_VALUES = "+cs"
+
+
+@dataclass(frozen=True)
+class LaneCase:
+    name: str
+    preset: str
+    knobs: tuple[tuple[str, object], ...]
+    data: tuple[str, ...]  # "sample lanes" or a LANE_DRIVES key
+    hints: str  # a HINTS key
+
+    def config(self) -> pyroneld.TrackerConfig:
+        return pyroneld.TrackerConfig.preset(self.preset).replace(**dict(self.knobs))
+
+
+def _lane_case(name: str, preset: str, data: list[str], hints: str, **knobs: object) -> LaneCase:
+    return LaneCase(name, preset, tuple(sorted(knobs.items())), tuple(data), hints)
+
+
+_DET = list(LANE_DRIVES)
+LANE_GRID: tuple[LaneCase, ...] = (
+    _lane_case("lanes v2", "roneldv2", ["sample lanes", *_DET], hints="none"),
+    _lane_case("lanes v2 + slots", "roneldv2", ["sample lanes", *_DET], hints="all"),
+    _lane_case(
+        "lanes v2 + ego slots only",
+        "roneldv2",
+        ["sample lanes", "det straight noisy", "det change noisy"],
+        hints="ego",
+    ),
+    _lane_case("lanes roneld", "roneld", ["sample lanes", "det change noisy"], hints="none"),
+    _lane_case("lanes roneld + slots", "roneld", ["sample lanes", "det curve clean"], hints="all"),
+    _lane_case(
+        "lanes v2 + conf, sigma",
+        "roneldv2",
+        ["sample lanes+cs", "det change noisy+cs", "det dense noisy+cs"],
+        hints="none",
+    ),
+    _lane_case(
+        "lanes v2 variance off + conf, sigma",
+        "roneldv2",
+        ["det change noisy+cs"],
+        hints="all",
+        use_variance=False,
+    ),
+    _lane_case(
+        "lanes v2 alpha=0.25 k=1",
+        "roneldv2",
+        ["det change noisy"],
+        hints="all",
+        alpha=0.25,
+        match_sigma=1.0,
+    ),
+    _lane_case(
+        "lanes v2 lane_ratio=0.4 center=0.45",
+        "roneldv2",
+        ["sample lanes", "det curve degraded"],
+        hints="none",
+        lane_ratio=0.4,
+        center_ratio=0.45,
+    ),
+)
+
+
+def _with_point_values(frames: list[LaneFrame]) -> list[LaneFrame]:
+    out: list[LaneFrame] = []
+    for f, (lanes, slots, _, _) in enumerate(frames):
+        rng = np.random.default_rng([0x5EED, f])
+        confs = [rng.uniform(0.3, 1.0, len(p)) for p in lanes]
+        sigmas = [rng.uniform(1.0, 30.0, len(p)) for p in lanes]
+        out.append((lanes, slots, confs, sigmas))
+    return out
+
+
+def load_lane_data(name: str, sample_dir) -> tuple[list[LaneFrame], int, int] | None:
+    """(frames, width, height) of one lane data set; None without the CULane sample."""
+    from pyroneld.lanes_in import detector_lanes
+
+    if name.endswith(WITH_POINT_VALUES):
+        base = load_lane_data(name[: -len(WITH_POINT_VALUES)], sample_dir)
+        return None if base is None else (_with_point_values(base[0]), base[1], base[2])
+    frames: list[LaneFrame] = []
+    if name == "sample lanes":
+        if sample_dir is None:
+            return None
+        from pyroneld import culane
+        from pyroneld.image_lanes import raw_output_lanes_by_map
+
+        width = height = 0
+        for fr in culane.read_clip(sample_dir):
+            width, height = fr.camera_size.width, fr.camera_size.height
+            found = raw_output_lanes_by_map(culane.load_maps(fr), fr.exist, fr.camera_size)
+            lanes, slots = detector_lanes(
+                [lane for _, lane in found], [k for k, _ in found], width=width, height=height
+            )
+            frames.append((lanes, slots, [None] * len(lanes), [None] * len(lanes)))
+        return frames, width, height
+    from pyroneld.synth import make_scenario
+    from pyroneld.synth.lane_detector import SimulatedLaneDetector
+
+    scenario, level, seed, n, row_step = LANE_DRIVES[name]
+    sc = make_scenario(scenario, seed=seed)
+    det = SimulatedLaneDetector(sc.camera, level, seed=seed, row_step_px=row_step)
+    width, height = det.image_size
+    for i in range(min(n, sc.n_frames)):
+        d = det.detect(sc.truth(i))
+        lanes, slots = detector_lanes(d.lanes, d.slots, width=width, height=height)
+        frames.append((lanes, slots, [None] * len(lanes), [None] * len(lanes)))
+    return frames, width, height
+
+
+def _row(name: str, data: str, out: Agreement, worst: dict[str, float]) -> None:
+    for k in FIELDS:
+        worst[k] = max(worst[k], out.worst[k])
+    cells = " | ".join(f"{out.worst[k]:.1e}" for k in FIELDS)
+    print(
+        f"| {name} | {data} | {out.frames} | {out.lanes} | {out.reported} | {cells} | "
+        f"{len(out.mismatches)} |",
+        flush=True,
+    )
+    for m in out.mismatches:
+        print("    ", m)
+
+
+def _header() -> None:
+    print("| config | data | frames | lanes | reported | " + " | ".join(FIELDS) + " | mismatches |")
+    print("|---" * (len(FIELDS) + 6) + "|")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the agreement tables of the grids (docs/TESTING.md): ``maps``, ``lanes`` or both."""
+    import sys
     import time
 
     from pyroneld import culane
 
+    which = (argv if argv is not None else sys.argv[1:]) or ["maps", "lanes"]
     found = culane.default_sample_dir()
-    sample = None if found is None else [culane.load_maps(f) for f in culane.read_clip(found)]
-    cache: dict[str, list] = {}
-    worst = dict.fromkeys(FIELDS, 0.0)
-    print("| config | data | frames | lanes | " + " | ".join(FIELDS) + " | mismatches |")
-    print("|---" * (len(FIELDS) + 5) + "|")
-    t0 = time.process_time()
-    for case in GRID:
-        for data in case.data:
-            if data not in cache:
-                cache[data] = load_data(data, sample)
-            frames = cache[data]
-            if frames is None:
-                continue
-            out = run(frames, case.config())
-            for k in FIELDS:
-                worst[k] = max(worst[k], out.worst[k])
-            cells = " | ".join(f"{out.worst[k]:.1e}" for k in FIELDS)
-            print(
-                f"| {case.name} | {data} | {out.frames} | {out.lanes} | {cells} | "
-                f"{len(out.mismatches)} |",
-                flush=True,
-            )
-            for m in out.mismatches:
-                print("    ", m)
-    print("| **worst** | | | | " + " | ".join(f"{worst[k]:.1e}" for k in FIELDS) + " | |")
-    print(f"cpu {time.process_time() - t0:.1f} s")
+    if "maps" in which:
+        sample = None if found is None else [culane.load_maps(f) for f in culane.read_clip(found)]
+        cache: dict[str, list] = {}
+        worst = dict.fromkeys(FIELDS, 0.0)
+        _header()
+        t0 = time.process_time()
+        for case in GRID:
+            for data in case.data:
+                if data not in cache:
+                    cache[data] = load_data(data, sample)
+                frames = cache[data]
+                if frames is None:
+                    continue
+                _row(case.name, data, run(frames, case.config()), worst)
+        print("| **worst** | | | | | " + " | ".join(f"{worst[k]:.1e}" for k in FIELDS) + " | |")
+        print(f"cpu {time.process_time() - t0:.1f} s")
+    if "lanes" in which:
+        lane_cache: dict[str, tuple[list[LaneFrame], int, int] | None] = {}
+        worst = dict.fromkeys(FIELDS, 0.0)
+        _header()
+        t0 = time.process_time()
+        for lcase in LANE_GRID:
+            for data in lcase.data:
+                if data not in lane_cache:
+                    lane_cache[data] = load_lane_data(data, found)
+                got = lane_cache[data]
+                if got is None:
+                    continue
+                frames, width, height = got
+                out = run_lanes(
+                    frames, lcase.config(), width=width, height=height, hints=lcase.hints
+                )
+                _row(lcase.name, data, out, worst)
+        print("| **worst** | | | | | " + " | ".join(f"{worst[k]:.1e}" for k in FIELDS) + " | |")
+        print(f"cpu {time.process_time() - t0:.1f} s")
     return 0
 
 

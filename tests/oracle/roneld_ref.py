@@ -9,6 +9,10 @@ is the meaning of the settings (:class:`pyroneld.TrackerConfig` is read as plain
 It is written for clarity, not speed: plain loops, float64 everywhere, no quantisation of
 the lane cache (the library stores cache points in 1/16 px, docs/ALGORITHM.md 2.9, which the
 agreement tests allow for in their tolerances). Only 8-bit maps (K, H, W) are accepted.
+
+The second entry, :meth:`Reference.update_lanes`, takes a lane-output detector's lanes
+(docs/ALGORITHM.md 5, "Lanes in"), and every frame's :attr:`Output.lanes` lists the lanes
+reported with their slots (6, "Every tracked lane out"), for either entry.
 """
 
 from __future__ import annotations
@@ -202,6 +206,11 @@ class Lane:
     track_id: int = 0
     frames_tracked: int = 0
     seen: bool = False
+    # lanes in: how far this lane's two float decisions were from going the other way, the
+    # gap (px) between the last kept and the first dropped outlier distance and |r^2 all -
+    # r^2 without the top three| of the curve test (inf when not taken)
+    cut_margin: float = math.inf
+    curve_margin: float = math.inf
 
     @property
     def n_points(self) -> int:
@@ -279,6 +288,152 @@ def lane_distance(a1: float, b1: float, a2: float, b2: float, h: float) -> float
     return math.sqrt(max(0.0, da * da * h * h / 3.0 + da * db * h + db * db))
 
 
+# ----------------------------------------------------------------------------- 5 lanes in
+SLOT_EGO_LEFT, SLOT_EGO_RIGHT = 1, 2  # CULane's slots: 0 far-left, 1, 2, 3 far-right
+MAX_LANE_POINTS = 20  # RONELD_MAX_POINTS: a lane keeps at most this many points
+LANES_SIGMA_FLOOR_RATIO = 1.0 / 200.0  # the scatter sigma is at least W/200
+LANES_SIGMA_SCATTER_GAIN = 2.0  # ... and twice the scatter of the kept points
+
+
+def subsample(n: int, keep: int = MAX_LANE_POINTS) -> list[int]:
+    """At most ``keep`` indices of 0..n-1, evenly spaced by index, both ends kept."""
+    if n <= keep:
+        return list(range(n))
+    return [int(math.floor(j * (n - 1) / (keep - 1) + 0.5)) for j in range(keep)]
+
+
+def build_lane_from_points(
+    xy: npt.NDArray[np.float64],
+    conf: npt.NDArray[np.float64] | None,
+    sig: npt.NDArray[np.float64] | None,
+    index: int,
+    w: int,
+    cfg: Any,
+) -> Lane | None:
+    """2.3 - 2.4 for a detector's lane (rows increasing); the sigma of 5 instead of 2.5."""
+    keep = subsample(len(xy))
+    x, y = xy[keep, 0].astype(np.float64), xy[keep, 1].astype(np.float64)
+    c = np.ones(len(keep)) if conf is None else np.asarray(conf, np.float64)[keep]
+    s_in = None if sig is None else np.asarray(sig, np.float64)[keep]
+    n = len(x)
+    if n <= MIN_STRAIGHT:
+        return None
+    curve_margin, cut_margin = math.inf, math.inf
+    if n >= MIN_CURVE:
+        r2_all, r2_low = r2(x, y), r2(x[3:], y[3:])
+        curve, curve_margin = r2_all < r2_low, abs(r2_all - r2_low)
+    else:
+        curve = False
+    a, b = fit(x, y, c)
+    if not curve:
+        dist = np.abs(x - (a * y + b))
+        drop = min(math.trunc(0.2 * n) + 1, n - 3)
+        order = sorted(range(n), key=lambda i: dist[i])
+        if drop > 0:
+            cut_margin = float(dist[order[n - drop]] - dist[order[n - drop - 1]])
+        kept = sorted(order[: n - drop])
+        x, y, c = x[kept], y[kept], c[kept]
+        if s_in is not None:
+            s_in = s_in[kept]
+        a, b = fit(x, y, c)
+    if s_in is None:
+        normal = np.abs(x - (a * y + b)) / math.hypot(1.0, a)
+        scatter = float(np.sqrt(np.mean(normal * normal)))
+        sigma_i = max(LANES_SIGMA_SCATTER_GAIN * scatter, LANES_SIGMA_FLOOR_RATIO * w)
+        point_sig = np.full(len(x), sigma_i)
+    else:
+        point_sig = s_in
+    if cfg.use_variance:
+        s = np.maximum(np.maximum(point_sig, median(list(point_sig))), SIGMA_FLOOR)
+        a, b = fit(x, y, c / (s * s))
+    r, theta = to_hesse(a, b)
+    return Lane(
+        map_index=index,
+        a=a,
+        b=b,
+        r=r,
+        theta=theta,
+        points=np.stack([x, y], axis=1),
+        point_confidence=c,
+        point_sigma=point_sig,
+        confidence=float(np.sqrt(np.mean(c * c))),
+        sigma=float(np.sqrt(np.mean(point_sig * point_sig))),
+        is_curve=bool(curve),
+        cut_margin=cut_margin,
+        curve_margin=curve_margin,
+    )
+
+
+# ----------------------------------------------------------------------------- 6 all lanes out
+REPORT_WEIGHT_SHARE = 0.1
+REPORT_DUP_RATIO = 1.0 / 20.0
+MAX_OUTPUT_LANES = 6
+
+
+@dataclass
+class Reported:
+    lane: Lane
+    slot: int
+    top_y: float | None  # the drawn top row of a straight lane (None when drawn as a curve)
+    drawn_as_curve: bool
+
+
+def report(
+    cache: list[Lane],
+    left: Lane | None,
+    right: Lane | None,
+    curve_mode: bool,
+    h: int,
+    w: int,
+    cfg: Any,
+    ego_top: float | None,
+) -> list[Reported]:
+    """The lanes reported this frame (ALGORITHM.md 6), left to right, with their slots."""
+    centre = cfg.center_ratio * w
+    egos = [lane for lane in (left, right) if lane is not None]
+    if egos:
+        ref_weight = max(lane.weight for lane in egos)
+    else:
+        ref_weight = max((tr.weight for tr in cache), default=0.0)
+    ranked = sorted(range(len(cache)), key=lambda q: -cache[q].weight)  # ties: the older
+    chosen: list[Lane] = list(egos)
+    for q in ranked:
+        tr = cache[q]
+        if any(tr is e for e in egos):
+            continue
+        if len(chosen) >= MAX_OUTPUT_LANES:
+            break
+        if not tr.seen or tr.weight < REPORT_WEIGHT_SHARE * ref_weight:
+            continue
+        # between the ego lanes, ends included (an ego lane missing: the centre line)
+        bx = tr.x_at(h - 1)
+        lim_left = left.x_at(h - 1) if left is not None else centre
+        lim_right = right.x_at(h - 1) if right is not None else centre
+        if lim_left <= bx <= lim_right:
+            continue
+        # a duplicate of any lane already reported: the ego lanes, then heavier ones
+        if any(lane_distance(tr.a, tr.b, o.a, o.b, h) < REPORT_DUP_RATIO * w for o in chosen):
+            continue
+        chosen.append(tr)
+    order = sorted(chosen, key=lambda lane: lane.x_at(h - 1))
+    lefts = [lane for lane in order if lane.x_at(h - 1) < centre]
+    rights = [lane for lane in order if lane.x_at(h - 1) >= centre]
+    out = []
+    for k, lane in enumerate(lefts):
+        out.append((lane, -(len(lefts) - k)))
+    for k, lane in enumerate(rights):
+        out.append((lane, k + 1))
+    reported = []
+    for lane, slot in out:
+        curve = bool(curve_mode and lane.n_points > MIN_CURVE)
+        if lane is left or lane is right:
+            top = ego_top
+        else:  # up to its own top point, or the horizon row if that is higher
+            top = min(float(lane.points[0, 1]), h * (1 - cfg.lane_ratio))
+        reported.append(Reported(lane, slot, None if curve else top, curve))
+    return reported
+
+
 # ----------------------------------------------------------------------------- tracker
 @dataclass
 class Output:
@@ -290,6 +445,7 @@ class Output:
     threshold: int
     detections: list[Lane]
     tracks: list[Lane]
+    lanes: list[Reported] = field(default_factory=list)  # ALGORITHM.md 6, left to right
 
 
 @dataclass
@@ -316,6 +472,56 @@ class Reference:
         dets = [d for i in range(k_maps) if (d := build_lane(maps[i], t, i, cfg)) is not None]
         for d in dets:  # 2.7: w_f = psi c N
             d.weight = self._psi(d.map_index) * d.confidence * d.n_points
+        return self._track(dets, h, w, t)
+
+    def update_lanes(
+        self,
+        lanes: list[npt.NDArray[np.float64]],
+        width: int,
+        height: int,
+        slots: list[int | None] | None = None,
+        confidences: list[npt.NDArray[np.float64] | None] | None = None,
+        sigmas: list[npt.NDArray[np.float64] | None] | None = None,
+    ) -> Output:
+        """One frame of a lane-output detector (ALGORITHM.md 5): each lane (N, 2) x, y with
+        rows strictly increasing, optional slot hints 0..3 (CULane order) or None."""
+        cfg = self.cfg
+        n = len(lanes)
+        slots = list(slots) if slots is not None else [None] * n
+        confidences = list(confidences) if confidences is not None else [None] * n
+        sigmas = list(sigmas) if sigmas is not None else [None] * n
+        dets: list[Lane] = []
+        det_slots: list[int | None] = []
+        for i in range(n):
+            d = build_lane_from_points(
+                np.asarray(lanes[i], np.float64), confidences[i], sigmas[i], i, width, cfg
+            )
+            if d is not None:
+                dets.append(d)
+                det_slots.append(slots[i])
+        # 2.7 in 5: psi to a lane hinted ego-left (slot 1) or ego-right (slot 2), whatever
+        # ego_maps says (they are map indices, these are CULane slots); a side without a
+        # hinted ego lane among the built lanes gives it to the unhinted lane nearest the
+        # centre line at the bottom row on that side (ties: the earlier lane); a lane exactly
+        # on the centre line is on neither side.
+        centre = cfg.center_ratio * width
+        psi = [s in (SLOT_EGO_LEFT, SLOT_EGO_RIGHT) for s in det_slots]
+        for ego_slot, sign in ((SLOT_EGO_LEFT, -1.0), (SLOT_EGO_RIGHT, 1.0)):
+            if ego_slot in det_slots:
+                continue
+            best, best_dist = None, math.inf
+            for q, (d, s) in enumerate(zip(dets, det_slots, strict=True)):
+                off = sign * (d.x_at(height - 1) - centre)
+                if s is None and off > 0.0 and off < best_dist:
+                    best, best_dist = q, off
+            if best is not None:
+                psi[best] = True
+        for q, d in enumerate(dets):
+            d.weight = (cfg.ego_psi if psi[q] else 1.0) * d.confidence * d.n_points
+        return self._track(dets, height, width, 0)
+
+    def _track(self, dets: list[Lane], h: int, w: int, t: int) -> Output:
+        cfg = self.cfg
         # 2.6: each detection picks its closest track (ties: the older); a track keeps
         # only its closest detection (ties: the earlier detection).
         choice: list[int | None] = []
@@ -424,4 +630,5 @@ class Reference:
             bool(self.curve_mode and lane is not None and lane.n_points > MIN_CURVE)
             for lane in (left, right)
         )
-        return Output(left, right, self.curve_mode, top_y, drawn, t, dets, list(cache))
+        reported = report(cache, left, right, self.curve_mode, h, w, cfg, top_y)
+        return Output(left, right, self.curve_mode, top_y, drawn, t, dets, list(cache), reported)

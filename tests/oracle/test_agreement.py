@@ -16,7 +16,7 @@ from __future__ import annotations
 import agreement
 import numpy as np
 import pytest
-from agreement import GRID, Case
+from agreement import GRID, LANE_GRID, Case, LaneCase
 
 from pyroneld import culane
 
@@ -81,6 +81,74 @@ def test_library_agrees_with_the_reference(case: Case, data: str, request) -> No
     assert out.lanes > 0
     for name, tol in TOL.items():
         assert out.worst[name] <= tol, f"{name}: {out.worst[name]:.3g} > {tol:.3g}"
+
+
+# The lanes-in entry (docs/ALGORITHM.md 5) and every reported lane (6), over LANE_GRID.
+# Largest differences measured (python tests/oracle/agreement.py lanes): line 2.5e-3 px,
+# sigma 2.4e-5 px, confidence 5.3e-6, relative weight 7.2e-7; no map is sampled, so the
+# differences are those of the float32 fits and sums. Tolerances about three times these.
+TOL_LANES = {
+    "line_px": 8e-3,
+    "sigma_px": 1e-4,
+    "conf": 2e-5,
+    "weight_rel": 2.5e-6,
+    "point_px": 1.0 / 32.0 + 8e-3,
+    "top_px": 1.0 / 32.0 + 8e-3,
+}
+
+_LANE_DATA: dict[str, tuple] = {}
+
+
+def _lane_frames(data: str, request: pytest.FixtureRequest) -> tuple:
+    if data not in _LANE_DATA:
+        sample = request.getfixturevalue("sample_dir") if data.startswith("sample") else None
+        _LANE_DATA[data] = agreement.load_lane_data(data, sample)
+    return _LANE_DATA[data]
+
+
+LANE_PARAMS = [
+    pytest.param(
+        case,
+        data,
+        id=f"{case.name}-{data}".replace(" ", "_"),
+        marks=[pytest.mark.sample] if data.startswith("sample") else [],
+    )
+    for case in LANE_GRID
+    for data in case.data
+]
+
+
+@pytest.mark.parametrize(("case", "data"), LANE_PARAMS)
+def test_lanes_in_agrees_with_the_reference(case: LaneCase, data: str, request) -> None:
+    frames, width, height = _lane_frames(data, request)
+    out = agreement.run_lanes(frames, case.config(), width=width, height=height, hints=case.hints)
+    # A structural mismatch right after an outlier cut or curve test decided by less than
+    # the float32 error (~1e-3 px) is a near-tie, not a disagreement of the method: the
+    # message says how close the closest one was (the data sets are chosen without one).
+    assert not out.mismatches, "\n".join(
+        [
+            *out.mismatches,
+            f"closest outlier cut {out.cut_margin:.2e} px, r^2 {out.curve_margin:.2e}",
+        ]
+    )
+    assert out.frames == len(frames)
+    assert out.lanes > 0 and out.reported > 0
+    for name, tol in TOL_LANES.items():
+        assert out.worst[name] <= tol, f"{name}: {out.worst[name]:.3g} > {tol:.3g}"
+
+
+def test_lanes_in_grid_covers_the_entry() -> None:
+    """Both presets; no, all and only the ego slot hints; with and without per-point
+    confidences and sigmas; subsampled lanes (more than 20 points); the horizon of 6."""
+    assert {c.preset for c in LANE_GRID} == {"roneldv2", "roneld"}
+    assert {c.hints for c in LANE_GRID} == set(agreement.HINTS)
+    datas = {d for c in LANE_GRID for d in c.data}
+    assert any(d.startswith("sample") for d in datas)
+    assert any(d.endswith(agreement.WITH_POINT_VALUES) for d in datas)
+    assert any(agreement.LANE_DRIVES[d.removesuffix("+cs")][4] < 10 for d in datas if "det" in d)
+    knobs = {(k, v) for case in LANE_GRID for k, v in case.knobs}
+    assert ("use_variance", False) in knobs
+    assert any(k == "lane_ratio" for k, _ in knobs)
 
 
 def test_the_grid_covers_the_issue_list() -> None:
