@@ -445,6 +445,166 @@ C = [
         "ms[k] = (w1 + w2) / (w1 / del[k - 1U] + w2 / del[k]);",
         "ms[k] = (w1 + w2) / (w2 / del[k - 1U] + w1 / del[k]);",
     ),
+    # ------------------------------------------------------------ 5 lanes in
+    Mutant(
+        "N01",
+        "lanes in: the 20 kept points' indices truncated instead of rounded",
+        "(k * (n_in - 1U) + (n - 1U) / 2U) / (n - 1U)",
+        "(k * (n_in - 1U)) / (n - 1U)",
+        tests="lanes",
+    ),
+    Mutant(
+        "N02",
+        "lanes in: a 3-point lane is kept (n < 3 ignored instead of n <= 3)",
+        "uint32_t n = lanes_in_sample(lane, w);\n    info->n_extracted = n;\n    info->n = 0U;\n"
+        "    if (n <= RONELD_MIN_STRAIGHT) {",
+        "uint32_t n = lanes_in_sample(lane, w);\n    info->n_extracted = n;\n    info->n = 0U;\n"
+        "    if (n < RONELD_MIN_STRAIGHT) {",
+        tests="lanes",
+        ci=True,
+    ),
+    Mutant(
+        "N03",
+        "lanes in: scatter sigma without the factor 2",
+        "float rms = RONELD_LANES_SIGMA_SCATTER_GAIN * sqrtf(",
+        "float rms = sqrtf(",
+        tests="lanes",
+        ci=True,
+    ),
+    Mutant(
+        "N04",
+        "lanes in: scatter measured horizontally, not along the normal",
+        "sqrtf(ss / ((float)n * (1.0f + a * a)))",
+        "sqrtf(ss / (float)n)",
+        tests="lanes",
+    ),
+    Mutant(
+        "N05",
+        "lanes in: scatter sigma floor W/400 instead of W/200",
+        "float floor_px = RONELD_LANES_SIGMA_FLOOR_RATIO * width;",
+        "float floor_px = 0.5f * RONELD_LANES_SIGMA_FLOOR_RATIO * width;",
+        tests="lanes",
+    ),
+    Mutant(
+        "N06",
+        "lanes in: per-point sigmas do not weigh the final fit",
+        "        if (cfg->use_variance) {\n"
+        "            roneld_lane_sigma_fit_unchecked(w, n, &a, &b);",
+        "        if (0) {\n            roneld_lane_sigma_fit_unchecked(w, n, &a, &b);",
+        tests="lanes",
+    ),
+    Mutant(
+        "N07",
+        "lanes in: a lane hinted as a far lane competes for the centre-line psi",
+        "        if (slot != RONELD_SLOT_UNKNOWN) {\n            continue;\n        }\n",
+        "",
+        tests="lanes",
+    ),
+    Mutant(
+        "N08",
+        "lanes in: the centre-line psi given even on a side with a hinted ego lane",
+        "if (!hinted_left && near_left >= 0) {",
+        "if (near_left >= 0) {",
+        tests="lanes",
+    ),
+    Mutant(
+        "N09",
+        "lanes in: the lane nearest the centre line measured at row 0, not the bottom row",
+        "float d = a * (height - 1.0f) + b - centre;",
+        "float d = b - centre;",
+        tests="lanes",
+    ),
+    Mutant(
+        "N10",
+        "lanes in: frame weight counts the points before outlier removal",
+        "info->frame_weight = info->confidence * (float)n;",
+        "info->frame_weight = info->confidence * (float)info->n_extracted;",
+        tests="lanes",
+    ),
+    Mutant(
+        "N11",
+        "lanes in: lane sigma leaves the last given point sigma out (n - 1)",
+        "        sigma = roneld_rms_f32(w->s, n);",
+        "        sigma = roneld_rms_f32(w->s, n - 1U);",
+        tests="lanes",
+    ),
+    # ------------------------------------------------------------ 6 every tracked lane out
+    Mutant(
+        "P01",
+        "all lanes: a far lane unseen for one frame is still reported",
+        "tr->unseen > RONELD_REPORT_COAST_FRAMES",
+        "tr->unseen > RONELD_REPORT_COAST_FRAMES + 1U",
+        tests="lanes",
+        ci=True,
+    ),
+    Mutant(
+        "P02",
+        "all lanes: weight share 0.2 instead of 0.1 of the heavier ego lane",
+        "float min_weight = RONELD_REPORT_WEIGHT_SHARE * lanes_out_ref_weight(t, left, right);",
+        "float min_weight = 2.0f * RONELD_REPORT_WEIGHT_SHARE * lanes_out_ref_weight(t, left,"
+        " right);",
+        tests="lanes",
+    ),
+    Mutant(
+        "P03",
+        "all lanes: reference weight the heaviest track when one ego lane is missing",
+        "if ((ego_track || (left < 0 && right < 0)) && t->tracks[j].weight > ref) {",
+        "if ((ego_track || left < 0 || right < 0) && t->tracks[j].weight > ref) {",
+        tests="lanes",
+    ),
+    Mutant(
+        "P04",
+        "all lanes: lanes between the ego-left lane and the centre line reported",
+        "float lim_left = left >= 0 ? lanes_out_x_bottom(&t->tracks[left], height) : centre;",
+        "float lim_left = centre;",
+        tests="lanes",
+    ),
+    Mutant(
+        "P05",
+        "all lanes: duplicate distance W/40 instead of W/20",
+        "< RONELD_REPORT_DUP_RATIO * width) {",
+        "< 0.5f * RONELD_REPORT_DUP_RATIO * width) {",
+        tests="lanes",
+    ),
+    Mutant(
+        "P06",
+        "all lanes: a lane right of the centre line numbered from 0, not +1",
+        "i < first_right ? i - first_right : i - first_right + 1",
+        "i < first_right ? i - first_right : i - first_right",
+        tests="lanes",
+        ci=True,
+    ),
+    Mutant(
+        "P07",
+        "all lanes: a non-ego lane exactly on the centre line counts as right",
+        "(picks[i].side == 0 && picks[i].x_bottom > centre)",
+        "(picks[i].side == 0 && picks[i].x_bottom >= centre)",
+        tests="lanes",
+        equivalent="a non-ego lane whose bottom x equals the centre line is never picked: the"
+        " between-test excludes the closed interval [ego-left x or centre, ego-right x or"
+        " centre], which always contains the centre",
+    ),
+    Mutant(
+        "P08",
+        "all lanes: a far lane drawn to its own top point, past the horizon",
+        "                lane->top_y = lane->top_y < top ? lane->top_y : top;\n",
+        "",
+        tests="lanes",
+    ),
+    Mutant(
+        "P09",
+        "all lanes: far lanes drawn as curves only with more than 10 points",
+        "drawn_as_curve = (t->curve_mode && tr->n >= RONELD_CURVE_DRAW_MIN)",
+        "drawn_as_curve = (t->curve_mode && tr->n > RONELD_CURVE_DRAW_MIN)",
+        tests="lanes",
+    ),
+    Mutant(
+        "P10",
+        "all lanes: the heaviest-first ties go to the newer track",
+        "if (best < 0 || tr->weight > t->tracks[best].weight) {",
+        "if (best < 0 || tr->weight >= t->tracks[best].weight) {",
+        tests="lanes",
+    ),
 ]
 
 PY = [

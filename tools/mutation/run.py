@@ -75,6 +75,15 @@ EXT_FLAGS = [
 # the later ones (collecting the whole group up front costs more than the fast stages).
 GROUPS = {
     "core": [["tests/core/test_boundaries.py"], ["tests/oracle"], ["tests/core"]],
+    # the lanes-in entry and the reported lanes: their oracle cases and unit tests first
+    "lanes": [
+        [
+            "tests/oracle/test_agreement.py::test_lanes_in_agrees_with_the_reference",
+            "tests/core/test_lanes_in.py",
+        ],
+        ["tests/oracle"],
+        ["tests/core"],
+    ],
     "ldw": [
         ["tests/ldw/test_rule_edges.py", "tests/ldw/test_rules.py", "tests/ldw/test_motion.py"]
     ],
@@ -200,10 +209,15 @@ def pytest_cmd(paths: list[str], old_suite: bool) -> list[str]:
     return cmd
 
 
+def _is_new(path: str) -> bool:
+    """A test path (a file, folder or node id) inside one of NEW_TESTS."""
+    return any(path == new or path.startswith((new + "/", new + "::")) for new in NEW_TESTS)
+
+
 def stages(group: str, old_suite: bool) -> list[list[str]]:
     out = []
     for stage in GROUPS[group]:
-        paths = [p for p in stage if not (old_suite and p in NEW_TESTS)]
+        paths = [p for p in stage if not (old_suite and _is_new(p))]
         if paths:
             out.append(paths)
     return out
