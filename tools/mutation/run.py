@@ -128,6 +128,7 @@ def prepare() -> tuple[dict[str, Path], list[Path]]:
     """Compile everything once; stage the packages; return the library objects and the rest."""
     core_c = ROOT / "pyroneld" / "_core.c"
     cython = Path(sys.executable).with_name("cython")
+    BUILD.mkdir(parents=True, exist_ok=True)  # cython writes into it
     if cython.exists():
         res = run(
             [
@@ -153,7 +154,6 @@ def prepare() -> tuple[dict[str, Path], list[Path]]:
         raise SetupError("neither cython nor pyroneld/_core.c: run `make venv` first")
     elif core_c.stat().st_mtime < (ROOT / "pyroneld" / "_core.pyx").stat().st_mtime:
         raise SetupError("pyroneld/_core.c is older than _core.pyx: run `make venv` first")
-    BUILD.mkdir(parents=True, exist_ok=True)
     ext_objs = [BUILD / "obj" / "_core.o", BUILD / "obj" / "_floor.o"]
     compile_c(core_c, ext_objs[0], EXT_FLAGS)
     compile_c(ROOT / "pyroneld" / "_floor.c", ext_objs[1], EXT_FLAGS)
