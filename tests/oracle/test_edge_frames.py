@@ -11,7 +11,7 @@ from __future__ import annotations
 import agreement
 import numpy as np
 import roneld_ref
-from test_agreement import TOL
+from test_agreement import TOL, TOL_LANES
 
 import pyroneld
 
@@ -47,3 +47,55 @@ def test_sigma_floor_of_the_refit() -> None:
     assert not out.mismatches, out.mismatches
     assert out.worst["line_px"] <= TOL["line_px"]
     assert out.worst["sigma_px"] <= TOL["sigma_px"]
+
+
+# ----------------------------------------------------------------------------- lanes in / out
+LW, LH = 1640, 590
+ROWS10 = np.linspace(300.0, 589.0, 10)  # ten rows, top to bottom
+
+
+def _line(x_bottom: float, slope: float, bend: bool = False) -> np.ndarray:
+    """Ten points of x = x_bottom + slope (y - (H - 1)); with ``bend`` the top three are
+    pushed left (40, 20, 8 px), which makes a curve (r^2 of all below r^2 of the rest)."""
+    x = x_bottom + slope * (ROWS10 - (LH - 1))
+    if bend:
+        x[:3] -= (40.0, 20.0, 8.0)
+    return np.c_[x, ROWS10]
+
+
+def test_reported_lane_weight_ties_go_to_the_older_track() -> None:
+    """Two far-left lanes 20 px apart (one marking: within W/20 = 82 px) with the same points
+    count and confidence weigh exactly the same; the heaviest-first pick takes the older
+    track (inserted first), and the other is its duplicate."""
+    a, b = _line(150.0, -1.6), _line(170.0, -1.6)
+    frame = ([a, b, _line(600.0, -0.9), _line(1040.0, 0.9)], [None] * 4, [None] * 4, [None] * 4)
+    cfg = pyroneld.TrackerConfig.preset("roneldv2")
+    exp = roneld_ref.Reference(cfg).update_lanes(frame[0], LW, LH)
+    da, db = exp.detections[0], exp.detections[1]
+    assert da.weight == db.weight  # the tie is exact: same points, confidence 1, no psi
+    assert roneld_ref.lane_distance(da.a, da.b, db.a, db.b, LH) < roneld_ref.REPORT_DUP_RATIO * LW
+    res = pyroneld.Tracker(config=cfg).update_lanes(frame[0], width=LW, height=LH)
+    far = [lane for lane in res.lanes if lane.slot == -2]
+    assert len(far) == 1 and far[0].track_id == 1  # lane a, the first inserted
+    out = agreement.run_lanes([frame], cfg, width=LW, height=LH, hints="none")
+    assert not out.mismatches, out.mismatches
+
+
+def test_far_lane_with_ten_points_is_drawn_as_a_curve_in_curve_mode() -> None:
+    """Four curve lanes of exactly ten points: after eight frames of two curve ego lanes the
+    history reaches 16 >= 15 and curve mode is on; a lane with more than 9 points is then
+    drawn as a curve, the reported far lanes as well as the ego lanes (ALGORITHM.md 6)."""
+    lanes = [_line(xb, s, bend=True) for xb, s in ((150, -1.6), (600, -0.9), (1040, 0.9))]
+    lanes.append(_line(1490.0, 1.6, bend=True))
+    frames = [(lanes, [None] * 4, [None] * 4, [None] * 4)] * 9
+    cfg = pyroneld.TrackerConfig.preset("roneldv2")
+    tracker = pyroneld.Tracker(config=cfg)
+    for lanes_, *_ in frames:
+        res = tracker.update_lanes(lanes_, width=LW, height=LH)
+    assert res.curve_mode
+    far = [lane for lane in res.lanes if abs(lane.slot) == 2]
+    assert len(far) == 2
+    assert all(lane.n_points == 10 and lane.is_curve and lane.drawn_as_curve for lane in far)
+    out = agreement.run_lanes(frames, cfg, width=LW, height=LH, hints="none")
+    assert not out.mismatches, out.mismatches
+    assert out.worst["line_px"] <= TOL_LANES["line_px"]
