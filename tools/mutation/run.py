@@ -79,6 +79,7 @@ GROUPS = {
     "lanes": [
         [
             "tests/oracle/test_agreement.py::test_lanes_in_agrees_with_the_reference",
+            "tests/oracle/test_edge_frames.py",
             "tests/core/test_lanes_in.py",
         ],
         ["tests/oracle"],
