@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import pyroneld
+from pyroneld import stages
 
 H, W = 200, 320  # block height H / 20 = 10 rows, so points are 11 rows apart
 STEP = 11
@@ -141,6 +142,22 @@ def test_a_walk_that_reaches_the_limit_records_the_limit() -> None:
     assert _vertical_ridge_sigma(25.0, search_limit_ratio=1.0 / 64.0) == pytest.approx(
         15.0, abs=1e-3
     )
+
+
+@pytest.mark.parametrize("nx", [1.0, -1.0])
+def test_the_hill_climb_stops_at_the_search_limit(nx: float) -> None:
+    """Spec 2.5: the point moves to a higher sample only within the search limit of where it
+    was. On a ramp rising to the right (50 + 2x, peak at the map edge x = 99) a point at
+    x = 20 with limit 10 climbs to x = 30 and stops there, whichever way the normal points;
+    both sides then reach the limit (sigma = 10)."""
+    maps = np.zeros((1, 20, 100), np.uint8)
+    maps[0] = (50 + 2 * np.arange(100)).astype(np.uint8)[None, :]
+    x, y, conf, sigma = stages.point_sigma(
+        maps, 0, 20.0, 10.0, nx, 0.0, 10.0, move=True, subpixel=False
+    )
+    assert (x, y) == (30.0, 10.0)
+    assert conf == pytest.approx(110.0 / 255.0, abs=1e-6)
+    assert sigma == pytest.approx(10.0, abs=1e-6)
 
 
 # ---------------------------------------------------------------------------- 2.6
