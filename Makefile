@@ -114,8 +114,9 @@ HAVE_CMAKE := command -v cmake >/dev/null && command -v pkg-config >/dev/null \
 
 # The suite runs on every core (pytest-xdist); a test file stays on one worker, so its
 # module fixtures (the synthetic drives, the VM) are built once; the longest files start first
-# (tests/conftest.py) and the ten slowest tests are listed. PYTEST_PARALLEL= runs it serially.
-PYTEST_PARALLEL ?= -n auto --dist loadfile --durations=10
+# (tests/conftest.py) and the ten slowest tests are listed. The VM runner's own tests
+# (vm_harness: four VM boots) are left to `make test-vcan`. PYTEST_PARALLEL= runs it all serially.
+PYTEST_PARALLEL ?= -n auto --dist loadfile --durations=10 -m "not vm_harness"
 
 # The README's test command: every test and every check of the project's promises. The
 # suite first, then the other checks side by side on every core (TEST_JOBS; each writes its

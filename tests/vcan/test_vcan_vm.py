@@ -105,7 +105,16 @@ SCENARIOS = [
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("scenario", SCENARIOS, ids=lambda s: s.name)
+#: The stand-in sender is a check of the harness (the LDW demo's run proves the product's
+#: path), so like the runner's own tests below it runs in ``make test-vcan``, not ``make test``.
+@pytest.mark.parametrize(
+    "scenario",
+    [
+        pytest.param(s, marks=pytest.mark.vm_harness) if s.name == "can_sender" else s
+        for s in SCENARIOS
+    ],
+    ids=lambda s: s.name,
+)
 def test_frames_cross_a_real_vcan0(
     vm_available: None, run_dir: Path, scenario: BusScenario
 ) -> None:
@@ -129,6 +138,7 @@ def test_frames_cross_a_real_vcan0(
 
 
 @pytest.mark.slow
+@pytest.mark.vm_harness
 def test_command_status_and_output_come_back(vm_available: None, run_dir: Path) -> None:
     run = run_in_vm(["/bin/sh", "-c", "echo to-stdout; echo to-stderr >&2; exit 3"], run_dir)
     assert run.result.error is None, run.problem()
@@ -140,6 +150,7 @@ def test_command_status_and_output_come_back(vm_available: None, run_dir: Path) 
 
 
 @pytest.mark.slow
+@pytest.mark.vm_harness
 def test_a_command_that_hangs_is_stopped_and_reported(vm_available: None, run_dir: Path) -> None:
     run = run_in_vm(["/bin/sleep", "600"], run_dir, timeouts=Timeouts(command_s=2.0))
     assert run.result.command_timed_out
@@ -149,6 +160,7 @@ def test_a_command_that_hangs_is_stopped_and_reported(vm_available: None, run_di
 
 
 @pytest.mark.slow
+@pytest.mark.vm_harness
 def test_a_guest_that_does_not_power_off_fails_with_its_console_log(
     vm_available: None, run_dir: Path
 ) -> None:
