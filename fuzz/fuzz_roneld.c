@@ -176,32 +176,50 @@ static void fuzz_config(const uint8_t *h, roneld_config_t *cfg)
 }
 
 /* Fill the buffer for frame `f`: bytes, or floats by the encoding of header byte 15. */
+/* Copy `count` elements of `elem` bytes from the cyclic sequence `tile` (tile_len elements),
+ * starting at element `start`, with memcpy: a loop per element would be instrumented by
+ * -fsanitize=fuzzer's comparison tracing and made the harness, not the library, 85-90 % of a
+ * run. */
+static void fuzz_tile_copy(uint8_t *dst, size_t count, const uint8_t *tile, size_t tile_len,
+                           size_t elem, size_t start)
+{
+    size_t pos = start % tile_len;
+    while (count > 0U) {
+        const size_t run = (tile_len - pos < count) ? tile_len - pos : count;
+        memcpy(dst, tile + pos * elem, run * elem);
+        dst += run * elem;
+        count -= run;
+        pos = 0U;
+    }
+}
+
+/* The map content: the body tiled over the buffer from `shift` (element i is what
+ * fuzz_byte(in, i + shift) gives, or for raw bit patterns the four bytes from 4 i + shift). */
 static void fuzz_fill(const fuzz_input_t *in, void *buf, size_t length, roneld_dtype_t dtype,
                       uint32_t f)
 {
     const size_t shift = (size_t)f * 7U; /* frames differ a little */
-    if (dtype == RONELD_DTYPE_U8) {
-        uint8_t *b = buf;
-        for (size_t i = 0U; i < length; i++) {
-            b[i] = fuzz_byte(in, i + shift);
-        }
+    const size_t elem = (dtype == RONELD_DTYPE_U8) ? 1U : sizeof(float);
+    if (in->body_len == 0U) {
+        memset(buf, 0, length * elem); /* all bytes zero: 0 and 0.0f */
         return;
     }
-    float *v = buf;
     const uint8_t enc = in->head[15];
-    for (size_t i = 0U; i < length; i++) {
-        if ((enc & 3U) == 1U) { /* raw bit patterns: NaN, infinities, negatives, huge */
-            uint32_t bits = (uint32_t)fuzz_byte(in, 4U * i + shift) |
-                            ((uint32_t)fuzz_byte(in, 4U * i + 1U + shift) << 8) |
-                            ((uint32_t)fuzz_byte(in, 4U * i + 2U + shift) << 16) |
-                            ((uint32_t)fuzz_byte(in, 4U * i + 3U + shift) << 24);
-            memcpy(&v[i], &bits, sizeof(bits));
-        } else {
-            v[i] = (float)fuzz_byte(in, i + shift) / 255.0f;
+    if ((dtype == RONELD_DTYPE_U8) || ((enc & 3U) == 1U)) {
+        /* u8, or raw float bit patterns (NaN, infinities, negatives, huge), little-endian */
+        fuzz_tile_copy(buf, length * elem, in->body, in->body_len, 1U, shift);
+    } else {
+        float *scaled = malloc(in->body_len * sizeof(float));
+        FUZZ_CHECK(scaled != NULL);
+        for (size_t i = 0U; i < in->body_len; i++) {
+            scaled[i] = (float)in->body[i] / 255.0f;
         }
+        fuzz_tile_copy(buf, length, (const uint8_t *)scaled, in->body_len, sizeof(float), shift);
+        free(scaled);
     }
-    if (((enc & 3U) == 2U) && (length > 0U)) { /* one special value */
-        static const float special[4] = {NAN, INFINITY, -0.25f, 1.0009766f};
+    float *v = buf;
+    if ((dtype != RONELD_DTYPE_U8) && ((enc & 3U) == 2U) && (length > 0U)) {
+        static const float special[4] = {NAN, INFINITY, -0.25f, 1.0009766f}; /* one special */
         v[(size_t)(enc >> 2) % length] = special[(enc >> 6) & 3U];
     }
 }
