@@ -83,8 +83,8 @@ def point_sigma(maps, uint32_t map, float x, float y, float nx, float ny, float 
                 bint move=True, bint subpixel=True, bint rows=False, str layout="chw"):
     """Spec 2.5: variance walk of one point; returns (x, y, confidence, sigma).
 
-    ``rows``: walk along the point's row (the library's default inside the
-    tracker, TrackerConfig.use_row_walk) instead of along the normal (nx, ny).
+    ``rows``: walk along the point's row (TrackerConfig.use_row_walk, off by default:
+    the paper walks along the normal) instead of along the normal (nx, ny).
     """
     cdef _Maps mp = _make_maps(maps, layout)
     cdef roneld_point_t p

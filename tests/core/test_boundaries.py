@@ -160,6 +160,52 @@ def test_the_hill_climb_stops_at_the_search_limit(nx: float) -> None:
     assert sigma == pytest.approx(10.0, abs=1e-6)
 
 
+def test_points_stay_ordered_by_row_after_the_walk_moves_one_past_others() -> None:
+    """Spec 2.5 with the paper's walk along the normal (use_row_walk False, the default):
+    a point's move changes its row, and the lane keeps its points ordered top to bottom,
+    its extent their first and last rows.
+
+    H = 60: blocks of 3 rows, a point every 4 rows on the line x = 200 + y (a = 1, so the
+    normal is (1, -1) / sqrt 2); W = 640: search limit W / 32 = 20 px. Rows 4, 16 and 28 are
+    shifted 2 px so that outlier removal (int(0.2 * 11) + 1 = 3 points) drops those and keeps
+    the bottom point (240, 40) on the line. That point is dim (0.5), and a ramp rising from it
+    along the normal (0.5 + 0.02 u, u <= 21 px, still below the ridge's 0.95 so it never
+    changes a row maximum) makes it climb to the limit: 20 px along the normal is 14.1 rows
+    up, to row 25.9 (26.2 after the sub-pixel step of at most half a sample), past the points
+    of rows 36 and 32."""
+    h, w = 60, 640
+    yy, xx = np.mgrid[0:h, 0:w].astype(np.float64)
+    centre = 200.0 + yy
+    centre[[4, 16, 28]] += 2.0
+    img = 0.95 * np.exp(-0.5 * ((xx - centre) / 2.0) ** 2)
+    img[41:] = 0.0
+    img[40] *= 0.5 / 0.95
+    u = ((xx - 240.0) - (yy - 40.0)) / math.sqrt(2.0)
+    v = ((xx - 240.0) + (yy - 40.0)) / math.sqrt(2.0)
+    on = (u > 0.0) & (u <= 21.0) & (np.abs(v) <= 1.5) & (yy < 40.0)
+    img[on] = np.maximum(img[on], 0.5 + 0.02 * u[on])
+    maps = np.round(img * 255.0).astype(np.uint8)[None]
+    _, raw = stages.threshold(maps)
+    pts = stages.extract_points(maps, 0, raw)
+    assert pts[:, 1].tolist() == [float(4 * i) for i in range(11)]
+    assert tuple(pts[-1, :2]) == (240.0, 40.0)
+    cfg = pyroneld.TrackerConfig.preset("roneldv2")
+    assert cfg.use_row_walk is False and cfg.use_variance
+    lane = stages.lane_build(maps, 0, raw, cfg)
+    assert lane is not None
+    rows = track_rows(lane)
+    assert rows == sorted(rows)
+    moved = [i for i, y in enumerate(rows) if y != int(y)]
+    assert len(moved) == 1
+    (mx, my) = lane.points[moved[0], :2]
+    limit_row = 40.0 - 20.0 / math.sqrt(2.0)
+    assert limit_row - 1e-3 <= my <= limit_row + 0.5 / math.sqrt(2.0) + 1e-3
+    assert mx == pytest.approx(240.0 + (40.0 - my), abs=1e-3)  # along the normal
+    assert [y for y in rows if y > my] == [32.0, 36.0]
+    assert lane.top_y == rows[0] == 0.0
+    assert lane.bottom_y == rows[-1] == 36.0
+
+
 # ---------------------------------------------------------------------------- 2.6
 def _slanted(maps, m, shift, sigma):
     return ridge(maps, m, lambda y: 60.0 + shift + 0.5 * (H - 1 - y), sigma)
