@@ -39,9 +39,13 @@
 #define FUZZ_SMALL_H    48U /* usual heights 1..48: fast, still >= 20 rows for the stride */
 #define FUZZ_SMALL_W    96U /* usual widths 1..96 */
 #define FUZZ_MAX_FRAMES 4U
-#define FUZZ_MAX_PAD    3U /* extra elements per row / map in padded layouts */
-#define FUZZ_HALF_PI    1.57079637f
-#define FUZZ_ANGLE_TOL  1e-5f
+/* Frames of a map at a limit (height > FUZZ_SMALL_H or width > FUZZ_SMALL_W): such inputs
+ * were a sixth of a grown corpus but four fifths of its map elements; the tracking across
+ * frames is the same code at any size, so two frames of them suffice. */
+#define FUZZ_MAX_FRAMES_LARGE 2U
+#define FUZZ_MAX_PAD          3U /* extra elements per row / map in padded layouts */
+#define FUZZ_HALF_PI          1.57079637f
+#define FUZZ_ANGLE_TOL        1e-5f
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -485,7 +489,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         free(buf);
         return 0;
     }
-    const uint32_t frames = 1U + h[14] % FUZZ_MAX_FRAMES;
+    const int large = (height > FUZZ_SMALL_H) || (width > FUZZ_SMALL_W);
+    const uint32_t frames = 1U + h[14] % (large ? FUZZ_MAX_FRAMES_LARGE : FUZZ_MAX_FRAMES);
     uint32_t ok_frames = 0U;
     uint32_t last_ok = 0U;
     for (uint32_t f = 0U; f < frames; f++) {
