@@ -149,7 +149,9 @@ static void fuzz_layout(const uint8_t *h, roneld_maps_t *m, uint32_t k, uint32_t
 
 static void fuzz_config(const uint8_t *h, roneld_config_t *cfg)
 {
-    (void)roneld_config_default(cfg, (roneld_preset_t)(h[9] & 1U));
+    /* the three presets: roneldv2, roneld, robust */
+    const uint32_t preset = ((h[9] & 1U) | ((h[14] >> 1) & 2U)) % 3U;
+    FUZZ_CHECK(roneld_config_default(cfg, (roneld_preset_t)preset) == RONELD_OK);
     if (h[9] & 0x02U) {
         cfg->alpha = (float)(h[10] % 101U) / 100.0f; /* 0 is invalid */
     }
@@ -176,6 +178,11 @@ static void fuzz_config(const uint8_t *h, roneld_config_t *cfg)
     if (h[9] & 0x40U) {
         cfg->search_limit_ratio = (float)(h[10] + 1U) / 256.0f;
         cfg->weight_floor = (float)(h[11] + 1U) / 256.0f;
+    }
+    if (h[9] & 0x80U) { /* the robust preset's knobs on any preset; 2 is an invalid flag */
+        cfg->use_own_top = (uint8_t)((h[14] >> 3) % 3U);
+        cfg->use_bias_correction = (uint8_t)((h[14] >> 5) & 1U);
+        cfg->coast_limit = (uint8_t)(h[14] >> 6);
     }
 }
 

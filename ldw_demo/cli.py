@@ -140,7 +140,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--preset",
-        choices=("roneldv2", "roneld"),
+        choices=("roneldv2", "roneld", "robust"),
         default="roneldv2",
         help="tracker preset (default %(default)s)",
     )

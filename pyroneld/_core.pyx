@@ -26,6 +26,7 @@ MAX_TRACKS = RONELD_MAX_TRACKS
 TRACKER_SIZE = sizeof(roneld_tracker_t)
 PRESET_RONELDV2 = RONELD_PRESET_RONELDV2
 PRESET_RONELD = RONELD_PRESET_RONELD
+PRESET_ROBUST = RONELD_PRESET_ROBUST
 POLYLINE_ROW_STEP = RONELD_POLYLINE_ROW_STEP
 #: Most points Lane.polyline() returns (a row every 1/64 px of the tallest map).
 POLYLINE_MAX_POINTS = 64 * RONELD_MAX_HEIGHT + 3
@@ -97,6 +98,9 @@ cdef dict _config_to_dict(const roneld_config_t *c):
         "use_sigma_match": bool(c.use_sigma_match),
         "use_merge": bool(c.use_merge),
         "use_row_walk": bool(c.use_row_walk),
+        "use_own_top": bool(c.use_own_top),
+        "use_bias_correction": bool(c.use_bias_correction),
+        "coast_limit": int(c.coast_limit),
         "ego_maps": (None if c.ego_left_map == RONELD_NO_MAP else int(c.ego_left_map),
                      None if c.ego_right_map == RONELD_NO_MAP else int(c.ego_right_map)),
         "cache_capacity": int(c.cache_capacity),
@@ -130,6 +134,8 @@ cdef int _config_from_dict(dict d, roneld_config_t *c) except -1:
     c.use_sigma_match = _u8_field(d["use_sigma_match"])
     c.use_merge = _u8_field(d["use_merge"])
     c.use_row_walk = _u8_field(d["use_row_walk"])
+    c.use_own_top = _u8_field(d["use_own_top"])
+    c.use_bias_correction = _u8_field(d["use_bias_correction"])
     ego = tuple(d["ego_maps"])
     if len(ego) != 2:
         raise errors.ConfigError(f"ego_maps must be a pair (left, right); got {ego!r}",
@@ -138,6 +144,11 @@ cdef int _config_from_dict(dict d, roneld_config_t *c) except -1:
     c.ego_right_map = _u8_field(ego[1])
     cap = int(d["cache_capacity"])
     c.cache_capacity = cap if 0 <= cap <= 255 else 0
+    coast = int(d["coast_limit"])
+    if not 0 <= coast <= 255:
+        raise errors.ConfigError(f"coast_limit must be 0..255 frames; got {coast}",
+                                 Status.ERR_CONFIG)
+    c.coast_limit = coast
     return 0
 
 

@@ -58,6 +58,7 @@ cdef extern from "roneld.h" nogil:
     ctypedef enum roneld_preset_t:
         RONELD_PRESET_RONELDV2
         RONELD_PRESET_RONELD
+        RONELD_PRESET_ROBUST
 
     ctypedef enum roneld_weighting_t:
         RONELD_WEIGHTING_EWMA
@@ -81,6 +82,9 @@ cdef extern from "roneld.h" nogil:
         uint8_t ego_right_map
         uint8_t cache_capacity
         uint8_t use_row_walk
+        uint8_t use_own_top
+        uint8_t use_bias_correction
+        uint8_t coast_limit
 
     roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t preset)
     roneld_status_t roneld_config_check(const roneld_config_t *cfg)

@@ -157,7 +157,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument(
         "--methods",
         default=DEFAULT_METHODS,
-        help="comma-separated among original, roneld, roneldv2 (default: %(default)s)",
+        help="comma-separated among original, roneld, roneldv2, robust (default: %(default)s)",
     )
     ev.add_argument(
         "--ablate",

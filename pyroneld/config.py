@@ -24,10 +24,15 @@ Layout = Literal["chw", "hwc"]
 DType = Literal["uint8", "float32"]
 #: What happened to a lane in a frame (spec 2.7, ``stages.weight_next``).
 WeightEvent = Literal["new", "matched", "unseen"]
-#: The tracker presets: the papers' defaults of RONELDv2 and of RONELD.
-Preset = Literal["roneldv2", "roneld"]
+#: The tracker presets: the papers' defaults of RONELDv2 and of RONELD, and "robust" (RONELDv2
+#: with the project's fixes, docs/ALGORITHM.md section 7).
+Preset = Literal["roneldv2", "roneld", "robust"]
 
-PRESETS: dict[str, int] = {"roneldv2": _core.PRESET_RONELDV2, "roneld": _core.PRESET_RONELD}
+PRESETS: dict[str, int] = {
+    "roneldv2": _core.PRESET_RONELDV2,
+    "roneld": _core.PRESET_RONELD,
+    "robust": _core.PRESET_ROBUST,
+}
 
 # Human-readable ranges for error messages (the C check is the authority).
 _RANGES: dict[str, str] = {
@@ -42,8 +47,17 @@ _RANGES: dict[str, str] = {
     "weighting": "'ewma' or 'linear'",
     "ego_maps": f"pairs of map indices 0..{_core.MAX_MAPS - 1} or None",
     "cache_capacity": f"1..{_core.MAX_TRACKS} (RONELD_MAX_TRACKS)",
+    "coast_limit": "0 (none) or 1..255 frames",
 }
-_FLAGS = ("use_variance", "use_subpixel", "use_sigma_match", "use_merge", "use_row_walk")
+_FLAGS = (
+    "use_variance",
+    "use_subpixel",
+    "use_sigma_match",
+    "use_merge",
+    "use_row_walk",
+    "use_own_top",
+    "use_bias_correction",
+)
 for _flag in _FLAGS:
     _RANGES[_flag] = "True or False"
 _REALS = (
@@ -56,7 +70,7 @@ _REALS = (
     "ego_psi",
     "search_limit_ratio",
 )
-_FIELD_NAMES = (*_REALS, "weighting", *_FLAGS, "ego_maps", "cache_capacity")
+_FIELD_NAMES = (*_REALS, "weighting", *_FLAGS, "ego_maps", "cache_capacity", "coast_limit")
 
 
 def _is_int(value: Any) -> bool:
@@ -73,7 +87,7 @@ def _type_error(name: str, value: Any) -> str | None:
         return None
     if name == "weighting":
         return None if isinstance(value, str) else "must be a string"
-    if name == "cache_capacity":
+    if name in ("cache_capacity", "coast_limit"):
         return None if _is_int(value) else "must be an int"
     if name == "ego_maps":
         if not isinstance(value, (tuple, list)) or len(value) != 2:
@@ -106,6 +120,12 @@ class TrackerConfig:
     use_merge : merge matched lanes' (r, theta) (RONELDv2).
     use_row_walk : walk along rows in the variance step (libroneld's decision; False: along
         the lane's normal, the paper's exact method).
+    use_own_top : draw a straight ego lane up to its own top point, not the higher of the two
+        lanes' tops (robust preset; docs/ALGORITHM.md 7.1).
+    use_bias_correction : select ego lanes by EWMA weights divided by 1 - (1 - alpha)^n, n the
+        frames a track was seen (robust preset; docs/ALGORITHM.md 7.2).
+    coast_limit : 0, or frames N after which an unseen track is no longer selected as an ego
+        lane (1: seen tracks only; docs/ALGORITHM.md 7.3).
     ego_maps : (ego-left, ego-right) map indices, or None for "no map".
     cache_capacity : tracked lanes kept.
     """
@@ -126,10 +146,13 @@ class TrackerConfig:
     use_row_walk: bool
     ego_maps: tuple[int | None, int | None]
     cache_capacity: int
+    use_own_top: bool = False
+    use_bias_correction: bool = False
+    coast_limit: int = 0
 
     @classmethod
     def preset(cls, name: Preset = "roneldv2") -> TrackerConfig:
-        """The documented defaults of a preset: ``"roneldv2"`` or ``"roneld"``."""
+        """The documented defaults of a preset: ``"roneldv2"``, ``"roneld"`` or ``"robust"``."""
         key = name.lower() if isinstance(name, str) else name
         if key not in PRESETS:
             raise ConfigError(f"unknown preset {name!r}; choose one of {sorted(PRESETS)}")

@@ -191,7 +191,7 @@ class MethodRunner:
 
 
 def parse_methods(text: str) -> list[MethodSpec]:
-    """Parse ``--methods``: comma-separated names among ``original``, ``roneld``, ``roneldv2``.
+    """Parse ``--methods``: comma-separated names among ``original`` and the presets.
 
     Raises
     ------

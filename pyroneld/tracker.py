@@ -22,9 +22,10 @@ class Tracker(_TrackerCore):
 
     Parameters
     ----------
-    preset : {"roneldv2", "roneld"}
+    preset : {"roneldv2", "roneld", "robust"}
         RONELDv2 (sigma-weighted fit, k-sigma matching, EWMA weights, lane
-        merging) or RONELD (confidence fit, W/200 matching, linear weights).
+        merging), RONELD (confidence fit, W/200 matching, linear weights), or
+        "robust": RONELDv2 with the project's fixes (docs/ALGORITHM.md section 7).
     config : TrackerConfig, optional
         A full configuration instead of a preset.
     **knobs

@@ -129,7 +129,8 @@ roneld_status_t roneld_maps_check(const roneld_maps_t *maps);
 
 typedef enum roneld_preset_e {
     RONELD_PRESET_RONELDV2 = 0, /* sigma fit, k-sigma matching, EWMA weights, merging */
-    RONELD_PRESET_RONELD = 1    /* confidence fit, W/200 matching, linear weights */
+    RONELD_PRESET_RONELD = 1,   /* confidence fit, W/200 matching, linear weights */
+    RONELD_PRESET_ROBUST = 2    /* RONELDv2 and the project's fixes (docs/ALGORITHM.md 7) */
 } roneld_preset_t;
 
 typedef enum roneld_weighting_e {
@@ -163,7 +164,13 @@ typedef struct roneld_config_s {
     uint8_t cache_capacity;   /* tracked lanes kept, 1..RONELD_MAX_TRACKS; RONELD_MAX_TRACKS */
     uint8_t use_row_walk;     /* 1: variance walk along rows (option, docs/ALGORITHM.md 2.5); */
                               /* 0: along the normal, the paper's method; 0 */
-    uint8_t reserved_[3];
+    /* The robust preset's fixes (docs/ALGORITHM.md 7); 0 in the papers' presets. */
+    uint8_t use_own_top;      /* 1: a straight ego lane is drawn up to its own top point, */
+                              /* not the higher of the two lanes' tops (spec 2.12); 0 */
+    uint8_t use_bias_correction; /* 1: ego selection compares EWMA weights divided by */
+                                 /* 1 - (1 - alpha)^n, n the frames a track was seen; 0 */
+    uint8_t coast_limit;         /* 0: an unseen track stays selectable (the papers); N in */
+                                 /* 1..255: not once unseen for N frames (1: seen only); 0 */
 } roneld_config_t;
 
 /*

@@ -16,6 +16,8 @@
 /* Upper bounds of the check (sanity limits, not from the papers). */
 #define RONELD_MATCH_SIGMA_MAX 100.0f
 #define RONELD_EGO_PSI_MAX     1000.0f
+/* The robust preset's coasting limit, frames (docs/ALGORITHM.md 7, measured there). */
+#define ROBUST_COAST_LIMIT 0U
 /* CULane-trained models: maps far-left, ego-left, ego-right, far-right. */
 #define RONELD_EGO_LEFT_DEFAULT  1U
 #define RONELD_EGO_RIGHT_DEFAULT 2U
@@ -25,7 +27,8 @@ roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t pres
     if (cfg == NULL) {
         return RONELD_ERR_NULL;
     }
-    if (preset != RONELD_PRESET_RONELDV2 && preset != RONELD_PRESET_RONELD) {
+    if (preset != RONELD_PRESET_RONELDV2 && preset != RONELD_PRESET_RONELD &&
+        preset != RONELD_PRESET_ROBUST) {
         return RONELD_ERR_CONFIG;
     }
     cfg->alpha = RONELD_ALPHA_DEFAULT;
@@ -41,10 +44,15 @@ roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t pres
     cfg->cache_capacity = (uint8_t)RONELD_MAX_TRACKS;
     cfg->use_subpixel = 1U;
     cfg->use_row_walk = 0U; /* the paper's walk along the normal (docs/ALGORITHM.md) */
-    cfg->reserved_[0] = 0U;
-    cfg->reserved_[1] = 0U;
-    cfg->reserved_[2] = 0U;
-    if (preset == RONELD_PRESET_RONELDV2) {
+    cfg->use_own_top = 0U;
+    cfg->use_bias_correction = 0U;
+    cfg->coast_limit = 0U;
+    if (preset == RONELD_PRESET_ROBUST) {
+        cfg->use_own_top = 1U;
+        cfg->use_bias_correction = 1U;
+        cfg->coast_limit = ROBUST_COAST_LIMIT;
+    }
+    if (preset != RONELD_PRESET_RONELD) {
         cfg->weighting = (uint8_t)RONELD_WEIGHTING_EWMA;
         cfg->use_variance = 1U;
         cfg->use_sigma_match = 1U;
@@ -87,7 +95,8 @@ roneld_status_t roneld_config_check(const roneld_config_t *cfg)
           cfg->weighting == (uint8_t)RONELD_WEIGHTING_LINEAR;
     ok &= config_flag(cfg->use_variance) && config_flag(cfg->use_subpixel);
     ok &= config_flag(cfg->use_sigma_match) && config_flag(cfg->use_merge);
-    ok &= config_flag(cfg->use_row_walk);
+    ok &= config_flag(cfg->use_row_walk) && config_flag(cfg->use_own_top);
+    ok &= config_flag(cfg->use_bias_correction);
     ok &= cfg->ego_left_map < RONELD_MAX_MAPS || cfg->ego_left_map == RONELD_NO_MAP;
     ok &= cfg->ego_right_map < RONELD_MAX_MAPS || cfg->ego_right_map == RONELD_NO_MAP;
     ok &= cfg->cache_capacity >= 1U && cfg->cache_capacity <= RONELD_MAX_TRACKS;

@@ -1,6 +1,7 @@
 /*
  * roneld_output.c - spec 2.12: the drawn extent of the selected lanes (from
- * the bottom row up to the higher of their top points, or the horizon), the
+ * the bottom row up to the higher of their top points, or the horizon; with
+ * use_own_top each up to its own top point), the
  * curve drawing in curve mode, and sampling a lane's drawn polyline for the
  * caller (a straight line, or the monotone cubic PCHIP curve through its
  * points, as scipy.interpolate.PchipInterpolator defines it).
@@ -17,13 +18,16 @@ float roneld_output_horizon_unchecked(const roneld_config_t *cfg, float height)
 void roneld_output_lanes(const roneld_tracker_t *t, float height, int left, int right,
                          roneld_result_t *result)
 {
-    float top = roneld_output_horizon_unchecked(&t->cfg, height);
+    const float horizon = roneld_output_horizon_unchecked(&t->cfg, height);
+    float top = horizon;
+    float own_top[2] = {horizon, horizon};
     int sel[2];
     sel[RONELD_SIDE_LEFT] = left;
     sel[RONELD_SIDE_RIGHT] = right;
     for (uint32_t s = 0U; s < 2U; ++s) {
         if (sel[s] >= 0) {
             float y = roneld_unq16(t->tracks[sel[s]].pts[0].y_q4, RONELD_Q_POS);
+            own_top[s] = y < horizon ? y : horizon;
             top = y < top ? y : top;
         }
     }
@@ -40,7 +44,10 @@ void roneld_output_lanes(const roneld_tracker_t *t, float height, int left, int 
             lane->drawn_as_curve = 1U;
         } else {
             lane->drawn_as_curve = 0U;
-            lane->top_y = top;
+            /* the shared top (spec 2.12), or with use_own_top the lane's own
+             * (docs/ALGORITHM.md 7: the lane whose marking ends lower is not
+             * drawn past it) */
+            lane->top_y = t->cfg.use_own_top ? own_top[s] : top;
             lane->bottom_y = height - 1.0f;
         }
     }

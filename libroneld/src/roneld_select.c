@@ -2,6 +2,8 @@
  * roneld_select.c - spec 2.10 and 2.11: choosing the ego-left and ego-right
  * lanes among all tracked lanes (highest weight first, seen this frame or
  * carried), and the curve-mode vote over the last 10 frames with hysteresis.
+ * The robust preset's options (docs/ALGORITHM.md 7): bias-corrected weights
+ * and a coasting limit.
  */
 #include "roneld_internal.h"
 
@@ -25,16 +27,42 @@ static int select_fits(const roneld_track_t *tr, int side, float height, float c
     return x_bottom > centre && (curve_mode || top_x <= bottom_x);
 }
 
+/* The weight a track is selected by: its tracking weight or, with
+ * use_bias_correction and EWMA weights, that weight divided by
+ * 1 - (1 - alpha)^n for a track seen n times (the bias correction of Adam's
+ * moment estimates): an EWMA started at 0 underweights a young track, so a
+ * fresh detection at alpha * w would lose to a track unseen for a frame. */
+static float select_weight(const roneld_config_t *cfg, const roneld_track_t *tr)
+{
+    if (!cfg->use_bias_correction || cfg->weighting != (uint8_t)RONELD_WEIGHTING_EWMA) {
+        return tr->weight;
+    }
+    float debias = 1.0f - powf(1.0f - cfg->alpha, (float)tr->frames);
+    return debias > 0.0f ? tr->weight / debias : tr->weight;
+}
+
+/* 1 if the coasting limit (0: none) still lets an unseen track be selected. */
+static int select_coasting_ok(const roneld_config_t *cfg, const roneld_track_t *tr)
+{
+    return cfg->coast_limit == 0U || tr->unseen < cfg->coast_limit;
+}
+
 /* Highest-weight fitting track (ties: lower index, the older track), or -1. */
 static int select_side(const roneld_tracker_t *t, int side, float height, float centre,
                        uint8_t curve_mode)
 {
     int best = -1;
+    float best_w = 0.0f;
     for (uint32_t j = 0U; j < t->n_tracks; ++j) {
         const roneld_track_t *tr = &t->tracks[j];
-        if (select_fits(tr, side, height, centre, curve_mode) &&
-            (best < 0 || tr->weight > t->tracks[best].weight)) {
+        if (!select_fits(tr, side, height, centre, curve_mode) ||
+            !select_coasting_ok(&t->cfg, tr)) {
+            continue;
+        }
+        float w = select_weight(&t->cfg, tr);
+        if (best < 0 || w > best_w) {
             best = (int)j;
+            best_w = w;
         }
     }
     return best;

@@ -104,9 +104,9 @@ def run(
         else:
             for q, (lt, rt) in enumerate(zip(tracks, exp.tracks, strict=True)):
                 _lane_diff(out, f"frame {f} track {q}", lt, rt, h)
-        for side, lv, rv, drawn in (
-            ("left", res.left, exp.left, exp.drawn_as_curve[0]),
-            ("right", res.right, exp.right, exp.drawn_as_curve[1]),
+        for side, lv, rv, drawn, top in (
+            ("left", res.left, exp.left, exp.drawn_as_curve[0], exp.top_y[0]),
+            ("right", res.right, exp.right, exp.drawn_as_curve[1], exp.top_y[1]),
         ):
             if (lv is None) != (rv is None):
                 out.mismatches.append(
@@ -122,7 +122,7 @@ def run(
                 )
                 continue
             if not drawn:
-                out.note("top_px", abs(lv.top_y - exp.top_y))
+                out.note("top_px", abs(lv.top_y - top))
         _all_lanes_diff(out, f"frame {f}", res, exp, h)
         if len(out.mismatches) >= max_mismatches:
             break
@@ -282,6 +282,26 @@ GRID: tuple[Case, ...] = (
     ),
     _case("v2 psi=1, floor=1e-3", "roneldv2", "sample30 noisy", ego_psi=1.0, weight_floor=1e-3),
     _case("v2 limit=W/64", "roneldv2", "sample30 noisy", search_limit_ratio=1.0 / 64.0),
+    # the robust preset and each of its fixes alone (ALGORITHM.md 7)
+    _case("robust", "robust", ALL_DATA),
+    _case("v2 own top", "roneldv2", "sample30 curve change", use_own_top=True),
+    _case("v2 bias correction", "roneldv2", "sample30 change noisy", use_bias_correction=True),
+    _case(
+        "v2 bias correction alpha=0.25",
+        "roneldv2",
+        "sample30 noisy",
+        use_bias_correction=True,
+        alpha=0.25,
+    ),
+    _case("v2 coast 1", "roneldv2", "sample30 noisy", coast_limit=1),
+    _case("v2 coast 3", "roneldv2", "sample30 change noisy", coast_limit=3),
+    _case(
+        "roneld + bias correction, coast 2",
+        "roneld",
+        "sample30 noisy",
+        use_bias_correction=True,
+        coast_limit=2,
+    ),
 )
 
 
@@ -374,6 +394,7 @@ LANE_GRID: tuple[LaneCase, ...] = (
         lane_ratio=0.4,
         center_ratio=0.45,
     ),
+    _lane_case("lanes robust", "robust", ["sample lanes", "det change noisy"], hints="none"),
 )
 
 

@@ -206,6 +206,7 @@ class Lane:
     track_id: int = 0
     frames_tracked: int = 0
     seen: bool = False
+    unseen: int = 0  # frames since the latest detection (ALGORITHM.md 7.3), saturating at 255
     # lanes in: how far this lane's two float decisions were from going the other way, the
     # gap (px) between the last kept and the first dropped outlier distance and |r^2 all -
     # r^2 without the top three| of the curve test (inf when not taken)
@@ -386,7 +387,7 @@ def report(
     h: int,
     w: int,
     cfg: Any,
-    ego_top: float | None,
+    ego_tops: tuple[float | None, float | None],
 ) -> list[Reported]:
     """The lanes reported this frame (ALGORITHM.md 6), left to right, with their slots."""
     centre = cfg.center_ratio * w
@@ -427,7 +428,7 @@ def report(
     for lane, slot in out:
         curve = bool(curve_mode and lane.n_points > MIN_CURVE)
         if lane is left or lane is right:
-            top = ego_top
+            top = ego_tops[0] if lane is left else ego_tops[1]
         else:  # up to its own top point, or the horizon row if that is higher
             top = min(float(lane.points[0, 1]), h * (1 - cfg.lane_ratio))
         reported.append(Reported(lane, slot, None if curve else top, curve))
@@ -440,7 +441,7 @@ class Output:
     left: Lane | None
     right: Lane | None
     curve_mode: bool
-    top_y: float | None
+    top_y: tuple[float | None, float | None]  # the drawn top row of each ego lane (2.12, 7.1)
     drawn_as_curve: tuple[bool, bool]
     threshold: int
     detections: list[Lane]
@@ -577,7 +578,9 @@ class Reference:
                 updated.append(new)
             else:
                 decayed = tr.weight / math.e if linear else (1 - alpha) * tr.weight
-                updated.append(replace(tr, weight=decayed, seen=False))
+                updated.append(
+                    replace(tr, weight=decayed, seen=False, unseen=min(255, tr.unseen + 1))
+                )
         # 2.9: drop below the floor, then insert the new lanes in map order.
         cache = [tr for tr in updated if tr.weight >= cfg.weight_floor]
         n_old = len(cache)
@@ -603,12 +606,22 @@ class Reference:
             cache.append(new)
         del n_old
         self.tracks = cache
-        # 2.10: ego lanes by weight (ties: the older track), with last frame's curve mode.
-        ranked = sorted(range(len(cache)), key=lambda q: -cache[q].weight)
+
+        # 2.10: ego lanes by weight (ties: the older track), with last frame's curve mode;
+        # 7.2: EWMA weights divided by 1 - (1 - alpha)^n, n the frames a track was seen;
+        # 7.3: a track unseen for coast_limit frames or more is not a candidate.
+        def select_weight(tr: Lane) -> float:
+            if not cfg.use_bias_correction or linear:
+                return tr.weight
+            return tr.weight / (1.0 - (1.0 - alpha) ** tr.frames_tracked)
+
+        ranked = sorted(range(len(cache)), key=lambda q: -select_weight(cache[q]))
         centre = cfg.center_ratio * w
         left = right = None
         for q in ranked:
             tr = cache[q]
+            if cfg.coast_limit and tr.unseen >= cfg.coast_limit:
+                continue
             bottom_x = tr.x_at(h - 1)
             top_px, bottom_px = tr.points[0, 0], tr.points[-1, 0]
             if left is None and bottom_x < centre and (self.curve_mode or top_px >= bottom_px):
@@ -623,9 +636,16 @@ class Reference:
             self.curve_mode = True
         elif total <= CURVE_OFF:
             self.curve_mode = False
-        # 2.12: the common top row of straight lanes.
+        # 2.12: the common top row of straight lanes (7.1: or each lane's own).
+        horizon = h * (1 - cfg.lane_ratio)
         tops = [lane.points[0, 1] for lane in (left, right) if lane is not None]
-        top_y = min([h * (1 - cfg.lane_ratio)] + tops) if tops else None
+        shared = min([horizon] + tops)
+        top_y = tuple(
+            None
+            if lane is None
+            else (min(horizon, lane.points[0, 1]) if cfg.use_own_top else shared)
+            for lane in (left, right)
+        )
         drawn = tuple(
             bool(self.curve_mode and lane is not None and lane.n_points > MIN_CURVE)
             for lane in (left, right)

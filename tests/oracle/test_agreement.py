@@ -140,7 +140,7 @@ def test_lanes_in_agrees_with_the_reference(case: LaneCase, data: str, request) 
 def test_lanes_in_grid_covers_the_entry() -> None:
     """Both presets; no, all and only the ego slot hints; with and without per-point
     confidences and sigmas; subsampled lanes (more than 20 points); the horizon of 6."""
-    assert {c.preset for c in LANE_GRID} == {"roneldv2", "roneld"}
+    assert {c.preset for c in LANE_GRID} == {"roneldv2", "roneld", "robust"}
     assert {c.hints for c in LANE_GRID} == set(agreement.HINTS)
     datas = {d for c in LANE_GRID for d in c.data}
     assert any(d.startswith("sample") for d in datas)
@@ -162,7 +162,10 @@ def test_the_grid_covers_the_issue_list() -> None:
     for name in ("use_merge", "use_variance", "use_subpixel"):
         assert (name, False) in knobs
     assert any(k == "cache_capacity" for k, _ in knobs)
-    assert {c.preset for c in GRID} == {"roneldv2", "roneld"}
+    assert {c.preset for c in GRID} == {"roneldv2", "roneld", "robust"}
+    for name in ("use_own_top", "use_bias_correction"):
+        assert (name, True) in knobs
+    assert {v for k, v in knobs if k == "coast_limit"} >= {1, 3}
     datas = {d for c in GRID for d in c.data}
     assert {"straight", "curve", "sample"} <= datas
 

@@ -18,14 +18,15 @@
 #define GEN_ARGS           7
 #define GEN_BYTES_PER_LINE 40U
 
-/* The runs the target replays: both presets on U8 CHW, v2 on F32 HWC, and v2
- * lanes-in with and without slot hints and confidences. */
+/* The runs the target replays: the three presets on U8 CHW, v2 on F32 HWC, and
+ * v2 lanes-in with and without slot hints and confidences. */
 static const golden_run_t gen_runs[] = {
     {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_U8, 0U, 0U},
     {(uint8_t)RONELD_PRESET_RONELD, (uint8_t)RONELD_DTYPE_U8, 0U, 0U},
     {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_F32, 1U, 0U},
     {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_U8, 0U, 1U},
     {(uint8_t)RONELD_PRESET_RONELDV2, (uint8_t)RONELD_DTYPE_U8, 0U, 2U},
+    {(uint8_t)RONELD_PRESET_ROBUST, (uint8_t)RONELD_DTYPE_U8, 0U, 0U},
 };
 #define GEN_RUNS (sizeof(gen_runs) / sizeof(gen_runs[0]))
 

@@ -33,7 +33,7 @@ from pyroneld.synth.culane_writer import exist_flags
 from pyroneld.synth.scenario import Scenario
 from pyroneld.synth.scenarios import MISSED_LANE_CHANGE_AFTER_S, lane_change, make_scenario
 
-PRESETS = ("roneldv2", "roneld")
+PRESETS = ("roneldv2", "roneld", "robust")
 METHODS = (*PRESETS, "original")
 # Scenarios on which the trackers should beat the raw output (the requirement names
 # "the noisy and degraded scenarios").
@@ -216,8 +216,10 @@ def _print_sweep(sweep: Sequence[tuple[float, ScenarioResult]]) -> None:
 def _print_rows(
     results: Sequence[ScenarioResult], names: Sequence[str], methods: Sequence[str], per_seed: bool
 ) -> None:
-    """One row per scenario and method (pooled over the seeds, then each seed if asked)."""
-    thresholds = "".join(f"@{t:g}".rjust(8) for t in REPORT_THRESHOLDS)
+    """One row per scenario and method (pooled over the seeds, then each seed if asked):
+    accuracy and precision at each reported threshold."""
+    thresholds = "".join(f"acc@{t:g}".rjust(9) for t in REPORT_THRESHOLDS)
+    thresholds += "".join(f"prec@{t:g}".rjust(10) for t in REPORT_THRESHOLDS)
     print(f"\n{'scenario':26s} {'method':34s} {'seed':>6s}{thresholds}")
     for n in names:
         for m in methods:
@@ -225,7 +227,8 @@ def _print_rows(
             if per_seed:
                 runs += [(str(r.seed), r.metrics[m]) for r in results if r.name == n]
             for seed, met in runs:
-                cells = "".join(f"{met.accuracy(t):8.3f}" for t in REPORT_THRESHOLDS)
+                cells = "".join(f"{met.accuracy(t):9.3f}" for t in REPORT_THRESHOLDS)
+                cells += "".join(f"{met.precision(t):10.3f}" for t in REPORT_THRESHOLDS)
                 print(f"{n:26s} {m:34s} {seed:>6s}{cells}")
 
 

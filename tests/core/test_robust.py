@@ -1,0 +1,152 @@
+"""The robust preset's fixes (docs/ALGORITHM.md section 7), each alone on RONELDv2 and in
+the preset: what each changes, on hand-made maps whose answer is known, and that the
+papers' presets keep every fix off."""
+
+from __future__ import annotations
+
+import pytest
+
+import pyroneld
+from pyroneld import TrackerConfig
+
+H, W = 120, 320  # centre line at x = 160; blocks of 6 rows (H / 20), a point every 7 rows
+LEFT_A, LEFT_B = -0.8, 150.0  # ego-left: x = 55 at the bottom row, leaning right going up
+RIGHT_A, RIGHT_B = 0.8, 170.0  # ego-right: x = 265 at the bottom row
+
+
+def _key(lane: pyroneld.Lane | None) -> tuple | None:
+    """Everything a caller sees of a lane, comparable with ==."""
+    if lane is None:
+        return None
+    return (
+        lane.track_id,
+        lane.a,
+        lane.b,
+        lane.top_y,
+        lane.bottom_y,
+        lane.seen,
+        lane.weight,
+        lane.points.tobytes(),
+    )
+
+
+def _keys(results) -> list:
+    return [(_key(r.left), _key(r.right), tuple(_key(x) for x in r.lanes)) for r in results]
+
+
+def _frame(
+    maps_of,
+    ridge,
+    *,
+    left: bool = True,
+    left_b: float = LEFT_B,
+    left_peak=0.98,
+    left_top: int = 0,
+    right_top: int = 0,
+):
+    ridges = [ridge(2, a=RIGHT_A, b=RIGHT_B, top=right_top)]
+    if left:
+        ridges.append(ridge(1, a=LEFT_A, b=left_b, peak=left_peak, top=left_top))
+    return maps_of(ridges, h=H, w=W)
+
+
+@pytest.mark.parametrize("preset", ["roneld", "roneldv2"])
+def test_the_papers_presets_keep_every_fix_off(preset: str) -> None:
+    cfg = TrackerConfig.preset(preset)
+    assert (cfg.use_own_top, cfg.use_bias_correction, cfg.coast_limit) == (False, False, 0)
+
+
+def test_the_robust_preset_is_roneldv2_with_the_fixes() -> None:
+    robust = TrackerConfig.preset("robust")
+    v2 = TrackerConfig.preset("roneldv2")
+    assert robust.use_own_top and robust.use_bias_correction
+    assert robust.replace(use_own_top=False, use_bias_correction=False, coast_limit=0) == v2
+    assert pyroneld.Tracker(preset="robust").config == robust
+
+
+def test_own_top_draws_each_lane_to_its_own_top(maps_of, ridge) -> None:
+    """Spec 2.12 draws both straight ego lanes up to the higher of their tops; with
+    use_own_top the right lane, whose marking starts 30 rows lower, stops at its own top."""
+    maps = _frame(maps_of, ridge, left_top=40, right_top=70)
+    shared = pyroneld.Tracker(preset="roneldv2").update(maps)
+    own = pyroneld.Tracker(preset="roneldv2", use_own_top=True).update(maps)
+    left_top = float(own.left.points[0, 1])
+    right_top = float(own.right.points[0, 1])
+    assert 40.0 <= left_top < 47.0 and 70.0 <= right_top < 77.0
+    assert shared.left.top_y == shared.right.top_y == left_top
+    assert own.left.top_y == left_top and own.right.top_y == right_top
+    assert own.right.polyline()[-1, 1] == pytest.approx(right_top)
+    # everything else is the same lane
+    assert own.right.a == shared.right.a and own.right.b == shared.right.b
+    assert own.left.top_y == shared.left.top_y
+
+
+def _stale_against_fresh(maps_of, ridge, **knobs) -> tuple[pyroneld.Result, list]:
+    """Ten frames of the ego pair, then the ego-left marking 40 px to the right (no match:
+    a new track) and a little weaker (peak 0.9 against 0.98). Returns the last result and
+    the tracks after it."""
+    tracker = pyroneld.Tracker(preset="roneldv2", **knobs)
+    for _ in range(10):
+        tracker.update(_frame(maps_of, ridge))
+    result = tracker.update(_frame(maps_of, ridge, left_b=LEFT_B + 40.0, left_peak=0.9))
+    return result, [_key(t) for t in tracker.tracks]
+
+
+def test_bias_correction_lets_a_fresh_detection_beat_a_stale_track(maps_of, ridge) -> None:
+    """The EWMA starts a track at alpha * w: the fresh lane (0.5 x 0.92 w) loses to the old
+    track unseen for one frame (0.5 x w) in RONELDv2; divided by 1 - (1 - alpha)^n (n = 1
+    for the new track, 10 for the old) they are 0.92 w against 0.50 w."""
+    paper, paper_tracks = _stale_against_fresh(maps_of, ridge)
+    assert not paper.left.seen and paper.left.b == pytest.approx(LEFT_B, abs=1.0)
+    fixed, fixed_tracks = _stale_against_fresh(maps_of, ridge, use_bias_correction=True)
+    assert fixed.left.seen and fixed.left.b == pytest.approx(LEFT_B + 40.0, abs=1.0)
+    assert fixed.left.frames_tracked == 1
+    # the old track is heavier by its stored weight (the paper's choice) ...
+    assert paper.left.weight > fixed.left.weight > 0.5 * paper.left.weight
+    # ... and the stored weights are the paper's: only the selection divides them
+    assert fixed_tracks == paper_tracks
+
+
+def test_bias_correction_is_a_no_op_for_linear_weights(maps_of, ridge) -> None:
+    cfg = TrackerConfig.preset("roneld")
+    a = _results(maps_of, ridge, cfg)
+    b = _results(maps_of, ridge, cfg.replace(use_bias_correction=True))
+    assert _keys(a) == _keys(b)
+
+
+def _results(maps_of, ridge, cfg: TrackerConfig) -> list[pyroneld.Result]:
+    tracker = pyroneld.Tracker(config=cfg)
+    frames = [_frame(maps_of, ridge)] * 5 + [_frame(maps_of, ridge, left=False)] * 3
+    frames.append(_frame(maps_of, ridge, left_b=LEFT_B + 40.0, left_peak=0.9))
+    return [tracker.update(m) for m in frames]
+
+
+@pytest.mark.parametrize("limit", [1, 2, 3])
+def test_coast_limit_stops_drawing_an_unseen_track(maps_of, ridge, limit: int) -> None:
+    """Five frames of the pair, then the ego-left marking gone: the paper keeps drawing the
+    old track (it decays but stays the only candidate); with coast_limit N it is drawn while
+    unseen for fewer than N frames."""
+    frames = [_frame(maps_of, ridge)] * 5 + [_frame(maps_of, ridge, left=False)] * 4
+    paper = pyroneld.Tracker(preset="roneldv2")
+    coasting = pyroneld.Tracker(preset="roneldv2", coast_limit=limit)
+    for i, maps in enumerate(frames):
+        p, c = paper.update(maps), coasting.update(maps)
+        unseen = max(0, i - 4)
+        assert p.left is not None and p.left.seen == (unseen == 0)
+        assert (c.left is not None) == (unseen < limit)
+        assert _key(c.right) == _key(p.right)
+    # the cache is the paper's: only the selection differs
+    assert [_key(t) for t in coasting.tracks] == [_key(t) for t in paper.tracks]
+
+
+def test_coast_limit_zero_is_the_paper(maps_of, ridge) -> None:
+    frames = [_frame(maps_of, ridge)] * 3 + [_frame(maps_of, ridge, left=False)] * 3
+    a = pyroneld.Tracker(preset="roneldv2")
+    b = pyroneld.Tracker(preset="roneldv2", coast_limit=0)
+    assert _keys([a.update(m) for m in frames]) == _keys([b.update(m) for m in frames])
+
+
+@pytest.mark.parametrize("value", [-1, 256, 2.5, True])
+def test_coast_limit_out_of_range_is_a_config_error(value) -> None:
+    with pytest.raises(pyroneld.ConfigError, match="coast_limit"):
+        pyroneld.Tracker(coast_limit=value)
