@@ -393,8 +393,8 @@ C = [
     Mutant(
         "S03",
         "ego selection ties go to the newer track",
-        "(best < 0 || tr->weight > t->tracks[best].weight)) {",
-        "(best < 0 || tr->weight >= t->tracks[best].weight)) {",
+        "if (best < 0 || w > best_w) {",
+        "if (best < 0 || w >= best_w) {",
         ci=True,
     ),
     Mutant(
@@ -420,6 +420,42 @@ C = [
         "curve history of 9 frames",
         "t->curve_pos = (uint8_t)((t->curve_pos + 1U) % RONELD_CURVE_HISTORY);",
         "t->curve_pos = (uint8_t)((t->curve_pos + 1U) % (RONELD_CURVE_HISTORY - 1U));",
+    ),
+    # ------------------------------------------------------------ 7 the robust preset's fixes
+    Mutant(
+        "B01",
+        "own top ignored: the shared top always",
+        "lane->top_y = t->cfg.use_own_top ? own_top[s] : top;",
+        "lane->top_y = top;",
+        tests="robust",
+    ),
+    Mutant(
+        "B02",
+        "bias correction by 1 - (1 - alpha)^(n + 1)",
+        "powf(1.0f - cfg->alpha, (float)tr->frames);",
+        "powf(1.0f - cfg->alpha, (float)(tr->frames + 1U));",
+        tests="robust",
+    ),
+    Mutant(
+        "B03",
+        "bias correction applied to linear weights too",
+        "if (!cfg->use_bias_correction || cfg->weighting != (uint8_t)RONELD_WEIGHTING_EWMA) {",
+        "if (!cfg->use_bias_correction) {",
+        tests="robust",
+    ),
+    Mutant(
+        "B04",
+        "coasting limit off by one (drawn while unseen <= N)",
+        "return cfg->coast_limit == 0U || tr->unseen < cfg->coast_limit;",
+        "return cfg->coast_limit == 0U || tr->unseen <= cfg->coast_limit;",
+        tests="robust",
+    ),
+    Mutant(
+        "B05",
+        "coasting limit read as seen-only, whatever N",
+        "return cfg->coast_limit == 0U || tr->unseen < cfg->coast_limit;",
+        "return tr->unseen == 0U;",
+        tests="robust",
     ),
     Mutant(
         "O01",

@@ -85,6 +85,8 @@ GROUPS = {
         ["tests/oracle"],
         ["tests/core"],
     ],
+    # the robust preset's fixes (ALGORITHM.md 7): their unit tests first
+    "robust": [["tests/core/test_robust.py"], ["tests/oracle"], ["tests/core"]],
     "ldw": [
         ["tests/ldw/test_rule_edges.py", "tests/ldw/test_rules.py", "tests/ldw/test_motion.py"]
     ],
