@@ -16,8 +16,10 @@
 /* Upper bounds of the check (sanity limits, not from the papers). */
 #define RONELD_MATCH_SIGMA_MAX 100.0f
 #define RONELD_EGO_PSI_MAX     1000.0f
-/* The robust preset's coasting limit, frames (docs/ALGORITHM.md 7, measured there). */
-#define ROBUST_COAST_LIMIT 0U
+/* The robust preset's coasting limit, frames: the shortest of those measured (5, 10, 20, 40)
+ * that changes no synthetic scenario family at 20 frames/s nor the CULane sample
+ * (docs/ALGORITHM.md 7.3, docs/EVALUATION.md "The robust preset: what we tried"). */
+#define ROBUST_COAST_LIMIT 10U
 /* CULane-trained models: maps far-left, ego-left, ego-right, far-right. */
 #define RONELD_EGO_LEFT_DEFAULT  1U
 #define RONELD_EGO_RIGHT_DEFAULT 2U
@@ -48,8 +50,8 @@ roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t pres
     cfg->use_bias_correction = 0U;
     cfg->coast_limit = 0U;
     if (preset == RONELD_PRESET_ROBUST) {
-        cfg->use_own_top = 1U;
-        cfg->use_bias_correction = 1U;
+        /* own top and bias correction stay off: each cost accuracy on a scenario family
+         * (docs/EVALUATION.md, "The robust preset: what we tried") */
         cfg->coast_limit = ROBUST_COAST_LIMIT;
     }
     if (preset != RONELD_PRESET_RONELD) {

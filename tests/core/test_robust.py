@@ -56,11 +56,17 @@ def test_the_papers_presets_keep_every_fix_off(preset: str) -> None:
     assert (cfg.use_own_top, cfg.use_bias_correction, cfg.coast_limit) == (False, False, 0)
 
 
-def test_the_robust_preset_is_roneldv2_with_the_fixes() -> None:
+def test_the_robust_preset_is_roneldv2_with_the_kept_fixes() -> None:
+    """The fixes that passed the selection rule (docs/EVALUATION.md): the coasting limit of
+    10 frames; own top and bias correction are off (each cost on a scenario family)."""
     robust = TrackerConfig.preset("robust")
     v2 = TrackerConfig.preset("roneldv2")
-    assert robust.use_own_top and robust.use_bias_correction
-    assert robust.replace(use_own_top=False, use_bias_correction=False, coast_limit=0) == v2
+    assert (robust.use_own_top, robust.use_bias_correction, robust.coast_limit) == (
+        False,
+        False,
+        10,
+    )
+    assert robust.replace(coast_limit=0) == v2
     assert pyroneld.Tracker(preset="robust").config == robust
 
 
