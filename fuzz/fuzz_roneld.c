@@ -183,6 +183,7 @@ static void fuzz_config(const uint8_t *h, roneld_config_t *cfg)
         cfg->use_own_top = (uint8_t)((h[14] >> 3) % 3U);
         cfg->use_bias_correction = (uint8_t)((h[14] >> 5) & 1U);
         cfg->coast_limit = (uint8_t)(h[14] >> 6);
+        cfg->merge_gate = (float)(h[13] >> 6) * 0.75f - 0.25f; /* -0.25 is invalid */
     }
 }
 

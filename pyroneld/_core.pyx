@@ -92,6 +92,7 @@ cdef dict _config_to_dict(const roneld_config_t *c):
         "weight_floor": c.weight_floor,
         "ego_psi": c.ego_psi,
         "search_limit_ratio": c.search_limit_ratio,
+        "merge_gate": c.merge_gate,
         "weighting": "linear" if c.weighting == RONELD_WEIGHTING_LINEAR else "ewma",
         "use_variance": bool(c.use_variance),
         "use_subpixel": bool(c.use_subpixel),
@@ -126,6 +127,7 @@ cdef int _config_from_dict(dict d, roneld_config_t *c) except -1:
     c.weight_floor = float(d["weight_floor"])
     c.ego_psi = float(d["ego_psi"])
     c.search_limit_ratio = float(d["search_limit_ratio"])
+    c.merge_gate = float(d["merge_gate"])
     w = d["weighting"]
     c.weighting = RONELD_WEIGHTING_EWMA if w == "ewma" else (
         RONELD_WEIGHTING_LINEAR if w == "linear" else 255)

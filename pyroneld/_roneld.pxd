@@ -73,6 +73,7 @@ cdef extern from "roneld.h" nogil:
         float weight_floor
         float ego_psi
         float search_limit_ratio
+        float merge_gate
         uint8_t weighting
         uint8_t use_variance
         uint8_t use_subpixel

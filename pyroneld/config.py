@@ -44,6 +44,7 @@ _RANGES: dict[str, str] = {
     "weight_floor": "(0, 1]",
     "ego_psi": "[1, 1000]",
     "search_limit_ratio": "(0, 1] of the map width",
+    "merge_gate": "0 (merge every match) or (0, 100] sigmas",
     "weighting": "'ewma' or 'linear'",
     "ego_maps": f"pairs of map indices 0..{_core.MAX_MAPS - 1} or None",
     "cache_capacity": f"1..{_core.MAX_TRACKS} (RONELD_MAX_TRACKS)",
@@ -69,6 +70,7 @@ _REALS = (
     "weight_floor",
     "ego_psi",
     "search_limit_ratio",
+    "merge_gate",
 )
 _FIELD_NAMES = (*_REALS, "weighting", *_FLAGS, "ego_maps", "cache_capacity", "coast_limit")
 
@@ -124,6 +126,8 @@ class TrackerConfig:
         lanes' tops (robust preset; docs/ALGORITHM.md 7.1).
     use_bias_correction : select ego lanes by EWMA weights divided by 1 - (1 - alpha)^n, n the
         frames a track was seen (robust preset; docs/ALGORITHM.md 7.2).
+    merge_gate : 0, or merge only matches within this many sigmas of the detection (a lane
+        that moved farther keeps the detection's line; docs/ALGORITHM.md 7.5).
     coast_limit : 0, or frames N after which an unseen track is no longer selected as an ego
         lane (1: seen tracks only; docs/ALGORITHM.md 7.3).
     ego_maps : (ego-left, ego-right) map indices, or None for "no map".
@@ -149,6 +153,7 @@ class TrackerConfig:
     use_own_top: bool = False
     use_bias_correction: bool = False
     coast_limit: int = 0
+    merge_gate: float = 0.0
 
     @classmethod
     def preset(cls, name: Preset = "roneldv2") -> TrackerConfig:

@@ -154,6 +154,9 @@ typedef struct roneld_config_s {
     float weight_floor;       /* tracks below this weight are dropped, (0, 1]; e^-10 (spec 2.9) */
     float ego_psi;            /* weight factor of the ego maps, [1, 1000]; e^2 (spec 2.7) */
     float search_limit_ratio; /* variance walk limit, share of W, (0, 1]; 1/32 (spec 2.5) */
+    float merge_gate;         /* merge only matches within merge_gate * sigma of the */
+                              /* detection, [0, 100] sigmas; 0: every match (spec 2.8), */
+                              /* docs/ALGORITHM.md 7.5; 0 */
     uint8_t weighting;        /* roneld_weighting_t; EWMA */
     uint8_t use_variance;     /* 1: hill-climb points, fit with c/s^2 (spec 2.5); 1 */
     uint8_t use_subpixel;     /* 1: sub-pixel peak along the normal (spec 2.5 decision); 1 */
@@ -165,8 +168,8 @@ typedef struct roneld_config_s {
     uint8_t use_row_walk;     /* 1: variance walk along rows (option, docs/ALGORITHM.md 2.5); */
                               /* 0: along the normal, the paper's method; 0 */
     /* The robust preset's fixes (docs/ALGORITHM.md 7); 0 in the papers' presets. */
-    uint8_t use_own_top;      /* 1: a straight ego lane is drawn up to its own top point, */
-                              /* not the higher of the two lanes' tops (spec 2.12); 0 */
+    uint8_t use_own_top;         /* 1: a straight ego lane is drawn up to its own top point, */
+                                 /* not the higher of the two lanes' tops (spec 2.12); 0 */
     uint8_t use_bias_correction; /* 1: ego selection compares EWMA weights divided by */
                                  /* 1 - (1 - alpha)^n, n the frames a track was seen; 0 */
     uint8_t coast_limit;         /* 0: an unseen track stays selectable (the papers); N in */

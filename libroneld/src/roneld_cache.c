@@ -23,7 +23,7 @@ static void cache_remove(roneld_tracker_t *t, uint32_t i)
 /* A detection updates the track it matched: its weight (2.7) and, with
  * merging on, its line and sigma (2.8). */
 static void cache_update_matched(roneld_tracker_t *t, roneld_track_t *track,
-                                 const roneld_track_t *det)
+                                 const roneld_track_t *det, float dist)
 {
     const roneld_config_t *cfg = &t->cfg;
     float prev_w = track->weight;
@@ -31,7 +31,10 @@ static void cache_update_matched(roneld_tracker_t *t, roneld_track_t *track,
     float r = det->r;
     float theta = det->theta;
     float sigma = det->sigma;
-    if (cfg->use_merge) {
+    /* merge gate (docs/ALGORITHM.md 7.5): a match farther than merge_gate sigmas
+     * of the detection (the lane moved) keeps the detection's line */
+    int gated = cfg->merge_gate > 0.0f && !(dist <= cfg->merge_gate * det->sigma);
+    if (cfg->use_merge && !gated) {
         roneld_merge_line(track, det, &r, &theta, &sigma);
     }
     uint32_t id = track->id;
@@ -77,7 +80,7 @@ static void cache_age(roneld_tracker_t *t)
     for (uint32_t j = 0U; j < t->n_tracks; ++j) {
         roneld_track_t *tr = &t->tracks[j];
         if (matched_by[j] >= 0) {
-            cache_update_matched(t, tr, &t->dets[matched_by[j]]);
+            cache_update_matched(t, tr, &t->dets[matched_by[j]], t->det_dist[matched_by[j]]);
         } else {
             tr->weight =
                 roneld_weight_next_f32_unchecked(cfg, RONELD_WEIGHT_UNSEEN, tr->weight, 0.0f);

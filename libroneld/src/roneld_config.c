@@ -41,6 +41,7 @@ roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t pres
     cfg->weight_floor = RONELD_EXP_M10_F;
     cfg->ego_psi = RONELD_E2_F;
     cfg->search_limit_ratio = RONELD_SEARCH_LIMIT_RATIO_DEFAULT;
+    cfg->merge_gate = 0.0f;
     cfg->ego_left_map = (uint8_t)RONELD_EGO_LEFT_DEFAULT;
     cfg->ego_right_map = (uint8_t)RONELD_EGO_RIGHT_DEFAULT;
     cfg->cache_capacity = (uint8_t)RONELD_MAX_TRACKS;
@@ -93,6 +94,7 @@ roneld_status_t roneld_config_check(const roneld_config_t *cfg)
     ok &= config_in(cfg->weight_floor, FLT_MIN, 1.0f);
     ok &= config_in(cfg->ego_psi, 1.0f, RONELD_EGO_PSI_MAX);
     ok &= config_in(cfg->search_limit_ratio, FLT_MIN, 1.0f);
+    ok &= config_in(cfg->merge_gate, 0.0f, RONELD_MATCH_SIGMA_MAX);
     ok &= cfg->weighting == (uint8_t)RONELD_WEIGHTING_EWMA ||
           cfg->weighting == (uint8_t)RONELD_WEIGHTING_LINEAR;
     ok &= config_flag(cfg->use_variance) && config_flag(cfg->use_subpixel);

@@ -54,6 +54,7 @@ def _frame(
 def test_the_papers_presets_keep_every_fix_off(preset: str) -> None:
     cfg = TrackerConfig.preset(preset)
     assert (cfg.use_own_top, cfg.use_bias_correction, cfg.coast_limit) == (False, False, 0)
+    assert cfg.merge_gate == 0.0
 
 
 def test_the_robust_preset_is_roneldv2_with_the_kept_fixes() -> None:
@@ -156,3 +157,33 @@ def test_coast_limit_zero_is_the_paper(maps_of, ridge) -> None:
 def test_coast_limit_out_of_range_is_a_config_error(value) -> None:
     with pytest.raises(pyroneld.ConfigError, match="coast_limit"):
         pyroneld.Tracker(coast_limit=value)
+
+
+def _moved(maps_of, ridge, shift: float, **knobs) -> pyroneld.Result:
+    """Five frames of the pair, then the ego-left marking shifted by ``shift`` px."""
+    tracker = pyroneld.Tracker(preset="roneldv2", **knobs)
+    for _ in range(5):
+        first = tracker.update(_frame(maps_of, ridge))
+    moved = tracker.update(_frame(maps_of, ridge, left_b=LEFT_B + shift))
+    assert moved.left.track_id == first.left.track_id  # matched: within 2 sigma (6 px)
+    return moved
+
+
+def test_merge_gate_keeps_the_detection_when_the_lane_moved(maps_of, ridge) -> None:
+    """Sigma 3 px: a 4.5 px move is matched (k = 2) but beyond a gate of 1 sigma, so the
+    track takes the detection's line; the paper merges it with the old line."""
+    paper = _moved(maps_of, ridge, 4.5)
+    gated = _moved(maps_of, ridge, 4.5, merge_gate=1.0)
+    alone = pyroneld.Tracker(preset="roneldv2").update(_frame(maps_of, ridge, left_b=LEFT_B + 4.5))
+    assert gated.left.b == pytest.approx(alone.left.b, abs=1e-4)
+    assert gated.left.a == pytest.approx(alone.left.a, abs=1e-6)
+    assert LEFT_B < paper.left.b < alone.left.b - 0.5  # pulled back towards the old line
+    # within the gate (2 sigma here) the merge is the paper's
+    wide = _moved(maps_of, ridge, 4.5, merge_gate=2.0)
+    assert _key(wide.left) == _key(paper.left)
+
+
+@pytest.mark.parametrize("value", [-0.25, 100.5, float("nan")])
+def test_merge_gate_out_of_range_is_a_config_error(value: float) -> None:
+    with pytest.raises(pyroneld.ConfigError, match="merge_gate"):
+        pyroneld.Tracker(merge_gate=value)

@@ -294,6 +294,8 @@ GRID: tuple[Case, ...] = (
         alpha=0.25,
     ),
     _case("v2 coast 1", "roneldv2", "sample30 noisy", coast_limit=1),
+    _case("v2 merge gate 1", "roneldv2", ALL_DATA, merge_gate=1.0),
+    _case("v2 merge gate 0.25", "roneldv2", "sample30 change noisy", merge_gate=0.25),
     _case("v2 coast 3", "roneldv2", "sample30 change noisy", coast_limit=3),
     _case(
         "roneld + bias correction, coast 2",

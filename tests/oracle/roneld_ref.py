@@ -556,7 +556,10 @@ class Reference:
                 prev = tr.weight
                 new_w = prev + d.weight if linear else alpha * d.weight + (1 - alpha) * prev
                 r, theta, sigma = d.r, d.theta, d.sigma
-                if cfg.use_merge:
+                # 7.5: with a merge gate g > 0, a match farther than g sigmas of the
+                # detection keeps the detection's line
+                gated = cfg.merge_gate > 0 and not owner[j][0] <= cfg.merge_gate * d.sigma
+                if cfg.use_merge and not gated:
                     den = d.weight * tr.sigma + prev * d.sigma
                     zeta = 1.0 if den == 0.0 else d.weight * tr.sigma / den
                     r = zeta * d.r + (1 - zeta) * tr.r

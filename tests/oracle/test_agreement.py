@@ -166,6 +166,7 @@ def test_the_grid_covers_the_issue_list() -> None:
     for name in ("use_own_top", "use_bias_correction"):
         assert (name, True) in knobs
     assert {v for k, v in knobs if k == "coast_limit"} >= {1, 3}
+    assert {v for k, v in knobs if k == "merge_gate"} >= {0.25, 1.0}
     datas = {d for c in GRID for d in c.data}
     assert {"straight", "curve", "sample"} <= datas
 

@@ -458,6 +458,20 @@ C = [
         tests="robust",
     ),
     Mutant(
+        "B06",
+        "merge gate ignored: every match merged",
+        "int gated = cfg->merge_gate > 0.0f && !(dist <= cfg->merge_gate * det->sigma);",
+        "int gated = 0;",
+        tests="robust",
+    ),
+    Mutant(
+        "B07",
+        "merge gate in sigmas of the track instead of the detection",
+        "int gated = cfg->merge_gate > 0.0f && !(dist <= cfg->merge_gate * det->sigma);",
+        "int gated = cfg->merge_gate > 0.0f && !(dist <= cfg->merge_gate * track->sigma);",
+        tests="robust",
+    ),
+    Mutant(
         "O01",
         "common top row = the lower of the two top points",
         "top = y < top ? y : top;",
