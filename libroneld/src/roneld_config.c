@@ -20,6 +20,9 @@
  * that changes no synthetic scenario family at 20 frames/s nor the CULane sample
  * (docs/ALGORITHM.md 7.3, docs/EVALUATION.md "The robust preset: what we tried"). */
 #define ROBUST_COAST_LIMIT 10U
+/* The robust preset's merge gate, sigmas of the detection: of those measured (0.5, 1, 1.5),
+ * the one that costs no family more than 0.2 points (docs/ALGORITHM.md 7.5). */
+#define ROBUST_MERGE_GATE 1.5f
 /* CULane-trained models: maps far-left, ego-left, ego-right, far-right. */
 #define RONELD_EGO_LEFT_DEFAULT  1U
 #define RONELD_EGO_RIGHT_DEFAULT 2U
@@ -54,6 +57,7 @@ roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t pres
         /* own top and bias correction stay off: each cost accuracy on a scenario family
          * (docs/EVALUATION.md, "The robust preset: what we tried") */
         cfg->coast_limit = ROBUST_COAST_LIMIT;
+        cfg->merge_gate = ROBUST_MERGE_GATE;
     }
     if (preset != RONELD_PRESET_RONELD) {
         cfg->weighting = (uint8_t)RONELD_WEIGHTING_EWMA;

@@ -58,8 +58,9 @@ def test_the_papers_presets_keep_every_fix_off(preset: str) -> None:
 
 
 def test_the_robust_preset_is_roneldv2_with_the_kept_fixes() -> None:
-    """The fixes that passed the selection rule (docs/EVALUATION.md): the coasting limit of
-    10 frames; own top and bias correction are off (each cost on a scenario family)."""
+    """The fixes that passed the selection rule (docs/EVALUATION.md): the merge gate of 1.5
+    sigmas and the coasting limit of 10 frames; own top and bias correction are off (each
+    cost on a scenario family)."""
     robust = TrackerConfig.preset("robust")
     v2 = TrackerConfig.preset("roneldv2")
     assert (robust.use_own_top, robust.use_bias_correction, robust.coast_limit) == (
@@ -67,7 +68,8 @@ def test_the_robust_preset_is_roneldv2_with_the_kept_fixes() -> None:
         False,
         10,
     )
-    assert robust.replace(coast_limit=0) == v2
+    assert robust.merge_gate == 1.5
+    assert robust.replace(coast_limit=0, merge_gate=0.0) == v2
     assert pyroneld.Tracker(preset="robust").config == robust
 
 
