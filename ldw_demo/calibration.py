@@ -44,6 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ldw_demo.geometry import DEFAULT_MARKING_WIDTH_M, fit_lane
+from ldw_demo.lane_input import LaneInput
 from pyroneld import Tracker, atomic
 from pyroneld.camera import CULANE_FOCAL_PX, CULANE_IMAGE_WIDTH, CameraModel
 from pyroneld.config import Preset
@@ -346,7 +347,7 @@ def assumed_focal_px(image_width: int) -> float:
 
 
 def auto_calibrate(
-    maps: Iterable[NDArray[np.generic]],
+    maps: Iterable[NDArray[np.generic] | LaneInput],
     image_size: tuple[int, int],
     *,
     lane_width: float = DEFAULT_ASSUMED_LANE_WIDTH_M,
@@ -355,7 +356,8 @@ def auto_calibrate(
     marking_width: float = DEFAULT_MARKING_WIDTH_M,
     preset: Preset = "roneldv2",
 ) -> Calibration:
-    """Calibrate from the ego lanes the tracker finds in ``maps`` (a clip's (K, H, W) maps).
+    """Calibrate from the ego lanes the tracker finds in ``maps`` (a clip's (K, H, W) maps,
+    or its lane-output detector's frames, :class:`~ldw_demo.lane_input.LaneInput`).
 
     ``image_size``: (width, height) of the camera frames; ``focal_px``: known focal length, or
     None to assume :func:`assumed_focal_px`. Raises :class:`CalibrationError` when fewer than
@@ -369,8 +371,14 @@ def auto_calibrate(
     pairs = []
     map_w = map_h = 0
     for frame_maps in maps:
-        map_h, map_w = frame_maps.shape[-2:]
-        res = tracker.update(frame_maps)
+        if isinstance(frame_maps, LaneInput):
+            map_w, map_h = frame_maps.width, frame_maps.height
+            res = tracker.update_lanes(
+                frame_maps.lanes, width=map_w, height=map_h, slots=frame_maps.slots
+            )
+        else:
+            map_h, map_w = frame_maps.shape[-2:]
+            res = tracker.update(frame_maps)
         left, right = res.left, res.right
         if left is None or right is None or not (left.seen and right.seen):
             continue

@@ -37,6 +37,7 @@ from ldw_demo.sources import CULANE_VIDEO_FPS, DEFAULT_CLIP_SPEED_KMH, Segment, 
 from ldw_demo.summary import summary_table
 from pyroneld.argtypes import float_in, int_in, stdout_closed
 from pyroneld.culane import ClipFormatError
+from pyroneld.synth.lane_detector import LANE_DETECTOR_LEVELS
 
 # Stated ranges of the numeric options (a value outside is a usage error, exit status 2).
 MAX_LANE_WIDTH_M = 10.0  # far wider than any road lane (3.5-3.75 m on motorways)
@@ -45,6 +46,10 @@ MAX_CLIP_FPS = 1000.0  # above any automotive camera's frame rate
 MAX_TLC_S = 10.0  # ISO 17361 warning thresholds are about a second
 MAX_COOLDOWN_S = 60.0
 MAX_SEED = 2**32 - 1
+# Inputs of the synthetic drive (--detector).
+DETECTOR_MAPS, DETECTOR_LANES = "maps", "lanes"
+DETECTORS = (DETECTOR_MAPS, DETECTOR_LANES)
+DEFAULT_DETECTOR_LEVEL = "noisy"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -62,6 +67,29 @@ def build_parser() -> argparse.ArgumentParser:
         "--list-scenarios shows them",
     )
     src.add_argument("--clip", metavar="DIR", type=Path, help="a CULane-layout clip folder")
+    p.add_argument(
+        "--detector",
+        choices=DETECTORS,
+        default=DETECTOR_MAPS,
+        help="what sees the synthetic drive: the lane network's probability maps, or the "
+        "simulated lane-output detector of pyroneld.synth (point lanes, tracked with the "
+        "lanes-in entry Tracker.update_lanes) (default %(default)s)",
+    )
+    p.add_argument(
+        "--detector-level",
+        choices=sorted(LANE_DETECTOR_LEVELS),
+        default=None,
+        help=f"how good the simulated lane-output detector is (--detector {DETECTOR_LANES}; "
+        f"default {DEFAULT_DETECTOR_LEVEL})",
+    )
+    p.add_argument(
+        "--lanes",
+        metavar="DIR",
+        type=Path,
+        help="with --clip: a lane-output detector's CULane .lines.txt predictions for the "
+        "clip's frames (NAME.lines.txt, image pixels; as pyroneld track --lanes reads them), "
+        "tracked instead of the maps",
+    )
     p.add_argument(
         "--camera",
         metavar="FILE",
@@ -172,10 +200,17 @@ def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
             speed_kmh=args.speed,
             fps=args.clip_fps,
             preset=args.preset,
+            lanes_dir=args.lanes,
         )
         # the list fills while the run reads the clip; summary.json shows it whole
-        return [seg], {"kind": "clip", "clip": str(args.clip), "frames_skipped": seg.skipped}
-    segments = segments_for(args.scenario, args.seed, args.fps)
+        clip_info = {"kind": "clip", "clip": str(args.clip), "frames_skipped": seg.skipped}
+        if args.lanes is not None:
+            clip_info["lanes"] = str(args.lanes)
+        return [seg], clip_info
+    level = None
+    if args.detector == DETECTOR_LANES:
+        level = args.detector_level or DEFAULT_DETECTOR_LEVEL
+    segments = segments_for(args.scenario, args.seed, args.fps, detector=level)
     if args.camera is not None:
         calibration = load_calibration(args.camera)
         for seg in segments:
@@ -186,6 +221,8 @@ def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
         else args.scenario
     )
     info = {"kind": "synthetic", "drive": drive, "seed": args.seed}
+    if level is not None:
+        info["detector"] = {"kind": "simulated lane-output detector", "level": level}
     if args.fps is not None:
         info["fps"] = args.fps
     return segments, info
@@ -200,12 +237,23 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser.error(
                 f"unknown scenario {args.scenario!r}; choose one of: {', '.join(drive_names())}"
             )
+        if args.lanes is not None and args.clip is None:
+            parser.error("--lanes DIR goes with --clip DIR (a synthetic drive: --detector lanes)")
+        if args.clip is not None and args.detector != DETECTOR_MAPS:
+            parser.error("--detector is for the synthetic drive; a clip's lanes: --lanes DIR")
+        if args.detector_level is not None and args.detector != DETECTOR_LANES:
+            parser.error(f"--detector-level needs --detector {DETECTOR_LANES}")
     except SystemExit as stop:  # argparse exits on --help/--version (0) and usage errors (2)
         return int(stop.code) if isinstance(stop.code, int) else 2
     try:
         return _main(args)
     except BrokenPipeError:
         return stdout_closed()
+
+
+def _lanes_in(args: argparse.Namespace) -> bool:
+    """Whether the tracker runs on a lane-output detector's lanes."""
+    return args.lanes is not None or args.detector == DETECTOR_LANES
 
 
 def _main(args: argparse.Namespace) -> int:
@@ -254,7 +302,8 @@ def _main(args: argparse.Namespace) -> int:
     lat = s["latency_ms"]
     if lat["median"] is not None:
         print(
-            f"latency maps -> CAN out: median {lat['median']:.2f} ms, p95 {lat['p95']:.2f} ms, "
+            f"latency {'lanes' if _lanes_in(args) else 'maps'} -> CAN out: "
+            f"median {lat['median']:.2f} ms, p95 {lat['p95']:.2f} ms, "
             f"max {lat['max']:.2f} ms"
         )
     print("outputs: " + ", ".join(str(v) for v in s["outputs"].values() if v))

@@ -8,6 +8,10 @@ signal (no warning), a fast drift out to the right at 0.8 m/s and 72 km/h, and d
 speed gate at 50 km/h (no warning). Each entry is cut once its manoeuvre is over.
 
 ``smoke`` is a few seconds of one departure, for quick checks (the vcan VM test).
+
+Every drive can be seen by the network's maps (the default) or by the simulated lane-output
+detector of pyroneld.synth at one of its levels (``detector``), tracked through the lanes-in
+entry.
 """
 
 from __future__ import annotations
@@ -54,25 +58,36 @@ def drive_names() -> list[str]:
 
 
 def build_drive(
-    entries: tuple[DriveEntry, ...], seed: int = 0, fps: float | None = None
+    entries: tuple[DriveEntry, ...],
+    seed: int = 0,
+    fps: float | None = None,
+    detector: str | None = None,
 ) -> list[Segment]:
-    """The entries' scenarios, rendered at ``fps`` frames/s (None: their own 20)."""
+    """The entries' scenarios, rendered at ``fps`` frames/s (None: their own 20), seen by the
+    maps or, with ``detector`` (a level of pyroneld.synth.lane_detector), by the simulated
+    lane-output detector."""
     out = []
     for e in entries:
         sc = make_scenario(e.scenario, seed)
-        out.append(synthetic_segment(sc if fps is None else with_fps(sc, fps), e.seconds))
+        sc = sc if fps is None else with_fps(sc, fps)
+        out.append(synthetic_segment(sc, e.seconds, detector=detector))
     return out
 
 
-def segments_for(scenario: str | None, seed: int = 0, fps: float | None = None) -> list[Segment]:
+def segments_for(
+    scenario: str | None,
+    seed: int = 0,
+    fps: float | None = None,
+    detector: str | None = None,
+) -> list[Segment]:
     """The default drive (None), the smoke drive, or one named scenario in full; at ``fps``
-    frames/s when given."""
+    frames/s when given; ``detector`` as for :func:`build_drive`."""
     if scenario is None:
-        return build_drive(DEFAULT_DRIVE, seed, fps)
+        return build_drive(DEFAULT_DRIVE, seed, fps, detector)
     if scenario == SMOKE:
-        return build_drive(SMOKE_DRIVE, seed, fps)
+        return build_drive(SMOKE_DRIVE, seed, fps, detector)
     if scenario not in scenario_names():
         raise ValueError(
             f"unknown scenario {scenario!r}; choose one of: {', '.join(drive_names())}"
         )
-    return build_drive((DriveEntry(scenario),), seed, fps)
+    return build_drive((DriveEntry(scenario),), seed, fps, detector)

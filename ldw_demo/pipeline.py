@@ -1,5 +1,9 @@
 """One LDW cycle: maps in, CAN frames out (tracker -> geometry -> filter -> rules -> codec).
 
+A frame may instead carry a lane-output detector's point lanes (``FrameInput.lanes``): the
+tracker then runs its lanes-in entry (``Tracker.update_lanes``) and the lanes are in camera
+pixels; everything after the tracker is the same.
+
 :class:`LdwPipeline` owns the per-clip state (the RONELD tracker, the lane filter, the rule
 state machine, the E2E counters) and turns one :class:`~ldw_demo.sources.FrameInput` into a
 :class:`Cycle`: the tracked lanes, the markings in metres, the filtered lane position, the rule
@@ -12,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import can
-import numpy as np
 
 from ldw_demo.calibration import Calibration
 from ldw_demo.codec import LaneValues, LdwCodec, StatusValues
@@ -102,9 +105,17 @@ class LdwPipeline:
         fits: tuple[MarkingFit | None, MarkingFit | None] = (None, None)
         lane: LaneState | None = None
         try:
-            res = self.tracker.update(frame.maps)
-            h, w = np.shape(frame.maps)[-2:]
-            cam = self.map_camera(int(w), int(h))
+            if frame.lanes is not None:
+                li = frame.lanes
+                res = self.tracker.update_lanes(
+                    li.lanes, width=li.width, height=li.height, slots=li.slots
+                )
+            elif frame.maps is not None:
+                res = self.tracker.update(frame.maps)
+            else:
+                raise ValueError(f"frame {frame.index} has neither maps nor lanes")
+            w, h = frame.size
+            cam = self.map_camera(w, h)
             lanes = (res.left, res.right)
             fits = (fit_lane(res.left, cam), fit_lane(res.right, cam))
             measured = self.gate.select(lanes, fits, frame.exist)

@@ -6,7 +6,10 @@ camera image on demand for the video), the calibration to measure with, and the 
 crossings a lane-departure warning is judged against (synthetic scenarios only).
 
 - :func:`synthetic_segment`: a named scenario (optionally cut after ``max_seconds``); speed and
-  turn signal come from the scenario, as a vehicle bus would give them.
+  turn signal come from the scenario, as a vehicle bus would give them. With ``detector`` (a
+  level of :mod:`pyroneld.synth.lane_detector`) the frames carry the simulated lane-output
+  detector's point lanes (:class:`LaneInput`, camera pixels) instead of maps, and the tracker
+  runs its lanes-in entry on them.
 - :func:`clip_segment`: a CULane clip folder (spec section 5); a calibration file or the
   auto-calibration gives the camera; frame times follow from the frame numbers (CULane names
   frames by their index in a 30 frames/s video). A clip written by pyroneld.synth carries its
@@ -15,6 +18,10 @@ crossings a lane-departure warning is judged against (synthetic scenarios only).
   read or decoded (a truncated JPEG, an unreadable ``.exist.txt``, a corrupt map) or whose maps
   are not of the clip's size (the majority's, as :class:`pyroneld.tracking.ClipReader` decides
   it) is skipped and recorded in :attr:`Segment.skipped`, as ``pyroneld track`` skips it.
+  With ``lanes_dir`` the tracker runs on a lane-output detector's CULane ``.lines.txt``
+  predictions (``NAME.lines.txt`` per frame, camera pixels; no file: nothing detected)
+  instead of the maps, which then only list the frames and, without a calibration file,
+  give the auto-calibration its lanes.
 """
 
 from __future__ import annotations
@@ -35,9 +42,17 @@ from ldw_demo.calibration import (
     auto_calibrate,
     load_calibration,
 )
+from ldw_demo.lane_input import LaneInput
 from pyroneld.config import Preset
 from pyroneld.culane import ClipFormatError, Frame, frame_stems, load_maps, read_frame, read_image
+from pyroneld.detections import (
+    CULANE_LINES_SUFFIX,
+    DetectedFrame,
+    DetectionFormatError,
+    read_culane_lines,
+)
 from pyroneld.synth import SIDECAR_NAME, FrameTruth, LineCrossing, Scenario, read_truth_sidecar
+from pyroneld.synth.lane_detector import LaneDetectorNoise, SimulatedLaneDetector
 from pyroneld.tracking import clip_geometry
 from pyroneld.vehicle import TurnSignal
 
@@ -61,11 +76,12 @@ class FrameInput:
     Real clips add ``annotated`` (the frame has human lane annotations, possibly none),
     ``annotation`` (the truth derived from them, :mod:`ldw_demo.annotation_truth`) and
     ``exist`` (the network's lane-existence flags, one per map, when it gives them). ``speed``
-    is None when the clip has no speed signal and none was given."""
+    is None when the clip has no speed signal and none was given. A lane-output detector's
+    frame has ``lanes`` (camera pixels) and no maps."""
 
     index: int
     t: float
-    maps: NDArray[np.generic]
+    maps: NDArray[np.generic] | None
     speed: float | None
     turn_signal: str
     truth: FrameTruth | None
@@ -73,6 +89,18 @@ class FrameInput:
     annotated: bool = False
     annotation: AnnotationTruth | None = None
     exist: tuple[bool, ...] | None = None
+    lanes: LaneInput | None = None
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """(width, height) of the pixels the tracker's lanes are in: the maps', or the
+        detector's frame."""
+        if self.lanes is not None:
+            return self.lanes.width, self.lanes.height
+        if self.maps is None:
+            raise ValueError(f"frame {self.index} has neither maps nor lanes")
+        h, w = np.shape(self.maps)[-2:]
+        return int(w), int(h)
 
 
 @dataclass
@@ -104,9 +132,17 @@ def _constant(image: Image | None) -> Callable[[], Image | None]:
 
 
 def synthetic_segment(
-    scenario: Scenario, max_seconds: float | None = None, name: str | None = None
+    scenario: Scenario,
+    max_seconds: float | None = None,
+    name: str | None = None,
+    detector: str | LaneDetectorNoise | None = None,
 ) -> Segment:
-    """A segment over ``scenario``'s frames (the first ``max_seconds`` of it, if given)."""
+    """A segment over ``scenario``'s frames (the first ``max_seconds`` of it, if given).
+
+    ``detector``: None for the network's maps, or a level of the simulated lane-output
+    detector (``"clean"``, ``"noisy"``, ``"degraded"``, or explicit settings; seeded with the
+    scenario's seed) whose point lanes the frames then carry instead.
+    """
     n = scenario.n_frames
     if max_seconds is not None:
         n = min(n, int(np.floor(max_seconds * scenario.fps + 1e-9)) + 1)
@@ -119,7 +155,7 @@ def synthetic_segment(
         source="scenario",
     )
 
-    def frames(with_images: bool) -> Iterator[FrameInput]:
+    def map_frames(with_images: bool) -> Iterator[FrameInput]:
         for i in range(n):
             fr = scenario.frame(i, rgb=with_images)
             yield FrameInput(
@@ -132,6 +168,38 @@ def synthetic_segment(
                 image=_constant(fr.rgb),
             )
 
+    info: dict[str, object] = {"seed": scenario.seed, "tags": sorted(scenario.tags)}
+    frames: Callable[[bool], Iterator[FrameInput]] = map_frames
+    if detector is not None:
+        lane_detector = SimulatedLaneDetector(scenario.camera, detector, seed=scenario.seed)
+        width, height = lane_detector.image_size
+        info["detector"] = {
+            "kind": "simulated lane-output detector",
+            "level": detector if isinstance(detector, str) else "custom",
+        }
+
+        def lane_frames(with_images: bool) -> Iterator[FrameInput]:
+            for i in range(n):
+                rgb = None
+                if with_images:  # the camera image only comes with a rendered frame
+                    fr = scenario.frame(i, rgb=True)
+                    truth, rgb = fr.truth, fr.rgb
+                else:
+                    truth = scenario.truth(i)
+                lanes = LaneInput.from_detected(lane_detector.detect(truth), width, height)
+                yield FrameInput(
+                    index=i,
+                    t=scenario.time(i),
+                    maps=None,
+                    speed=truth.speed,
+                    turn_signal=truth.turn_signal.value,
+                    truth=truth,
+                    image=_constant(rgb),
+                    lanes=lanes,
+                )
+
+        frames = lane_frames
+
     return Segment(
         name=name or scenario.name,
         description=scenario.description,
@@ -141,7 +209,7 @@ def synthetic_segment(
         frames=frames,
         crossings=crossings,
         synthetic=True,
-        info={"seed": scenario.seed, "tags": sorted(scenario.tags)},
+        info=info,
     )
 
 
@@ -203,6 +271,24 @@ def _clip_maps(
     return maps
 
 
+def _clip_lanes(
+    frame: Frame, lanes_dir: Path, size: tuple[int, int], skipped: list[str]
+) -> LaneInput | None:
+    """The detector's lanes of ``frame`` (none without a file), or None (recorded in
+    ``skipped``) when its file cannot be read or parsed."""
+    path = lanes_dir / (frame.name + CULANE_LINES_SUFFIX)
+    if not path.is_file():
+        detected = DetectedFrame(name=frame.name, lanes=(), slots=())
+    else:
+        try:
+            detected = read_culane_lines(path)
+        except DetectionFormatError as error:
+            if str(error) not in skipped:  # auto-calibration may have read the frame already
+                skipped.append(str(error))
+            return None
+    return LaneInput.from_detected(detected, *size)
+
+
 def clip_segment(
     clip_dir: str | Path,
     *,
@@ -211,15 +297,21 @@ def clip_segment(
     speed_kmh: float | None = DEFAULT_CLIP_SPEED_KMH,
     fps: float = CULANE_VIDEO_FPS,
     preset: Preset = "roneldv2",
+    lanes_dir: str | Path | None = None,
 ) -> Segment:
     """A segment over a CULane-layout clip; auto-calibrated unless ``camera_file`` is given.
 
     ``speed_kmh``: the vehicle's speed for a clip without one (None: no speed, standby).
     Frames with ``.lines.txt`` carry the truth derived from it with the calibration's camera.
+    ``lanes_dir``: a lane-output detector's ``.lines.txt`` predictions for the clip's frames
+    (camera pixels), tracked instead of the maps.
     """
     folder = Path(clip_dir)
     skipped: list[str] = []
     frames_meta = _readable_frames(folder, skipped)
+    lanes_folder = None if lanes_dir is None else Path(lanes_dir)
+    if lanes_folder is not None and not lanes_folder.is_dir():
+        raise ClipFormatError(f"{lanes_folder}: not a directory (--lanes)")
     geometry, _ = clip_geometry(folder, [f.name for f in frames_meta])
     truths: dict[str, FrameTruth] = {}
     crossings: tuple[LineCrossing, ...] = ()
@@ -237,9 +329,14 @@ def clip_segment(
                 f"{image_size.width}x{image_size.height} px frames"
             )
     else:
-        readable = (_clip_maps(f, geometry, skipped) for f in frames_meta)
+        size = (image_size.width, image_size.height)
+        readable: Iterator[NDArray[np.generic] | LaneInput | None] = (
+            (_clip_maps(f, geometry, skipped) for f in frames_meta)
+            if lanes_folder is None
+            else (_clip_lanes(f, lanes_folder, size, skipped) for f in frames_meta)
+        )
         calibration = auto_calibrate(
-            (maps for maps in readable if maps is not None),
+            (item for item in readable if item is not None),
             (image_size.width, image_size.height),
             lane_width=lane_width,
             preset=preset,
@@ -253,6 +350,8 @@ def clip_segment(
         if f.lanes is not None
     }
     info: dict[str, object] = {"clip": str(folder), "ground_truth": bool(truths)}
+    if lanes_folder is not None:
+        info["lanes"] = str(lanes_folder)
     if annotations:
         info["annotations"] = {
             "frames_annotated": len(annotations),
@@ -262,9 +361,17 @@ def clip_segment(
 
     def frames(with_images: bool) -> Iterator[FrameInput]:
         for i, fr in enumerate(frames_meta):
-            maps = _clip_maps(fr, geometry, skipped)
-            if maps is None:
-                continue
+            maps: NDArray[np.generic] | None = None
+            lanes: LaneInput | None = None
+            if lanes_folder is None:
+                maps = _clip_maps(fr, geometry, skipped)
+                if maps is None:
+                    continue
+            else:
+                size = (image_size.width, image_size.height)
+                lanes = _clip_lanes(fr, lanes_folder, size, skipped)
+                if lanes is None:
+                    continue
             truth = truths.get(fr.name)
             speed: float | None
             if truth is not None:
@@ -293,7 +400,8 @@ def clip_segment(
                 image,
                 annotated=fr.lanes is not None,
                 annotation=annotations.get(fr.name),
-                exist=fr.exist,
+                exist=fr.exist if lanes is None else None,
+                lanes=lanes,
             )
 
     return Segment(

@@ -75,6 +75,20 @@ def _latest_time(t_cross: float, rate: float) -> float:
     return t_cross + abs(LATEST_WARNING_LINE_M) / max(rate, MIN_CROSSING_RATE_MPS)
 
 
+def aligned_records(records: Sequence[FrameRecord]) -> list[FrameRecord]:
+    """The records whose estimated lane is the true one (the RMS errors are taken over them):
+    the estimate's lane shift since the start equals the truth's."""
+    lane0 = next((r.truth_lane_index for r in records if r.truth_lane_index is not None), None)
+    return [
+        r
+        for r in records
+        if r.lane_shift is not None
+        and r.truth_lane_index is not None
+        and lane0 is not None
+        and lane0 - r.truth_lane_index == r.lane_shift
+    ]
+
+
 def evaluate_segment(
     segment: Segment,
     records: Sequence[FrameRecord],
@@ -123,15 +137,7 @@ def evaluate_segment(
         warned.append(item)
     expected = [d for d in departures if d["expected"]]
     n_warned = sum(1 for d in expected if d["warning"] is not None)
-    lane0 = next((r.truth_lane_index for r in records if r.truth_lane_index is not None), None)
-    aligned = [
-        r
-        for r in records
-        if r.lane_shift is not None
-        and r.truth_lane_index is not None
-        and lane0 is not None
-        and lane0 - r.truth_lane_index == r.lane_shift
-    ]
+    aligned = aligned_records(records)
     with_both = [r for r in records if r.lane_shift is not None and r.truth_lane_index is not None]
     rms = {
         "offset_m": _rms([r.offset for r in aligned], [r.truth_offset for r in aligned]),

@@ -69,7 +69,7 @@ class VideoWriter(Mp4Writer):
 
 def render_frame(cycle: Cycle, image: Image | None, title: str, track_width: float) -> Image:
     """One overlay frame (BGR)."""
-    h, w = np.shape(cycle.frame.maps)[-2:]
+    w, h = cycle.frame.size
     if image is None:
         road = np.zeros((h, w, 3), np.uint8)
     else:
