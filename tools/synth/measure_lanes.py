@@ -16,23 +16,39 @@ active-lane accuracy / precision at IoU 0.5 of the ego pair and CULane F1 of all
 ``synth``: the sigma rules on a noisy point-lane detector over a synthetic drive with
 known truth (four lanes weaving 150 px, per-point noise of 3, 10 and 25 px, lanes dropped,
 false lanes, tops cut early): CULane F1 of all lanes and of the ego pair.
+``scenarios``: the simulated lane-output detector (pyroneld.synth.lane_detector) on every
+named scenario of pyroneld.synth (or those named), untracked and tracked through the
+lanes-in entry by RONELDv2 and RONELD, with and without its slot hints; every frame is
+tracked, every K-th scored (default 10: 2 frames/s of a 20 frames/s drive) against the
+simulator's truth with CULane F1 of all lanes (the four slots' markings) and the papers'
+active-lane accuracy / precision of the ego pair; pooled over seeds 0..N-1 per scenario
+family (the drifts, the curve drifts, the lane changes, the missed-marking lane changes, and
+each other scenario on its own).
 """
 
 from __future__ import annotations
 
+import argparse
 import sys
 from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from pyroneld import Tracker
+from pyroneld.culane import ImageSize
 from pyroneld.culane_f1 import CulaneF1
 from pyroneld.detections import read_culane_lines
 from pyroneld.image_lanes import map_to_image
 from pyroneld.lanes_in import detector_lanes
+from pyroneld.methods import detector_ego
 from pyroneld.metrics import LaneMetric
 from pyroneld.stages import lane_distance
+from pyroneld.synth import make_scenario, scenario_names
+from pyroneld.synth.lane_detector import LANE_DETECTOR_LEVELS, SimulatedLaneDetector
+from pyroneld.synth.truth import FrameTruth
 from pyroneld.tracking import ClipReader, tracked_lanes
 
 Rule = Callable[[np.ndarray, int], float] | None
@@ -253,7 +269,221 @@ def run_synth() -> None:
             print(f"| {label} | {noise:g} | {f1_all.f1:.3f} | {f1_ego.f1:.3f} |")
 
 
+# --- the simulated lane-output detector on the named scenarios ------------------------------
+
+#: What ``scenarios`` scores: the detector's lanes untracked (its ego pair: the lanes it puts
+#: in the ego slots), and tracked by each preset with its slot hints and without them (ego
+#: lanes then chosen by position, the lanes-in entry's rule without hints).
+LANE_METHODS: tuple[tuple[str, str | None, bool], ...] = (
+    ("detector", None, True),
+    ("roneldv2", "roneldv2", True),
+    ("roneldv2, no slots", "roneldv2", False),
+    ("roneld", "roneld", True),
+    ("roneld, no slots", "roneld", False),
+)
+LANE_METHOD_NAMES = tuple(m[0] for m in LANE_METHODS)
+#: CULane F1 only: RONELDv2's (with slots) reporting rule replayed over its cache with far
+#: lanes admitted from this share of the ego lane's weight instead of the library's 0.1
+#: (RONELD_REPORT_WEIGHT_SHARE); the replay at 0.1 gives the library's own counts.
+REPLAY_SHARE = 0.02
+REPLAY = f"roneldv2, far lanes >= {REPLAY_SHARE:g} ego (replay)"
+F1_METHOD_NAMES = (*LANE_METHOD_NAMES, REPLAY)
+SHORT_NAMES = {
+    "detector": "det",
+    "roneldv2": "v2",
+    "roneldv2, no slots": "v2 ns",
+    "roneld": "rn",
+    "roneld, no slots": "rn ns",
+    REPLAY: f"v2 {REPLAY_SHARE:g}",
+}
+#: Active-lane IoU thresholds printed (spec section 4 reports 0.3, 0.4 and 0.5).
+LANE_THRESHOLDS = (0.3, 0.5)
+DEFAULT_SCORE_STEP = 10
+
+
+def scenario_family(name: str) -> str:
+    """The row a scenario is pooled into: drifts, curve drifts and the two kinds of lane
+    change each form one family, every other scenario is its own."""
+    if name.startswith("drift_"):
+        return "drift"
+    if name.startswith("curve_"):
+        return "curve_drift"
+    if name.startswith("lane_change_"):
+        return "lane_change_missed" if name.endswith("_missed") else "lane_change"
+    return name
+
+
+@dataclass
+class LaneRun:
+    """One scenario, seed and detector level: each method's two scores."""
+
+    name: str
+    seed: int
+    level: str
+    f1: dict[str, CulaneF1] = field(default_factory=dict)
+    active: dict[str, LaneMetric] = field(default_factory=dict)
+
+    @property
+    def family(self) -> str:
+        return scenario_family(self.name)
+
+
+def _slot_truth(truth: FrameTruth) -> list[np.ndarray]:
+    """The true lanes of the four slots (what the simulated detector reports on)."""
+    return [truth.lanes[m] for m in truth.map_markings if m is not None]
+
+
+def run_lane_scenario(name: str, seed: int, level: str, step: int = DEFAULT_SCORE_STEP) -> LaneRun:
+    """Track the simulated detector's lanes over every frame of scenario ``name`` (``seed``
+    for the drive and the detector), scoring every ``step``-th frame from frame 0."""
+    if step < 1:
+        raise ValueError(f"step must be >= 1, got {step}")
+    sc = make_scenario(name, seed=seed)
+    detector = SimulatedLaneDetector(sc.camera, level, seed=seed)
+    w, h = sc.camera.width, sc.camera.height
+    camera, map_size = ImageSize(w, h), ImageSize(*sc.map_size)
+    trackers = {label: Tracker(preset=preset) for label, preset, _ in LANE_METHODS if preset}
+    run = LaneRun(name, seed, level)
+    run.f1 = {label: CulaneF1() for label in F1_METHOD_NAMES}
+    run.active = {label: LaneMetric() for label in LANE_METHOD_NAMES}
+    unseen: dict[int, int] = {}
+    for index in range(sc.n_frames):
+        truth = sc.truth(index)
+        det = detector.detect(truth)
+        lanes, slots = detector_lanes(det.lanes, det.slots, width=w, height=h)
+        scored = index % step == 0
+        for label, _, hinted in LANE_METHODS:
+            if label in trackers:
+                tracker = trackers[label]
+                res = tracker.update_lanes(
+                    lanes, width=w, height=h, slots=slots if hinted else None
+                )
+                if label == "roneldv2":
+                    for t in tracker.tracks:
+                        unseen[t.track_id] = 0 if t.seen else unseen.get(t.track_id, 0) + 1
+                if not scored:
+                    continue
+                if label == "roneldv2":
+                    replay = _report_lanes(tracker, res, unseen, 0, 1 / 20, w, h, 0, REPLAY_SHARE)
+                    run.f1[REPLAY].add_frame(replay, _slot_truth(truth))
+                drawn = [lane.polyline() for lane in res.lanes]
+                ego = tracked_lanes(res)
+            elif scored:
+                drawn = list(lanes)
+                ego = detector_ego(lanes, slots, w, h)
+            else:
+                continue
+            run.f1[label].add_frame(drawn, _slot_truth(truth))
+            run.active[label].add_frame(
+                [t for t in truth.ego_lanes if len(t) >= 2],
+                map_to_image(ego, map_size=camera, image_size=map_size),
+                camera_size=camera,
+                map_size=map_size,
+            )
+    return run
+
+
+def _run_job(job: tuple[str, int, str, int]) -> LaneRun:
+    return run_lane_scenario(*job)
+
+
+def run_lane_scenarios(
+    names: Sequence[str],
+    seeds: Sequence[int],
+    levels: Sequence[str],
+    step: int = DEFAULT_SCORE_STEP,
+    jobs: int = 1,
+) -> list[LaneRun]:
+    """Every (scenario, seed, level), in that order (``jobs`` worker processes)."""
+    work = [(n, s, lv, step) for lv in levels for n in names for s in seeds]
+    if jobs <= 1:
+        return [_run_job(j) for j in work]
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        return list(pool.map(_run_job, work))
+
+
+def pooled_lanes(
+    runs: Sequence[LaneRun], family: str, level: str, method: str
+) -> tuple[CulaneF1, LaneMetric | None]:
+    """Both scores of ``method`` over every run of ``family`` at ``level`` (all seeds; no
+    active-lane score for the replay, whose ego pair is RONELDv2's)."""
+    chosen = [r for r in runs if r.family == family and r.level == level]
+    active = None
+    if method in LANE_METHOD_NAMES:
+        active = LaneMetric.merged(r.active[method] for r in chosen)
+    return CulaneF1.merged(r.f1[method] for r in chosen), active
+
+
+def lane_table(runs: Sequence[LaneRun]) -> list[str]:
+    """The markdown table of ``scenarios``: per family and level, F1 and active-lane
+    accuracy / precision of every method, pooled over the seeds."""
+    families = list(dict.fromkeys(r.family for r in runs))
+    levels = list(dict.fromkeys(r.level for r in runs))
+    f1_head = " / ".join(SHORT_NAMES[m] for m in F1_METHOD_NAMES)
+    act_head = " / ".join(SHORT_NAMES[m] for m in LANE_METHOD_NAMES)
+    heads = [f"F1 {f1_head}"] + [
+        f"{what}@{t:g} {act_head}" for t in LANE_THRESHOLDS for what in ("acc", "prec")
+    ]
+    out = [
+        f"| family (scenarios, frames scored) | level | {' | '.join(heads)} |",
+        "| --- | --- |" + " --- |" * len(heads),
+    ]
+    for family in families:
+        for level in levels:
+            chosen = [r for r in runs if r.family == family and r.level == level]
+            if not chosen:
+                continue
+            f1s = [pooled_lanes(runs, family, level, m)[0] for m in F1_METHOD_NAMES]
+            acts = [pooled_lanes(runs, family, level, m)[1] for m in LANE_METHOD_NAMES]
+            cells = [" / ".join(f"{f1.f1:.3f}" for f1 in f1s)]
+            for t in LANE_THRESHOLDS:
+                for read in (LaneMetric.accuracy, LaneMetric.precision):
+                    cells.append(" / ".join(f"{read(a, t):.3f}" for a in acts if a is not None))
+            n_names = len({r.name for r in chosen})
+            label = f"{family} ({n_names}, {f1s[0].num_frames})"
+            out.append(f"| {label} | {level} | {' | '.join(cells)} |")
+    return out
+
+
+def run_scenarios(argv: Sequence[str]) -> int:
+    ap = argparse.ArgumentParser(
+        prog="measure_lanes.py scenarios",
+        description="the simulated lane-output detector, untracked and tracked (lanes in), "
+        "on the named scenarios",
+    )
+    ap.add_argument("names", nargs="*", help="scenarios (default: every named one)")
+    ap.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 (default %(default)s)")
+    ap.add_argument(
+        "--levels",
+        default="clean,noisy,degraded",
+        help="detector levels, comma-separated (default %(default)s)",
+    )
+    ap.add_argument(
+        "--step",
+        type=int,
+        default=DEFAULT_SCORE_STEP,
+        help="score every K-th frame (all are tracked; default %(default)s)",
+    )
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
+    args = ap.parse_args(argv)
+    levels = [v.strip() for v in args.levels.split(",") if v.strip()]
+    bad = [v for v in levels if v not in LANE_DETECTOR_LEVELS]
+    if bad or not levels:
+        ap.error(f"--levels: unknown {bad}; choose from {sorted(LANE_DETECTOR_LEVELS)}")
+    known = scenario_names()
+    unknown = [n for n in args.names if n not in known]
+    if unknown:
+        ap.error(f"unknown scenarios {unknown}; known: {', '.join(known)}")
+    if args.seeds < 1 or args.step < 1 or args.jobs < 1:
+        ap.error("--seeds, --step and --jobs must be at least 1")
+    runs = run_lane_scenarios(args.names or known, range(args.seeds), levels, args.step, args.jobs)
+    print("\n".join(lane_table(runs)))
+    return 0
+
+
 def main(argv: Sequence[str]) -> int:
+    if argv[:1] == ["scenarios"]:
+        return run_scenarios(argv[1:])
     if argv[:1] == ["synth"]:
         run_synth()
         return 0
