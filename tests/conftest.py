@@ -36,6 +36,8 @@ LONGEST_FIRST = (
     "tests/vcan/test_vcan_vm.py",
     "tests/synth/test_tracking.py",
     "tests/ldw/test_scenarios.py",
+    "tests/ldw/test_lanes_input.py",
+    "tests/synth/test_lane_tracking.py",
 )
 
 
