@@ -22,9 +22,9 @@ say() { echo "cmake-check: $*"; }
 fail() { echo "cmake-check: FAILED: $*" >&2; exit 1; }
 quiet() { "$@" >"$WORK/log" 2>&1 || { cat "$WORK/log" >&2; fail "$*"; }; }
 
-# Default limits: the formula of docs/EMBEDDED.md, 76 + (T + K)(28 + 8P) + 5K + 16P + K ceil(H/2).
-SIZEOF_DEFAULT=7952
-SIZEOF_T8=3440
+# Default limits: the formula of docs/EMBEDDED.md, 80 + (T + K)(28 + 8P) + 5K + 16P + K ceil(H/2).
+SIZEOF_DEFAULT=7956
+SIZEOF_T8=3444
 
 run_consumer() {  # run_consumer BINARY EXPECTED_SIZEOF LABEL
     local out
