@@ -249,6 +249,12 @@ def _readable_frames(folder: Path, skipped: list[str]) -> list[Frame]:
     return frames
 
 
+def _skip_once(skipped: list[str], message: str) -> None:
+    """Record why a frame is skipped, once (auto-calibration may have read the frame already)."""
+    if message not in skipped:
+        skipped.append(message)
+
+
 def _clip_maps(
     frame: Frame, geometry: tuple[int, int] | None, skipped: list[str]
 ) -> NDArray[np.uint8] | None:
@@ -256,8 +262,7 @@ def _clip_maps(
     try:
         maps = load_maps(frame)
     except ClipFormatError as error:
-        if str(error) not in skipped:  # auto-calibration may have read the frame already
-            skipped.append(str(error))
+        _skip_once(skipped, str(error))
         return None
     size = (int(maps.shape[-1]), int(maps.shape[-2]))
     if geometry is not None and size != geometry:
@@ -265,8 +270,7 @@ def _clip_maps(
             f"{frame.map_paths[0]}: maps are {size[0]}x{size[1]} but the clip's are "
             f"{geometry[0]}x{geometry[1]}"
         )
-        if message not in skipped:
-            skipped.append(message)
+        _skip_once(skipped, message)
         return None
     return maps
 
@@ -283,8 +287,7 @@ def _clip_lanes(
         try:
             detected = read_culane_lines(path)
         except DetectionFormatError as error:
-            if str(error) not in skipped:  # auto-calibration may have read the frame already
-                skipped.append(str(error))
+            _skip_once(skipped, str(error))
             return None
     return LaneInput.from_detected(detected, *size)
 
