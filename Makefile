@@ -70,7 +70,7 @@ check-heap: lib
 VENV_STAMP := $(VENV)/.roneld-installed
 PYX_SRCS := $(shell find pyroneld -name '*.pyx')
 PKG_BUILD_SRCS := pyproject.toml setup.py MANIFEST.in $(LIB_SRCS) $(LIB_HDRS) $(PYX_SRCS) \
-  $(filter-out $(PYX_SRCS:.pyx=.c),$(shell find pyroneld -name '*.pxd' -o -name '*.c' -o -name '*.h'))
+  $(filter-out $(PYX_SRCS:.pyx=.c),$(shell find pyroneld -name '*.pxd' -o -name '*.pxi' -o -name '*.c' -o -name '*.h'))
 
 $(VPY):
 	$(PYTHON) -m venv $(VENV)
