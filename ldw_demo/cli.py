@@ -33,7 +33,7 @@ from ldw_demo.rules import (
     RuleConfig,
 )
 from ldw_demo.runner import RunOptions, run
-from ldw_demo.sources import CULANE_VIDEO_FPS, DEFAULT_CLIP_SPEED_KMH, Segment, clip_segment
+from ldw_demo.sources import CULANE_VIDEO_FPS, DEFAULT_CLIP_SPEED_KMH, InputSegment, clip_segment
 from ldw_demo.summary import summary_table
 from pyroneld.argtypes import float_in, int_in, stdout_closed
 from pyroneld.culane import ClipFormatError
@@ -191,7 +191,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _segments(args: argparse.Namespace) -> tuple[list[Segment], dict[str, Any]]:
+def _segments(args: argparse.Namespace) -> tuple[list[InputSegment], dict[str, Any]]:
     if args.clip is not None:
         seg = clip_segment(
             args.clip,

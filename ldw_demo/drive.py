@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ldw_demo.sources import Segment, synthetic_segment
+from ldw_demo.sources import InputSegment, synthetic_segment
 from pyroneld.synth.scenario import DEFAULT_FPS
 from pyroneld.synth.scenarios import FPS_RANGE, make_scenario, scenario_names, with_fps
 
@@ -62,7 +62,7 @@ def build_drive(
     seed: int = 0,
     fps: float | None = None,
     detector: str | None = None,
-) -> list[Segment]:
+) -> list[InputSegment]:
     """The entries' scenarios, rendered at ``fps`` frames/s (None: their own 20), seen by the
     maps or, with ``detector`` (a level of pyroneld.synth.lane_detector), by the simulated
     lane-output detector."""
@@ -79,7 +79,7 @@ def segments_for(
     seed: int = 0,
     fps: float | None = None,
     detector: str | None = None,
-) -> list[Segment]:
+) -> list[InputSegment]:
     """The default drive (None), the smoke drive, or one named scenario in full; at ``fps``
     frames/s when given; ``detector`` as for :func:`build_drive`."""
     if scenario is None:

@@ -157,8 +157,9 @@ def fit_lane(lane: LaneLike | None, camera: CameraModel) -> MarkingFit | None:
 
 
 @dataclass(frozen=True)
-class LanePosition:
-    """Where the vehicle is between two markings (m, rad), normal to the lane.
+class MeasuredPosition:
+    """Where the vehicle is between two markings (m, rad), normal to the lane, as measured from
+    the tracked lanes (the simulator's truth of it is :class:`pyroneld.synth.truth.LanePosition`).
 
     ``offset``: vehicle reference point relative to the lane centre (positive left);
     ``lane_width``: marking centre to marking centre; ``heading``: vehicle heading relative to
@@ -195,7 +196,7 @@ def lane_position(
     heading: float,
     track_width: float,
     marking_width: float = DEFAULT_MARKING_WIDTH_M,
-) -> LanePosition:
+) -> MeasuredPosition:
     """Offset, lane width and DLCs from the two markings' perpendicular distances (m)."""
     if not left_distance > right_distance:
         raise ValueError(
@@ -204,7 +205,7 @@ def lane_position(
         )
     width = left_distance - right_distance
     offset = -(left_distance + right_distance) / 2.0
-    return LanePosition(
+    return MeasuredPosition(
         offset=float(offset),
         lane_width=float(width),
         heading=float(heading),

@@ -31,7 +31,7 @@ from ldw_demo.codec import LdwCodec
 from ldw_demo.pipeline import LdwPipeline
 from ldw_demo.records import FrameRecord, WarningRecord, record_cycle, warning_records
 from ldw_demo.rules import RuleConfig
-from ldw_demo.sources import Segment
+from ldw_demo.sources import InputSegment
 from ldw_demo.summary import SegmentSummary, evaluate_segment
 from pyroneld import atomic
 from pyroneld.config import Preset
@@ -101,7 +101,7 @@ class _Collected:
 
 
 def run(
-    segments: Sequence[Segment],
+    segments: Sequence[InputSegment],
     options: RunOptions,
     *,
     bus: can.BusABC | None = None,
@@ -186,7 +186,7 @@ def run(
 
 
 def _drive(
-    segments: Sequence[Segment],
+    segments: Sequence[InputSegment],
     pipeline: LdwPipeline,
     outputs: _Outputs,
     options: RunOptions,
@@ -255,7 +255,7 @@ def _can_info(can_out: CanOutput, options: RunOptions, out: Path, cycle_s: float
 
 
 def _summary(
-    segments: Sequence[Segment],
+    segments: Sequence[InputSegment],
     options: RunOptions,
     input_info: dict[str, Any] | None,
     can_info: dict[str, Any],

@@ -1,6 +1,6 @@
 """Where the frames come from: a synthetic scenario of pyroneld.synth, or a CULane-layout clip.
 
-A :class:`Segment` is a stretch of input the tracker runs through without a reset: its frames
+A :class:`InputSegment` is a stretch of input the tracker runs through without a reset: its frames
 (probability maps, time, the vehicle's speed and turn signal, ground truth when known, and the
 camera image on demand for the video), the calibration to measure with, and the line
 crossings a lane-departure warning is judged against (synthetic scenarios only).
@@ -16,8 +16,8 @@ crossings a lane-departure warning is judged against (synthetic scenarios only).
   ground truth, speed and turn signal in ``synth_truth.json``; they are used when present,
   otherwise the speed is ``speed_kmh`` and the turn signal off. A frame whose files cannot be
   read or decoded (a truncated JPEG, an unreadable ``.exist.txt``, a corrupt map) or whose maps
-  are not of the clip's size (the majority's, as :class:`pyroneld.tracking.ClipReader` decides
-  it) is skipped and recorded in :attr:`Segment.skipped`, as ``pyroneld track`` skips it.
+  are not of the clip's size (the majority's, as :class:`pyroneld.clip.ClipReader` decides
+  it) is skipped and recorded in :attr:`InputSegment.skipped`, as ``pyroneld track`` skips it.
   With ``lanes_dir`` the tracker runs on a lane-output detector's CULane ``.lines.txt``
   predictions (``NAME.lines.txt`` per frame, camera pixels; no file: nothing detected)
   instead of the maps, which then only list the frames and, without a calibration file,
@@ -43,6 +43,7 @@ from ldw_demo.calibration import (
     load_calibration,
 )
 from ldw_demo.lane_input import LaneInput
+from pyroneld.clip import clip_geometry
 from pyroneld.config import Preset
 from pyroneld.culane import ClipFormatError, Frame, frame_stems, load_maps, read_frame, read_image
 from pyroneld.detections import (
@@ -53,7 +54,6 @@ from pyroneld.detections import (
 )
 from pyroneld.synth import SIDECAR_NAME, FrameTruth, LineCrossing, Scenario, read_truth_sidecar
 from pyroneld.synth.lane_detector import LaneDetectorNoise, SimulatedLaneDetector
-from pyroneld.tracking import clip_geometry
 from pyroneld.vehicle import TurnSignal
 
 KMH = 1.0 / 3.6  # m/s per km/h
@@ -104,7 +104,7 @@ class FrameInput:
 
 
 @dataclass
-class Segment:
+class InputSegment:
     """A stretch of frames with one calibration (see the module docstring)."""
 
     name: str
@@ -136,7 +136,7 @@ def synthetic_segment(
     max_seconds: float | None = None,
     name: str | None = None,
     detector: str | LaneDetectorNoise | None = None,
-) -> Segment:
+) -> InputSegment:
     """A segment over ``scenario``'s frames (the first ``max_seconds`` of it, if given).
 
     ``detector``: None for the network's maps, or a level of the simulated lane-output
@@ -200,7 +200,7 @@ def synthetic_segment(
 
         frames = lane_frames
 
-    return Segment(
+    return InputSegment(
         name=name or scenario.name,
         description=scenario.description,
         fps=scenario.fps,
@@ -301,7 +301,7 @@ def clip_segment(
     fps: float = CULANE_VIDEO_FPS,
     preset: Preset = "roneldv2",
     lanes_dir: str | Path | None = None,
-) -> Segment:
+) -> InputSegment:
     """A segment over a CULane-layout clip; auto-calibrated unless ``camera_file`` is given.
 
     ``speed_kmh``: the vehicle's speed for a clip without one (None: no speed, standby).
@@ -407,7 +407,7 @@ def clip_segment(
                 lanes=lanes,
             )
 
-    return Segment(
+    return InputSegment(
         name=folder.name,
         description=f"CULane clip {folder}",
         fps=fps,

@@ -28,7 +28,7 @@ import numpy as np
 
 from ldw_demo.records import FrameRecord, WarningRecord
 from ldw_demo.rules import KMH, LATEST_WARNING_LINE_M, RuleConfig, earliest_warning_line
-from ldw_demo.sources import Segment
+from ldw_demo.sources import InputSegment
 
 # A warning still belongs to a crossing this long after the vehicle passed its latest warning
 # line (s); later ones are false.
@@ -90,7 +90,7 @@ def aligned_records(records: Sequence[FrameRecord]) -> list[FrameRecord]:
 
 
 def evaluate_segment(
-    segment: Segment,
+    segment: InputSegment,
     records: Sequence[FrameRecord],
     warnings: Sequence[WarningRecord],
     rules: RuleConfig,

@@ -35,10 +35,10 @@ import numpy as np
 import numpy.typing as npt
 
 from pyroneld import _core, atomic, culane
+from pyroneld.clip import ClipReader
 from pyroneld.config import Preset
 from pyroneld.optional import require
 from pyroneld.tracker import Tracker
-from pyroneld.tracking import ClipReader
 
 tqdm = require("tqdm", "tools").tqdm
 

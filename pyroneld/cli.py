@@ -3,7 +3,7 @@
 ``pyroneld track CLIP_DIR --out lanes.json [--preset P] [--video out.mp4] [--lines-out DIR]``
     Run a tracker over a clip in frame order; write lanes.json (every lane drawn, left to
     right, with its side, place and CULane slot, map pixels, the map and image sizes:
-    :func:`pyroneld.tracking.write_lanes_json`), optionally an annotated MP4 (H.264) and CULane
+    :func:`pyroneld.lanes_out.write_lanes_json`), optionally an annotated MP4 (H.264) and CULane
     ``.lines.txt`` files in image pixels. ``--preset original`` writes the raw network output
     instead. With ``--lanes DIR`` (CULane ``.lines.txt`` predictions) or ``--tusimple FILE``,
     or when CLIP_DIR holds ``.lines.txt`` but no maps, the tracker runs on a lane detector's
@@ -35,6 +35,7 @@ from pyroneld import __version__, bench, evaluate, report
 from pyroneld._core import MAX_FRAME_SIDE
 from pyroneld.argtypes import float_in, int_in, stdout_closed
 from pyroneld.baseline import original_lanes
+from pyroneld.clip import ClipFrame, ClipReader
 from pyroneld.config import PRESETS
 from pyroneld.culane import ClipFormatError, ImageSize
 from pyroneld.detections import (
@@ -48,18 +49,16 @@ from pyroneld.detections import (
 from pyroneld.errors import InvalidInputError
 from pyroneld.image_lanes import map_to_image, raw_output_lanes_by_map
 from pyroneld.lanes_in import detector_lanes
-from pyroneld.methods import DETECTOR, ORIGINAL, all_methods
-from pyroneld.tracker import Tracker
-from pyroneld.tracking import (
+from pyroneld.lanes_out import (
     CULANE_POSITIONS,
-    ClipFrame,
-    ClipReader,
     SlottedLane,
     TrackedFrame,
     slotted_lanes,
     write_culane_lines,
     write_lanes_json,
 )
+from pyroneld.methods import DETECTOR, ORIGINAL, all_methods
+from pyroneld.tracker import Tracker
 from pyroneld.video import DEFAULT_FPS, MAX_FPS, AnnotatedVideo
 
 __all__ = ["EXIT_NOTHING_PROCESSED", "EXIT_OK", "EXIT_USAGE", "build_parser", "main"]

@@ -1,7 +1,7 @@
 """Dataset runs: every method on every clip under a folder, scored with the papers' metric.
 
 Each clip is one task: a worker reads and decodes the clip's frames in order (through
-:class:`pyroneld.tracking.ClipReader`), gives each frame to every method (fresh trackers
+:class:`pyroneld.clip.ClipReader`), gives each frame to every method (fresh trackers
 per clip) and scores the lanes with :class:`pyroneld.metrics.LaneMetric` (spec section 4).
 Tasks run in a :class:`concurrent.futures.ProcessPoolExecutor` when ``jobs > 1``; the
 clips' metrics are merged in clip order, so the figures do not depend on ``jobs``.
@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from pyroneld import culane
+from pyroneld.clip import ClipReader, frame_names
 from pyroneld.culane_f1 import CulaneF1
 from pyroneld.detections import (
     CULANE_LINES_SUFFIX,
@@ -37,7 +38,6 @@ from pyroneld.errors import InvalidInputError
 from pyroneld.methods import MethodSpec
 from pyroneld.metrics import LaneMetric
 from pyroneld.optional import require
-from pyroneld.tracking import ClipReader, frame_names
 
 tqdm = require("tqdm", "tools").tqdm
 

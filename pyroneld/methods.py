@@ -20,13 +20,14 @@ import numpy as np
 import numpy.typing as npt
 
 from pyroneld import baseline
+from pyroneld.clip import ClipFrame
 from pyroneld.config import PRESETS, Preset, TrackerConfig
 from pyroneld.detections import DetectedFrame
 from pyroneld.errors import ConfigError
 from pyroneld.image_lanes import map_to_image, raw_output_lanes
 from pyroneld.lanes_in import detector_lanes
+from pyroneld.lanes_out import tracked_lanes
 from pyroneld.tracker import Tracker
-from pyroneld.tracking import ClipFrame, tracked_lanes
 
 __all__ = [
     "ABLATION_PRESET",

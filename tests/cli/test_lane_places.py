@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from pyroneld.culane import ImageSize
-from pyroneld.tracking import (
+from pyroneld.lanes_out import (
     CULANE_POSITIONS,
     SlottedLane,
     TrackedFrame,

@@ -13,7 +13,7 @@ import pytest
 
 from pyroneld.cli import main
 from pyroneld.detections import read_culane_lines
-from pyroneld.tracking import LANES_SCHEMA
+from pyroneld.lanes_out import LANES_SCHEMA
 from pyroneld.video import RAW_COLOUR, TRACKED_COLOUR, TRUTH_COLOUR
 
 #: Polyline points lie on the ridge's centre line to within this (px): the maps are 8-bit

@@ -28,7 +28,7 @@ from hypothesis import strategies as st  # noqa: E402
 from hypothesis.extra import numpy as hnp  # noqa: E402
 
 from pyroneld import InvalidInputError, Tracker  # noqa: E402
-from pyroneld.tracking import ClipReader  # noqa: E402
+from pyroneld.clip import ClipReader  # noqa: E402
 
 FUZZ = settings(
     max_examples=150,

@@ -15,7 +15,7 @@ import pytest
 
 import pyroneld
 from pyroneld.cli import main
-from pyroneld.tracking import ClipReader
+from pyroneld.clip import ClipReader
 
 FIRST = "00000"
 

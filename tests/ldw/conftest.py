@@ -19,7 +19,7 @@ import pytest
 from ldw_demo.drive import segments_for
 from ldw_demo.rules import RuleConfig
 from ldw_demo.runner import RunOptions, RunResult, run
-from ldw_demo.sources import Segment
+from ldw_demo.sources import InputSegment
 
 # ISO 17361 warning threshold placement zone, passenger cars: the earliest warning
 # line is 0.75 m inside the lane boundary up to 0.5 m/s, 1.5 s x rate from 0.5 to 1.0 m/s,
@@ -54,7 +54,7 @@ def crc8h2f(data: bytes) -> int:
 
 
 def run_drive(
-    segments: Sequence[Segment],
+    segments: Sequence[InputSegment],
     out_dir: Path,
     *,
     bus: can.BusABC | None = None,

@@ -70,7 +70,8 @@ def test_tracker_runs_with_numpy_alone() -> None:
     ("module", "extra"),
     [
         ("pyroneld.culane", "io"),
-        ("pyroneld.tracking", "io"),
+        ("pyroneld.clip", "io"),
+        ("pyroneld.lanes_out", "io"),
         ("pyroneld.video", "io"),
         ("pyroneld.evaluate", "io"),
         ("pyroneld.synth", "tools"),

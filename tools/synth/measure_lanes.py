@@ -38,18 +38,19 @@ from pathlib import Path
 import numpy as np
 
 from pyroneld import Tracker
+from pyroneld.clip import ClipReader
 from pyroneld.culane import ImageSize
 from pyroneld.culane_f1 import CulaneF1
 from pyroneld.detections import read_culane_lines
 from pyroneld.image_lanes import map_to_image
 from pyroneld.lanes_in import detector_lanes
+from pyroneld.lanes_out import tracked_lanes
 from pyroneld.methods import detector_ego
 from pyroneld.metrics import LaneMetric
 from pyroneld.stages import lane_distance
 from pyroneld.synth import make_scenario, scenario_names
 from pyroneld.synth.lane_detector import LANE_DETECTOR_LEVELS, SimulatedLaneDetector
 from pyroneld.synth.truth import FrameTruth
-from pyroneld.tracking import ClipReader, tracked_lanes
 
 Rule = Callable[[np.ndarray, int], float] | None
 
