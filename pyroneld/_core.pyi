@@ -40,6 +40,7 @@ MAX_INPUT_POINTS: int
 MAX_OUTPUT_LANES: int
 MAX_FRAME_SIDE: int
 MAX_POINT_SIGMA: float
+REPORT_WEIGHT_SHARE: float
 STATUS_CODES: dict[str, int]
 WEIGHT_EVENTS: dict[str, int]
 

@@ -36,6 +36,8 @@ MAX_INPUT_POINTS = RONELD_MAX_INPUT_POINTS
 MAX_OUTPUT_LANES = RONELD_MAX_OUTPUT_LANES
 MAX_FRAME_SIDE = RONELD_MAX_FRAME_SIDE
 MAX_POINT_SIGMA = RONELD_MAX_POINT_SIGMA
+#: Another lane than the ego pair is reported from this share of the ego lane's weight.
+REPORT_WEIGHT_SHARE = RONELD_REPORT_WEIGHT_SHARE
 
 class Status(enum.IntEnum):
     """roneld_status_t of libroneld/include/roneld.h: 0 for success, negative for errors.

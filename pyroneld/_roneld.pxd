@@ -168,6 +168,7 @@ cdef extern from "roneld.h" nogil:
 
 
 cdef extern from "roneld_stages.h" nogil:
+    float RONELD_REPORT_WEIGHT_SHARE
     roneld_status_t roneld_threshold(const roneld_maps_t *maps, float *threshold,
                                      float *threshold_raw)
     roneld_status_t roneld_extract_points(const roneld_maps_t *maps, uint32_t map,

@@ -161,8 +161,11 @@ float roneld_merge_zeta_f32(float frame_weight, float sigma, float prev_weight, 
 #endif
 /* weighs at least this share of the heavier ego lane (of the heaviest track
  * when there is no ego lane): a steady lane off the ego maps, as long and as
- * confident as the ego lane, reaches 1 / psi = e^-2 = 0.135 of its weight, */
-#define RONELD_REPORT_WEIGHT_SHARE 0.1f
+ * confident as the ego lane, reaches 1 / psi = e^-2 = 0.135 of its weight; a
+ * far lane that leaves the image at its side, with half the points and less
+ * confidence, a median 0.05 (measured on full-truth drives, docs/ALGORITHM.md
+ * section 6), while a false lane seen in one frame starts at alpha x w, */
+#define RONELD_REPORT_WEIGHT_SHARE 0.02f
 /* and is not within this share of W (RMS horizontal distance over the rows,
  * spec 2.6) of a heavier reported lane. */
 #define RONELD_REPORT_DUP_RATIO (1.0f / 20.0f)

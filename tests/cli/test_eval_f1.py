@@ -140,8 +140,9 @@ def test_an_unknown_metric_is_a_usage_error(
 
 #: The CULane sample's figures in docs/EVALUATION.md ("CULane F1"): (TP, FP, FN), every lane
 #: each method draws. The sample's truth holds the ego lanes only, so far lanes count as false
-#: positives: the raw output draws every flagged map's lane, the tracker established lanes only.
-SAMPLE_F1 = {"original": (152, 115, 4), "roneldv2": (151, 38, 5)}
+#: positives: the raw output draws 95 far lanes (every flagged far map's), the tracker 99 (the
+#: far tracks seen in the frame), and 29 ego lanes off their truth against the raw output's 20.
+SAMPLE_F1 = {"original": (152, 115, 4), "roneldv2": (151, 128, 5)}
 
 
 @pytest.mark.sample

@@ -366,7 +366,7 @@ def build_lane_from_points(
 
 
 # ----------------------------------------------------------------------------- 6 all lanes out
-REPORT_WEIGHT_SHARE = 0.1
+REPORT_WEIGHT_SHARE = 0.02
 REPORT_DUP_RATIO = 1.0 / 20.0
 MAX_OUTPUT_LANES = 6
 

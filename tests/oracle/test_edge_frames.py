@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import agreement
 import numpy as np
+import pytest
 import roneld_ref
 from test_agreement import TOL, TOL_LANES
 
@@ -104,20 +105,22 @@ def test_far_lane_with_ten_points_is_drawn_as_a_curve_in_curve_mode() -> None:
 def test_report_share_is_of_the_heavier_ego_lane_even_when_one_is_missing() -> None:
     """Only an ego-left lane (7 points kept of 10); on the right the heaviest track (15 of 20
     points, psi as the lane nearest the centre line) leans the wrong way to be ego-right. A
-    far-left lane of 7 points weighs between 0.1 of the ego-left lane and 0.1 of that
-    heaviest track: it is reported, because the share is of the heavier ego lane, and the
-    heaviest track stands in only when there is no ego lane at all."""
+    far-left lane of 7 points at confidence 0.2 weighs between the share of the ego-left lane
+    and the share of that heaviest track: it is reported, because the share is of the heavier
+    ego lane, and the heaviest track stands in only when there is no ego lane at all."""
     rows20 = np.linspace(300.0, 589.0, 20)
     wrong_way = np.c_[1040.0 - 0.9 * (rows20 - (LH - 1)), rows20]  # leans right going up
     lanes = [_line(150.0, -1.6), _line(600.0, -0.9), wrong_way]
-    frame = (lanes, [None] * 3, [None] * 3, [None] * 3)
+    confs = [np.full(10, 0.2), None, None]
+    frame = (lanes, [None] * 3, confs, [None] * 3)
     cfg = pyroneld.TrackerConfig.preset("roneldv2")
-    exp = roneld_ref.Reference(cfg).update_lanes(lanes, LW, LH)
+    exp = roneld_ref.Reference(cfg).update_lanes(lanes, LW, LH, None, confs, None)
     assert exp.left is not None and exp.right is None
     far, heaviest = exp.tracks[0], max(exp.tracks, key=lambda t: t.weight)
     share = roneld_ref.REPORT_WEIGHT_SHARE
     assert share * exp.left.weight <= far.weight < share * heaviest.weight
-    res = pyroneld.Tracker(config=cfg).update_lanes(lanes, width=LW, height=LH)
+    assert share == pytest.approx(pyroneld._core.REPORT_WEIGHT_SHARE)  # the library's own
+    res = pyroneld.Tracker(config=cfg).update_lanes(lanes, width=LW, height=LH, confidences=confs)
     assert [lane.slot for lane in res.lanes] == [-2, -1, 1]
     assert res.lanes[0].track_id == far.track_id
     out = agreement.run_lanes([frame], cfg, width=LW, height=LH, hints="none")

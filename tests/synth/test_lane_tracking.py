@@ -4,10 +4,11 @@ through the lanes-in entry on the named scenarios, against the same lanes untrac
 - On lane keeping with the noisy detector (seed 0, every 10th frame scored), tracking the
   lanes gives a better ego pair than the detector's own on the papers' active-lane metric, by
   a wide margin at IoU 0.5.
-- On CULane F1 of all lanes it does not: the far lanes (slots 0 and 3) leave the image at its
-  sides, so their tracks weigh about 0.05 of the ego lane's and the all-lanes output
-  (weight share 0.1) leaves them out. Replayed with a share of 0.02 over the same cache the
-  tracker beats the detector; replayed with 0.1 it gives the library's own counts.
+- On CULane F1 of all lanes it wins too: the far lanes (slots 0 and 3) leave the image at
+  its sides, so their tracks weigh about 0.05 of the ego lane's, above the all-lanes output's
+  weight share (RONELD_REPORT_WEIGHT_SHARE, 0.02). Replayed with the earlier share of 0.1
+  over the same cache the far lanes are left out and the tracker loses to the detector;
+  replayed with the library's share it gives the library's own counts.
 - The table pools each family's scenarios and seeds at one level, and only those.
 """
 
@@ -22,6 +23,7 @@ from synth.measure_lanes import (  # noqa: E402
     F1_METHOD_NAMES,
     LANE_METHOD_NAMES,
     REPLAY,
+    REPLAY_SHARE,
     LaneRun,
     _report_lanes,
     lane_table,
@@ -32,6 +34,7 @@ from synth.measure_lanes import (  # noqa: E402
 )
 
 from pyroneld import Tracker  # noqa: E402
+from pyroneld._core import REPORT_WEIGHT_SHARE  # noqa: E402
 from pyroneld.culane_f1 import CulaneF1  # noqa: E402
 from pyroneld.lanes_in import detector_lanes  # noqa: E402
 from pyroneld.metrics import FrameResult, LaneMetric  # noqa: E402
@@ -63,17 +66,17 @@ def test_tracking_gives_a_better_ego_pair_than_the_detector(keeping_noisy: LaneR
 
 
 @pytest.mark.slow
-def test_all_lanes_f1_loses_the_far_lanes_and_wins_with_a_lower_share(
+def test_all_lanes_f1_beats_the_detector_where_the_earlier_share_lost_the_far_lanes(
     keeping_noisy: LaneRun,
 ) -> None:
     det, v2, replay = (keeping_noisy.f1[m] for m in ("detector", "roneldv2", REPLAY))
-    # the loss is recall (far lanes left out), not precision
-    assert v2.f1 < det.f1
-    assert v2.recall < det.recall - 0.2
-    assert v2.precision >= det.precision
-    # admitting far lanes from 0.02 of the ego weight, the tracker beats the detector
-    assert replay.f1 > det.f1 + 0.02
-    assert replay.recall > det.recall
+    # the library's share admits the far lanes: the tracker beats the detector
+    assert v2.f1 > det.f1 + 0.02
+    assert v2.recall > det.recall
+    # admitting them only from 0.1 of the ego weight loses recall, not precision
+    assert replay.f1 < det.f1
+    assert replay.recall < det.recall - 0.2
+    assert replay.precision >= det.precision
 
 
 @pytest.mark.slow
@@ -97,14 +100,16 @@ def test_the_replay_at_the_library_share_gives_the_librarys_counts() -> None:
             continue
         ref = [truth.lanes[m] for m in truth.map_markings if m is not None]
         library.add_frame([lane.polyline() for lane in res.lanes], ref)
-        replay.add_frame(_report_lanes(tracker, res, unseen, 0, 1 / 20, w, h, 0, 0.1), ref)
+        drawn = _report_lanes(tracker, res, unseen, 0, 1 / 20, w, h, 0, REPORT_WEIGHT_SHARE)
+        replay.add_frame(drawn, ref)
         ego = [lane for lane in (res.left, res.right) if lane is not None]
         ids = {lane.track_id for lane in ego}
         heavy = max(lane.weight for lane in ego)
         far_shares += [t.weight / heavy for t in tracker.tracks if t.seen and t.track_id not in ids]
     assert (replay.tp, replay.fp, replay.fn) == (library.tp, library.fp, library.fn)
-    # the seen far tracks mostly weigh below the library's share of 0.1
-    assert far_shares and float(np.median(far_shares)) < 0.1
+    # the seen far tracks mostly weigh between the library's share and the earlier 0.1
+    assert far_shares
+    assert REPORT_WEIGHT_SHARE < float(np.median(far_shares)) < REPLAY_SHARE
 
 
 def test_scenarios_fall_into_families() -> None:

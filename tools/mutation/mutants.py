@@ -586,7 +586,7 @@ C = [
     ),
     Mutant(
         "P02",
-        "all lanes: weight share 0.2 instead of 0.1 of the heavier ego lane",
+        "all lanes: twice the weight share of the heavier ego lane",
         "float min_weight = RONELD_REPORT_WEIGHT_SHARE * lanes_out_ref_weight(t, left, right);",
         "float min_weight = 2.0f * RONELD_REPORT_WEIGHT_SHARE * lanes_out_ref_weight(t, left,"
         " right);",

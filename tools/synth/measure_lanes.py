@@ -160,7 +160,7 @@ def run_report(clip: Path, lines: Path | None) -> None:
             variants.append((f"coast <= {coast}, dup < W/{round(1 / dup)}", coast, dup, 0, 0.0))
     for confirm in (2, 3, 5):
         variants.append((f"coast <= 0, dup < W/20, tracked >= {confirm}", 0, 1 / 20, confirm, 0.0))
-    for share in (0.1, 0.25, 0.5):
+    for share in (0.0, 0.02, 0.05, 0.1, 0.25):
         variants.append((f"coast <= 0, dup < W/20, weight >= {share} ego", 0, 1 / 20, 0, share))
     items = list(ClipReader(clip))
     print("| reported lanes | acc@0.5 | prec@0.5 | F1 | F1 prec | F1 recall |")
@@ -284,9 +284,10 @@ LANE_METHODS: tuple[tuple[str, str | None, bool], ...] = (
 )
 LANE_METHOD_NAMES = tuple(m[0] for m in LANE_METHODS)
 #: CULane F1 only: RONELDv2's (with slots) reporting rule replayed over its cache with far
-#: lanes admitted from this share of the ego lane's weight instead of the library's 0.1
-#: (RONELD_REPORT_WEIGHT_SHARE); the replay at 0.1 gives the library's own counts.
-REPLAY_SHARE = 0.02
+#: lanes admitted from this share of the ego lane's weight, the library's before the full-truth
+#: measurement (tools/synth/measure_report_share.py) set RONELD_REPORT_WEIGHT_SHARE to 0.02;
+#: the replay at the library's share gives the library's own counts.
+REPLAY_SHARE = 0.1
 REPLAY = f"roneldv2, far lanes >= {REPLAY_SHARE:g} ego (replay)"
 F1_METHOD_NAMES = (*LANE_METHOD_NAMES, REPLAY)
 SHORT_NAMES = {
