@@ -59,6 +59,37 @@ roneld_status_t roneld_fit_line_f32(const float *x, const float *y, const float 
     return RONELD_OK;
 }
 
+/* Central second moments of the points (x / dx, y / dy): the variances vx,
+ * vy and the covariance cxy, each a sum over the points (population moments
+ * times n). The divisors are 1 for the plain moments (x / 1 is exact, so the
+ * result is that of the unscaled sums) and the largest magnitudes for the
+ * scaled ones. */
+static void fit_moments(const float *x, const float *y, uint32_t n, float dx_div, float dy_div,
+                        float *vx, float *vy, float *cxy)
+{
+    float mx = 0.0f;
+    float my = 0.0f;
+    for (uint32_t i = 0U; i < n; ++i) {
+        mx += x[i] / dx_div;
+        my += y[i] / dy_div;
+    }
+    mx /= (float)n;
+    my /= (float)n;
+    float sxx = 0.0f;
+    float syy = 0.0f;
+    float sxy = 0.0f;
+    for (uint32_t i = 0U; i < n; ++i) {
+        float dx = x[i] / dx_div - mx;
+        float dy = y[i] / dy_div - my;
+        sxx += dx * dx;
+        syy += dy * dy;
+        sxy += dx * dy;
+    }
+    *vx = sxx;
+    *vy = syy;
+    *cxy = sxy;
+}
+
 /* r^2 of points scaled into [-1, 1] (r^2 does not change with scale), for
  * coordinates so large that the plain moments overflow; the correlation is
  * formed before squaring so no product leaves the float range. */
@@ -70,24 +101,10 @@ static float fit_r2_scaled(const float *x, const float *y, uint32_t n)
         sx = fmaxf(sx, fabsf(x[i]));
         sy = fmaxf(sy, fabsf(y[i]));
     }
-    float mx = 0.0f;
-    float my = 0.0f;
-    for (uint32_t i = 0U; i < n; ++i) {
-        mx += x[i] / sx;
-        my += y[i] / sy;
-    }
-    mx /= (float)n;
-    my /= (float)n;
-    float vx = 0.0f;
-    float vy = 0.0f;
-    float cxy = 0.0f;
-    for (uint32_t i = 0U; i < n; ++i) {
-        float dx = x[i] / sx - mx;
-        float dy = y[i] / sy - my;
-        vx += dx * dx;
-        vy += dy * dy;
-        cxy += dx * dy;
-    }
+    float vx;
+    float vy;
+    float cxy;
+    fit_moments(x, y, n, sx, sy, &vx, &vy, &cxy);
     if (!(vx > 0.0f) || !(vy > 0.0f)) {
         return 1.0f;
     }
@@ -108,24 +125,10 @@ roneld_status_t roneld_r2_f32(const float *x, const float *y, uint32_t n, float 
             return RONELD_ERR_ARG;
         }
     }
-    float mx = 0.0f;
-    float my = 0.0f;
-    for (uint32_t i = 0U; i < n; ++i) {
-        mx += x[i];
-        my += y[i];
-    }
-    mx /= (float)n;
-    my /= (float)n;
-    float vx = 0.0f;
-    float vy = 0.0f;
-    float cxy = 0.0f;
-    for (uint32_t i = 0U; i < n; ++i) {
-        float dx = x[i] - mx;
-        float dy = y[i] - my;
-        vx += dx * dx;
-        vy += dy * dy;
-        cxy += dx * dy;
-    }
+    float vx;
+    float vy;
+    float cxy;
+    fit_moments(x, y, n, 1.0f, 1.0f, &vx, &vy, &cxy);
     /* population moments; the 1/n factors cancel in cov^2 / (var x var y) */
     if (!(vx > 0.0f) || !(vy > 0.0f)) {
         *r2 = 1.0f;
