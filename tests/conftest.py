@@ -38,6 +38,7 @@ LONGEST_FIRST = (
     "tests/ldw/test_scenarios.py",
     "tests/ldw/test_lanes_input.py",
     "tests/synth/test_lane_tracking.py",
+    "tests/synth/test_report_share.py",
 )
 
 
