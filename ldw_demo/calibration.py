@@ -373,9 +373,7 @@ def auto_calibrate(
     for frame_maps in maps:
         if isinstance(frame_maps, LaneInput):
             map_w, map_h = frame_maps.width, frame_maps.height
-            res = tracker.update_lanes(
-                frame_maps.lanes, width=map_w, height=map_h, slots=frame_maps.slots
-            )
+            res = frame_maps.track(tracker)
         else:
             map_h, map_w = frame_maps.shape[-2:]
             res = tracker.update(frame_maps)

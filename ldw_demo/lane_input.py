@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from pyroneld import Result, Tracker
 from pyroneld.detections import DetectedFrame
 from pyroneld.lanes_in import detector_lanes
 
@@ -29,3 +30,9 @@ class LaneInput:
         lanes, slots = detector_lanes(frame.lanes, frame.slots, width=width, height=height)
         hinted = tuple(slots) if any(s is not None for s in slots) else None
         return cls(tuple(lanes), hinted, int(width), int(height))
+
+    def track(self, tracker: Tracker) -> Result:
+        """This frame through ``tracker``'s lanes-in entry (``Tracker.update_lanes``)."""
+        return tracker.update_lanes(
+            self.lanes, width=self.width, height=self.height, slots=self.slots
+        )

@@ -106,10 +106,7 @@ class LdwPipeline:
         lane: LaneState | None = None
         try:
             if frame.lanes is not None:
-                li = frame.lanes
-                res = self.tracker.update_lanes(
-                    li.lanes, width=li.width, height=li.height, slots=li.slots
-                )
+                res = frame.lanes.track(self.tracker)
             elif frame.maps is not None:
                 res = self.tracker.update(frame.maps)
             else:

@@ -323,6 +323,7 @@ def clip_segment(
         fps = float(meta.get("fps", fps))
         crossings = tuple(_crossing(c) for c in meta.get("crossings", []))
     image_size = frames_meta[0].camera_size
+    lane_size = (image_size.width, image_size.height)  # a detector's lanes are camera pixels
     if camera_file is not None:
         calibration = load_calibration(camera_file)
         if (calibration.camera.width, calibration.camera.height) != tuple(image_size):
@@ -332,15 +333,14 @@ def clip_segment(
                 f"{image_size.width}x{image_size.height} px frames"
             )
     else:
-        size = (image_size.width, image_size.height)
         readable: Iterator[NDArray[np.generic] | LaneInput | None] = (
             (_clip_maps(f, geometry, skipped) for f in frames_meta)
             if lanes_folder is None
-            else (_clip_lanes(f, lanes_folder, size, skipped) for f in frames_meta)
+            else (_clip_lanes(f, lanes_folder, lane_size, skipped) for f in frames_meta)
         )
         calibration = auto_calibrate(
             (item for item in readable if item is not None),
-            (image_size.width, image_size.height),
+            lane_size,
             lane_width=lane_width,
             preset=preset,
         )
@@ -371,8 +371,7 @@ def clip_segment(
                 if maps is None:
                     continue
             else:
-                size = (image_size.width, image_size.height)
-                lanes = _clip_lanes(fr, lanes_folder, size, skipped)
+                lanes = _clip_lanes(fr, lanes_folder, lane_size, skipped)
                 if lanes is None:
                     continue
             truth = truths.get(fr.name)

@@ -59,19 +59,19 @@ roneld_status_t roneld_fit_line_f32(const float *x, const float *y, const float 
     return RONELD_OK;
 }
 
-/* Central second moments of the points (x / dx, y / dy): the variances vx,
- * vy and the covariance cxy, each a sum over the points (population moments
- * times n). The divisors are 1 for the plain moments (x / 1 is exact, so the
- * result is that of the unscaled sums) and the largest magnitudes for the
- * scaled ones. */
-static void fit_moments(const float *x, const float *y, uint32_t n, float dx_div, float dy_div,
-                        float *vx, float *vy, float *cxy)
+/* Central second moments of the points (kx x, ky y): the variances vx, vy and
+ * the covariance cxy, each a sum over the points (population moments times n).
+ * The factors are 1 for the plain moments (x * 1 is exact, so the result is
+ * that of the unscaled sums, and no operation is added on the frame's path)
+ * and the reciprocals of the largest magnitudes for the scaled ones. */
+static void fit_moments(const float *x, const float *y, uint32_t n, float kx, float ky, float *vx,
+                        float *vy, float *cxy)
 {
     float mx = 0.0f;
     float my = 0.0f;
     for (uint32_t i = 0U; i < n; ++i) {
-        mx += x[i] / dx_div;
-        my += y[i] / dy_div;
+        mx += kx * x[i];
+        my += ky * y[i];
     }
     mx /= (float)n;
     my /= (float)n;
@@ -79,8 +79,8 @@ static void fit_moments(const float *x, const float *y, uint32_t n, float dx_div
     float syy = 0.0f;
     float sxy = 0.0f;
     for (uint32_t i = 0U; i < n; ++i) {
-        float dx = x[i] / dx_div - mx;
-        float dy = y[i] / dy_div - my;
+        float dx = kx * x[i] - mx;
+        float dy = ky * y[i] - my;
         sxx += dx * dx;
         syy += dy * dy;
         sxy += dx * dy;
@@ -104,7 +104,8 @@ static float fit_r2_scaled(const float *x, const float *y, uint32_t n)
     float vx;
     float vy;
     float cxy;
-    fit_moments(x, y, n, sx, sy, &vx, &vy, &cxy);
+    /* sx, sy > 0: this runs only when the plain moments overflowed */
+    fit_moments(x, y, n, 1.0f / sx, 1.0f / sy, &vx, &vy, &cxy);
     if (!(vx > 0.0f) || !(vy > 0.0f)) {
         return 1.0f;
     }
