@@ -183,6 +183,9 @@ static void fuzz_config(const uint8_t *h, roneld_config_t *cfg)
         cfg->use_own_top = (uint8_t)((h[14] >> 3) % 3U);
         cfg->use_bias_correction = (uint8_t)((h[14] >> 5) & 1U);
         cfg->coast_limit = (uint8_t)(h[14] >> 6);
+        /* lane-absent decision: off, the robust preset's 1, 4, and the largest count */
+        static const uint8_t absent[4] = {0U, 1U, 4U, 255U};
+        cfg->absent_points = absent[h[14] & 3U];
         cfg->merge_gate = (float)(h[13] >> 6) * 0.75f - 0.25f; /* -0.25 is invalid */
     }
 }

@@ -104,6 +104,7 @@ cdef dict _config_to_dict(const roneld_config_t *c):
         "use_own_top": bool(c.use_own_top),
         "use_bias_correction": bool(c.use_bias_correction),
         "coast_limit": int(c.coast_limit),
+        "absent_points": int(c.absent_points),
         "ego_maps": (None if c.ego_left_map == RONELD_NO_MAP else int(c.ego_left_map),
                      None if c.ego_right_map == RONELD_NO_MAP else int(c.ego_right_map)),
         "cache_capacity": int(c.cache_capacity),
@@ -148,12 +149,17 @@ cdef int _config_from_dict(dict d, roneld_config_t *c) except -1:
     c.ego_right_map = _u8_field(ego[1])
     cap = int(d["cache_capacity"])
     c.cache_capacity = cap if 0 <= cap <= 255 else 0
-    coast = int(d["coast_limit"])
-    if not 0 <= coast <= 255:
-        raise errors.ConfigError(f"coast_limit must be 0..255 frames; got {coast}",
-                                 Status.ERR_CONFIG)
-    c.coast_limit = coast
+    c.coast_limit = _u8_count(d, "coast_limit", "frames")
+    c.absent_points = _u8_count(d, "absent_points", "points")
     return 0
+
+
+cdef int _u8_count(dict d, str name, str unit) except -1:
+    """A count field of 0..255 (its unit named in the error)."""
+    v = int(d[name])
+    if not 0 <= v <= 255:
+        raise errors.ConfigError(f"{name} must be 0..255 {unit}; got {v}", Status.ERR_CONFIG)
+    return v
 
 
 def default_config(int preset):

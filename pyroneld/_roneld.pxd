@@ -86,6 +86,7 @@ cdef extern from "roneld.h" nogil:
         uint8_t use_own_top
         uint8_t use_bias_correction
         uint8_t coast_limit
+        uint8_t absent_points
 
     roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t preset)
     roneld_status_t roneld_config_check(const roneld_config_t *cfg)

@@ -49,6 +49,7 @@ _RANGES: dict[str, str] = {
     "ego_maps": f"pairs of map indices 0..{_core.MAX_MAPS - 1} or None",
     "cache_capacity": f"1..{_core.MAX_TRACKS} (RONELD_MAX_TRACKS)",
     "coast_limit": "0 (none) or 1..255 frames",
+    "absent_points": "0 (always drawn) or 1..255 points",
 }
 _FLAGS = (
     "use_variance",
@@ -72,7 +73,8 @@ _REALS = (
     "search_limit_ratio",
     "merge_gate",
 )
-_FIELD_NAMES = (*_REALS, "weighting", *_FLAGS, "ego_maps", "cache_capacity", "coast_limit")
+_COUNTS = ("cache_capacity", "coast_limit", "absent_points")
+_FIELD_NAMES = (*_REALS, "weighting", *_FLAGS, "ego_maps", *_COUNTS)
 
 
 def _is_int(value: Any) -> bool:
@@ -89,7 +91,7 @@ def _type_error(name: str, value: Any) -> str | None:
         return None
     if name == "weighting":
         return None if isinstance(value, str) else "must be a string"
-    if name in ("cache_capacity", "coast_limit"):
+    if name in _COUNTS:
         return None if _is_int(value) else "must be an int"
     if name == "ego_maps":
         if not isinstance(value, (tuple, list)) or len(value) != 2:
@@ -130,6 +132,9 @@ class TrackerConfig:
         that moved farther keeps the detection's line; docs/ALGORITHM.md 7.5).
     coast_limit : 0, or frames N after which an unseen track is no longer selected as an ego
         lane (1: seen tracks only; docs/ALGORITHM.md 7.3).
+    absent_points : 0, or points N: an ego lane not seen in this frame is not drawn when its
+        side shows fewer than N points (maps: the ego map's points above the threshold; lanes
+        in: the points of that side's ego lane); the track is kept (docs/ALGORITHM.md 7.6).
     ego_maps : (ego-left, ego-right) map indices, or None for "no map".
     cache_capacity : tracked lanes kept.
     """
@@ -154,6 +159,7 @@ class TrackerConfig:
     use_bias_correction: bool = False
     coast_limit: int = 0
     merge_gate: float = 0.0
+    absent_points: int = 0
 
     @classmethod
     def preset(cls, name: Preset = "roneldv2") -> TrackerConfig:

@@ -23,8 +23,8 @@ fail() { echo "cmake-check: FAILED: $*" >&2; exit 1; }
 quiet() { "$@" >"$WORK/log" 2>&1 || { cat "$WORK/log" >&2; fail "$*"; }; }
 
 # Default limits: the formula of docs/EMBEDDED.md, 80 + (T + K)(28 + 8P) + 5K + 16P + K ceil(H/2).
-SIZEOF_DEFAULT=7956
-SIZEOF_T8=3444
+SIZEOF_DEFAULT=7960
+SIZEOF_T8=3448
 
 run_consumer() {  # run_consumer BINARY EXPECTED_SIZEOF LABEL
     local out

@@ -174,6 +174,11 @@ typedef struct roneld_config_s {
                                  /* 1 - (1 - alpha)^n, n the frames a track was seen; 0 */
     uint8_t coast_limit;         /* 0: an unseen track stays selectable (the papers); N in */
                                  /* 1..255: not once unseen for N frames (1: seen only); 0 */
+    uint8_t absent_points;       /* 0: a selected ego lane is always drawn (the papers); N in */
+                                 /* 1..255: an ego lane not seen this frame is not drawn */
+                                 /* when its side shows fewer than N points (maps: the ego */
+                                 /* map's n_points; lanes: the side's ego lane), */
+                                 /* docs/ALGORITHM.md 7.6; 0 */
 } roneld_config_t;
 
 /*

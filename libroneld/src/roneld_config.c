@@ -23,6 +23,9 @@
 /* The robust preset's merge gate, sigmas of the detection: of those measured (0.5, 1, 1.5),
  * the one that costs no family more than 0.2 points (docs/ALGORITHM.md 7.5). */
 #define ROBUST_MERGE_GATE 1.5f
+/* The robust preset's lane-absent decision, points: of those measured (1, 4), the one that
+ * costs no family more than 0.2 points; 1 is an empty ego map (docs/ALGORITHM.md 7.6). */
+#define ROBUST_ABSENT_POINTS 1U
 /* CULane-trained models: maps far-left, ego-left, ego-right, far-right. */
 #define RONELD_EGO_LEFT_DEFAULT  1U
 #define RONELD_EGO_RIGHT_DEFAULT 2U
@@ -53,11 +56,13 @@ roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t pres
     cfg->use_own_top = 0U;
     cfg->use_bias_correction = 0U;
     cfg->coast_limit = 0U;
+    cfg->absent_points = 0U;
     if (preset == RONELD_PRESET_ROBUST) {
         /* own top and bias correction stay off: each cost accuracy on a scenario family
          * (docs/EVALUATION.md, "The robust preset: what we tried") */
         cfg->coast_limit = ROBUST_COAST_LIMIT;
         cfg->merge_gate = ROBUST_MERGE_GATE;
+        cfg->absent_points = ROBUST_ABSENT_POINTS;
     }
     if (preset != RONELD_PRESET_RONELD) {
         cfg->weighting = (uint8_t)RONELD_WEIGHTING_EWMA;

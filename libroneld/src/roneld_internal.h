@@ -55,8 +55,11 @@
 #define RONELD_EXP_M_HALF_F 0.606530659712633424f   /* e^-1/2, Gaussian 1-sigma level (spec 2.5) */
 
 /* Largest 8-bit map value; float maps are compared on the same scale. */
-#define RONELD_U8_MAX   255U
-#define RONELD_U8_MAX_F 255.0f
+/* Points of a side that shows nothing known (no ego map in the frame): at or
+ * above every absent_points, so the lane-absent decision does not apply. */
+#define RONELD_SIDE_POINTS_UNKNOWN 255U
+#define RONELD_U8_MAX              255U
+#define RONELD_U8_MAX_F            255.0f
 
 /* Fixed-point scales of the cache's points (see roneld_qpoint_t). */
 #define RONELD_Q_POS   16.0f
@@ -239,14 +242,17 @@ void roneld_select_ego(roneld_tracker_t *tracker, float height, float width, int
  * highest a straight lane is drawn. */
 float roneld_output_horizon_unchecked(const roneld_config_t *cfg, float height);
 
-/* Output geometry of the selected lanes into result->lanes. */
+/* Output geometry of the selected lanes into result->lanes; side_points[s]
+ * (RONELD_SIDE_LEFT, RONELD_SIDE_RIGHT) are the points side s shows this
+ * frame, or RONELD_SIDE_POINTS_UNKNOWN, for the lane-absent decision. */
 void roneld_output_lanes(const roneld_tracker_t *tracker, float height, int left, int right,
-                         roneld_result_t *result);
+                         const uint8_t *side_points, roneld_result_t *result);
 
 /* ---- roneld_lanes_out.c: every tracked lane out ---- */
 
 /* Every lane drawn this frame into result->all_lanes, and the ego lanes'
- * slots (after roneld_output_lanes). */
+ * slots (after roneld_output_lanes; a selected ego lane it did not draw is
+ * not reported, and still bounds the other lanes). */
 void roneld_output_all_lanes(const roneld_tracker_t *tracker, float height, float width, int left,
                              int right, roneld_result_t *result);
 

@@ -160,52 +160,47 @@ static uint32_t lanes_in_build(const roneld_lane_in_t *lane, const roneld_config
 
 /* The ego factor psi (spec 2.7) goes to the lanes with the ego slot hints;
  * a side without a hinted ego lane gives it to the unhinted detection whose
- * line is nearest the camera centre line at the bottom row on that side. */
+ * line is nearest the camera centre line at the bottom row on that side (a
+ * line exactly on it is on neither side). side_points receives the input
+ * points of each side's ego lane (0: none), what that side shows for the
+ * lane-absent decision (docs/ALGORITHM.md 7.6). */
 static void lanes_in_ego_weights(roneld_tracker_t *t, const roneld_lane_in_t *lanes,
-                                 const int8_t *det_lane, float height, float width)
+                                 const int8_t *det_lane, float height, float width,
+                                 uint8_t *side_points)
 {
     const roneld_config_t *cfg = &t->cfg;
     float centre = cfg->center_ratio * width;
-    int hinted_left = 0;
-    int hinted_right = 0;
-    int near_left = -1;
-    int near_right = -1;
-    float near_left_d = 0.0f;
-    float near_right_d = 0.0f;
+    int ego[2] = {-1, -1}; /* per side (roneld_side_t): the detection given psi */
+    int hinted[2] = {0, 0};
+    float near_d[2] = {0.0f, 0.0f};
     for (uint32_t i = 0U; i < t->n_dets; ++i) {
         int32_t slot = lanes[det_lane[i]].slot;
-        if (slot == RONELD_SLOT_EGO_LEFT) {
-            hinted_left = 1;
-            t->dets[i].weight *= cfg->ego_psi;
-            continue;
-        }
-        if (slot == RONELD_SLOT_EGO_RIGHT) {
-            hinted_right = 1;
-            t->dets[i].weight *= cfg->ego_psi;
-            continue;
-        }
-        if (slot != RONELD_SLOT_UNKNOWN) {
+        if (slot == RONELD_SLOT_EGO_LEFT || slot == RONELD_SLOT_EGO_RIGHT) {
+            uint32_t s = slot == RONELD_SLOT_EGO_RIGHT ? 1U : 0U;
+            ego[s] = (int)i;
+            hinted[s] = 1;
             continue;
         }
         float a;
         float b;
         roneld_track_line(&t->dets[i], &a, &b);
         float d = a * (height - 1.0f) + b - centre;
-        if (d < 0.0f && (near_left < 0 || -d < near_left_d)) {
-            near_left = (int)i;
-            near_left_d = -d;
-        } else if (d > 0.0f && (near_right < 0 || d < near_right_d)) {
-            near_right = (int)i;
-            near_right_d = d;
-        } else {
-            /* exactly on the centre line: neither side */
+        if (slot != RONELD_SLOT_UNKNOWN || d == 0.0f) {
+            continue;
+        }
+        uint32_t s = d > 0.0f ? 1U : 0U;
+        float dist = fabsf(d);
+        if (!hinted[s] && (ego[s] < 0 || dist < near_d[s])) {
+            ego[s] = (int)i;
+            near_d[s] = dist;
         }
     }
-    if (!hinted_left && near_left >= 0) {
-        t->dets[near_left].weight *= cfg->ego_psi;
-    }
-    if (!hinted_right && near_right >= 0) {
-        t->dets[near_right].weight *= cfg->ego_psi;
+    for (uint32_t s = 0U; s < 2U; ++s) {
+        if (ego[s] >= 0) {
+            t->dets[ego[s]].weight *= cfg->ego_psi;
+            uint32_t n = lanes[det_lane[ego[s]]].n_points;
+            side_points[s] = n < RONELD_U8_MAX ? (uint8_t)n : (uint8_t)RONELD_U8_MAX;
+        }
     }
 }
 
@@ -247,13 +242,14 @@ roneld_status_t roneld_process_lanes(roneld_tracker_t *tracker, const roneld_lan
             t->n_dets = (uint8_t)(t->n_dets + 1U);
         }
     }
-    lanes_in_ego_weights(t, lanes, det_lane, h, w);
+    uint8_t side_points[2] = {0U, 0U};
+    lanes_in_ego_weights(t, lanes, det_lane, h, w, side_points);
     roneld_match_detections(t, h, w); /* 2.6 */
     roneld_cache_update(t);           /* 2.7 - 2.9 */
     int left;
     int right;
-    roneld_select_ego(t, h, w, &left, &right);      /* 2.10, 2.11 */
-    roneld_output_lanes(t, h, left, right, result); /* 2.12 */
+    roneld_select_ego(t, h, w, &left, &right);                   /* 2.10, 2.11 */
+    roneld_output_lanes(t, h, left, right, side_points, result); /* 2.12 */
     roneld_output_all_lanes(t, h, w, left, right, result);
 
     result->frame = t->frame;

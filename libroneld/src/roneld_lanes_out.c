@@ -3,7 +3,7 @@
  * (spec 2.12), the result also lists every lane the tracker draws this
  * frame, left to right at the bottom row, each with its slot relative to the
  * ego lanes. Which tracks are reported (docs/ALGORITHM.md, "Every tracked
- * lane out"): the ego lanes always; other tracks only if detected within the
+ * lane out"): the drawn ego lanes always; other tracks only if detected within the
  * last RONELD_REPORT_COAST_FRAMES frames (stale tracks dropped), weighing at
  * least RONELD_REPORT_WEIGHT_SHARE of the heavier ego lane (established
  * lanes, not a frame's false detection), not lying between an ego lane and
@@ -78,18 +78,20 @@ static int lanes_out_heaviest(const roneld_tracker_t *t, const uint8_t *taken, i
     return best;
 }
 
-/* Choose the reported tracks (ego lanes first, then by weight). */
+/* Choose the reported tracks (the drawn ego lanes first, then by weight); a
+ * selected ego lane that is not drawn (lane-absent decision) still bounds the
+ * others and sets the reference weight. */
 static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float width, int left,
-                                 int right, lanes_out_pick_t *picks)
+                                 int right, const roneld_result_t *result, lanes_out_pick_t *picks)
 {
     uint32_t n = 0U;
-    if (left >= 0) {
+    if (left >= 0 && result->lanes[RONELD_SIDE_LEFT].present) {
         picks[n].slot_index = left;
         picks[n].side = -1;
         picks[n].x_bottom = lanes_out_x_bottom(&t->tracks[left], height);
         ++n;
     }
-    if (right >= 0) {
+    if (right >= 0 && result->lanes[RONELD_SIDE_RIGHT].present) {
         picks[n].slot_index = right;
         picks[n].side = 1;
         picks[n].x_bottom = lanes_out_x_bottom(&t->tracks[right], height);
@@ -152,7 +154,7 @@ void roneld_output_all_lanes(const roneld_tracker_t *t, float height, float widt
 {
     lanes_out_pick_t picks[RONELD_MAX_OUTPUT_LANES];
     int8_t slot[RONELD_MAX_OUTPUT_LANES];
-    uint32_t n = lanes_out_choose(t, height, width, left, right, picks);
+    uint32_t n = lanes_out_choose(t, height, width, left, right, result, picks);
     lanes_out_order(picks, n, t->cfg.center_ratio * width, slot);
     float top = roneld_output_horizon_unchecked(&t->cfg, height);
     for (uint32_t i = 0U; i < n; ++i) {

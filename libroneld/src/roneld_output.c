@@ -2,9 +2,11 @@
  * roneld_output.c - spec 2.12: the drawn extent of the selected lanes (from
  * the bottom row up to the higher of their top points, or the horizon; with
  * use_own_top each up to its own top point), the
- * curve drawing in curve mode, and sampling a lane's drawn polyline for the
- * caller (a straight line, or the monotone cubic PCHIP curve through its
- * points, as scipy.interpolate.PchipInterpolator defines it).
+ * curve drawing in curve mode, the lane-absent decision (absent_points:
+ * a coasting ego lane over an empty side is not drawn), and sampling a
+ * lane's drawn polyline for the caller (a straight line, or the monotone
+ * cubic PCHIP curve through its points, as scipy.interpolate.PchipInterpolator
+ * defines it).
  */
 #include <string.h>
 
@@ -15,16 +17,28 @@ float roneld_output_horizon_unchecked(const roneld_config_t *cfg, float height)
     return height * (1.0f - cfg->lane_ratio);
 }
 
+/* The selected track of a side if it is drawn, else -1: with absent_points N,
+ * an ego lane not seen in this frame is not drawn when its side shows fewer
+ * than N points (docs/ALGORITHM.md 7.6); the track itself is kept. */
+static int output_drawn(const roneld_tracker_t *t, int selected, uint8_t side_points)
+{
+    if (selected < 0 || t->cfg.absent_points == 0U) {
+        return selected;
+    }
+    int coasting = t->tracks[selected].unseen != 0U;
+    return coasting && side_points < t->cfg.absent_points ? -1 : selected;
+}
+
 void roneld_output_lanes(const roneld_tracker_t *t, float height, int left, int right,
-                         roneld_result_t *result)
+                         const uint8_t *side_points, roneld_result_t *result)
 {
     const float horizon = roneld_output_horizon_unchecked(&t->cfg, height);
     float top = horizon;
     float own_top[2] = {horizon, horizon};
+    const int chosen[2] = {left, right}; /* [RONELD_SIDE_LEFT], [RONELD_SIDE_RIGHT] */
     int sel[2];
-    sel[RONELD_SIDE_LEFT] = left;
-    sel[RONELD_SIDE_RIGHT] = right;
     for (uint32_t s = 0U; s < 2U; ++s) {
+        sel[s] = output_drawn(t, chosen[s], side_points[s]);
         if (sel[s] >= 0) {
             float y = roneld_unq16(t->tracks[sel[s]].pts[0].y_q4, RONELD_Q_POS);
             own_top[s] = y < horizon ? y : horizon;

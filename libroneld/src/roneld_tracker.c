@@ -36,15 +36,23 @@ static roneld_status_t tracker_check(const roneld_tracker_t *t)
 }
 
 /* 2.2 - 2.5: the lane of every map, as this frame's detections; n_points
- * receives the points extracted per map. */
+ * receives the points extracted per map, side_points those of each side's
+ * ego map (lane-absent decision, docs/ALGORITHM.md 7.6; a side whose ego map
+ * is not in the frame keeps RONELD_SIDE_POINTS_UNKNOWN). */
 static void tracker_detect(roneld_tracker_t *t, const roneld_maps_t *maps,
-                           const roneld_scan_t *scan, uint8_t *n_points)
+                           const roneld_scan_t *scan, uint8_t *n_points, uint8_t *side_points)
 {
     t->n_dets = 0U;
     for (uint32_t k = 0U; k < maps->count; ++k) {
         roneld_lane_info_t info;
         uint32_t n = roneld_lane_build_unchecked(maps, k, scan, &t->cfg, &t->work, &info);
         n_points[k] = (uint8_t)info.n_extracted;
+        if (k == t->cfg.ego_left_map) {
+            side_points[RONELD_SIDE_LEFT] = n_points[k];
+        }
+        if (k == t->cfg.ego_right_map) {
+            side_points[RONELD_SIDE_RIGHT] = n_points[k];
+        }
         if (n > 0U) {
             roneld_track_store(&t->dets[t->n_dets], &t->work, &info, k);
             t->n_dets = (uint8_t)(t->n_dets + 1U);
@@ -127,13 +135,14 @@ roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *m
     float height = (float)maps->height;
     float width = (float)maps->width;
     uint8_t n_points[RONELD_MAX_MAPS] = {0};
-    tracker_detect(t, maps, &scan, n_points);  /* 2.2 - 2.5 */
-    roneld_match_detections(t, height, width); /* 2.6 */
-    roneld_cache_update(t);                    /* 2.7 - 2.9 */
+    uint8_t side_points[2] = {RONELD_SIDE_POINTS_UNKNOWN, RONELD_SIDE_POINTS_UNKNOWN};
+    tracker_detect(t, maps, &scan, n_points, side_points); /* 2.2 - 2.5 */
+    roneld_match_detections(t, height, width);             /* 2.6 */
+    roneld_cache_update(t);                                /* 2.7 - 2.9 */
     int left;
     int right;
-    roneld_select_ego(t, height, width, &left, &right);  /* 2.10, 2.11 */
-    roneld_output_lanes(t, height, left, right, result); /* 2.12 */
+    roneld_select_ego(t, height, width, &left, &right);               /* 2.10, 2.11 */
+    roneld_output_lanes(t, height, left, right, side_points, result); /* 2.12 */
     roneld_output_all_lanes(t, height, width, left, right, result);
     tracker_summary(t, maps->count, scan.threshold, n_points, result);
     return RONELD_OK;

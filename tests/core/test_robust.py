@@ -54,13 +54,13 @@ def _frame(
 def test_the_papers_presets_keep_every_fix_off(preset: str) -> None:
     cfg = TrackerConfig.preset(preset)
     assert (cfg.use_own_top, cfg.use_bias_correction, cfg.coast_limit) == (False, False, 0)
-    assert cfg.merge_gate == 0.0
+    assert cfg.merge_gate == 0.0 and cfg.absent_points == 0
 
 
 def test_the_robust_preset_is_roneldv2_with_the_kept_fixes() -> None:
     """The fixes that passed the selection rule (docs/EVALUATION.md): the merge gate of 1.5
-    sigmas and the coasting limit of 10 frames; own top and bias correction are off (each
-    cost on a scenario family)."""
+    sigmas, the coasting limit of 10 frames and the lane-absent decision at 1 point; own top
+    and bias correction are off (each cost on a scenario family)."""
     robust = TrackerConfig.preset("robust")
     v2 = TrackerConfig.preset("roneldv2")
     assert (robust.use_own_top, robust.use_bias_correction, robust.coast_limit) == (
@@ -69,7 +69,8 @@ def test_the_robust_preset_is_roneldv2_with_the_kept_fixes() -> None:
         10,
     )
     assert robust.merge_gate == 1.5
-    assert robust.replace(coast_limit=0, merge_gate=0.0) == v2
+    assert robust.absent_points == 1
+    assert robust.replace(coast_limit=0, merge_gate=0.0, absent_points=0) == v2
     assert pyroneld.Tracker(preset="robust").config == robust
 
 
@@ -189,3 +190,91 @@ def test_merge_gate_keeps_the_detection_when_the_lane_moved(maps_of, ridge) -> N
 def test_merge_gate_out_of_range_is_a_config_error(value: float) -> None:
     with pytest.raises(pyroneld.ConfigError, match="merge_gate"):
         pyroneld.Tracker(merge_gate=value)
+
+
+# ---------------------------------------------------------------- 7.6 lane-absent decision
+def _absent_run(maps_of, ridge, frames, **knobs) -> tuple[list[pyroneld.Result], list]:
+    tracker = pyroneld.Tracker(preset="roneldv2", **knobs)
+    results = [tracker.update(m) for m in frames]
+    return results, [_key(t) for t in tracker.tracks]
+
+
+def test_absent_points_hides_a_coasting_lane_over_an_empty_map(maps_of, ridge) -> None:
+    """Five frames of the pair, three with the ego-left map empty, then the pair again: the
+    paper draws the coasting left lane; with absent_points=1 it is not drawn (nor listed in
+    lanes) while its map is empty, and comes back as the same track. Only the drawing
+    differs: the cache is the paper's, and the right lane is the same lane."""
+    frames = [_frame(maps_of, ridge)] * 5 + [_frame(maps_of, ridge, left=False)] * 3
+    frames += [_frame(maps_of, ridge)]
+    paper, paper_tracks = _absent_run(maps_of, ridge, frames)
+    absent, absent_tracks = _absent_run(maps_of, ridge, frames, absent_points=1)
+    assert absent_tracks == paper_tracks
+    for i, (p, a) in enumerate(zip(paper, absent, strict=True)):
+        empty = 5 <= i < 8
+        assert p.n_points[1] == 0 if empty else p.n_points[1] > 3
+        assert p.left is not None and p.left.seen == (not empty)
+        assert (a.left is None) == empty
+        assert [x.slot for x in a.lanes] == ([1] if empty else [-1, 1])
+        assert (a.right.track_id, a.right.a, a.right.b) == (p.right.track_id, p.right.a, p.right.b)
+    assert absent[-1].left.track_id == paper[-1].left.track_id == absent[4].left.track_id
+    # the shared top of spec 2.12 is taken over the drawn lanes only
+    assert absent[5].right.top_y == pytest.approx(float(absent[5].right.points[0, 1]))
+
+
+@pytest.mark.parametrize(("limit", "drawn"), [(1, True), (8, False)])
+def test_absent_points_counts_the_points_the_map_shows(maps_of, ridge, limit, drawn) -> None:
+    """A left map showing only the bottom 12 rows of its marking: too few points for a lane
+    (the track coasts) but more than none, so N = 1 draws the lane and N = 8 does not."""
+    stub = _frame(maps_of, ridge, left_top=H - 12)
+    frames = [_frame(maps_of, ridge)] * 5 + [stub]
+    results, _ = _absent_run(maps_of, ridge, frames, absent_points=limit)
+    last = results[-1]
+    assert 1 <= last.n_points[1] < 8
+    assert last.n_detected == 1  # the stub is no lane: the left track coasts
+    assert (last.left is not None) == drawn
+
+
+def test_absent_points_leaves_a_seen_lane_alone(maps_of, ridge) -> None:
+    frames = [_frame(maps_of, ridge)] * 4
+    a, _ = _absent_run(maps_of, ridge, frames)
+    b, _ = _absent_run(maps_of, ridge, frames, absent_points=255)
+    assert _keys(a) == _keys(b)
+
+
+def _lane(a: float, b: float) -> list[tuple[float, float]]:
+    return [(a * y + b, float(y)) for y in range(20, H, 8)]
+
+
+def test_absent_points_in_lanes_in_reads_the_side_s_ego_lane() -> None:
+    """Lanes in: a side shows the points of its ego lane. With the ego-left lane gone and
+    slot hints, nothing is on the left, so the coasting left lane is not drawn; without
+    hints a far-left lane nearest the centre on that side is what the side shows."""
+    import numpy as np
+
+    ego_l, ego_r = np.array(_lane(LEFT_A, LEFT_B)), np.array(_lane(RIGHT_A, RIGHT_B))
+    far_l = np.array(_lane(LEFT_A, LEFT_B - 30.0))
+    for hints, gone, expect_drawn in (
+        ([1, 2], ([ego_r], [2]), False),
+        (None, ([far_l, ego_r], None), True),
+    ):
+        tracker = pyroneld.Tracker(preset="roneldv2", absent_points=1)
+        for _ in range(5):
+            first = tracker.update_lanes([ego_l, ego_r], width=W, height=H, slots=hints)
+        lanes, slots = gone
+        res = tracker.update_lanes(lanes, width=W, height=H, slots=slots)
+        if expect_drawn:
+            assert res.left is not None
+        else:
+            assert res.left is None
+            paper = pyroneld.Tracker(preset="roneldv2")
+            for _ in range(5):
+                paper.update_lanes([ego_l, ego_r], width=W, height=H, slots=hints)
+            coasting = paper.update_lanes(lanes, width=W, height=H, slots=slots).left
+            assert coasting is not None and not coasting.seen
+            assert coasting.track_id == first.left.track_id
+
+
+@pytest.mark.parametrize("value", [-1, 256, 2.5, True])
+def test_absent_points_out_of_range_is_a_config_error(value) -> None:
+    with pytest.raises(pyroneld.ConfigError, match="absent_points"):
+        pyroneld.Tracker(absent_points=value)

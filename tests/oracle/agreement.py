@@ -297,6 +297,8 @@ GRID: tuple[Case, ...] = (
     _case("v2 merge gate 1", "roneldv2", ALL_DATA, merge_gate=1.0),
     _case("v2 merge gate 0.25", "roneldv2", "sample30 change noisy", merge_gate=0.25),
     _case("v2 coast 3", "roneldv2", "sample30 change noisy", coast_limit=3),
+    _case("v2 absent 4", "roneldv2", "sample30 noisy", absent_points=4),
+    _case("roneld absent 1", "roneld", "sample", absent_points=1),
     _case(
         "roneld + bias correction, coast 2",
         "roneld",
@@ -397,6 +399,13 @@ LANE_GRID: tuple[LaneCase, ...] = (
         center_ratio=0.45,
     ),
     _lane_case("lanes robust", "robust", ["sample lanes", "det change noisy"], hints="none"),
+    _lane_case(
+        "lanes v2 absent 8 + ego slots",
+        "roneldv2",
+        ["sample lanes", "det curve degraded"],
+        hints="ego",
+        absent_points=8,
+    ),
 )
 
 

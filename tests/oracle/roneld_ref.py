@@ -369,6 +369,7 @@ def build_lane_from_points(
 REPORT_WEIGHT_SHARE = 0.02
 REPORT_DUP_RATIO = 1.0 / 20.0
 MAX_OUTPUT_LANES = 6
+SIDE_POINTS_UNKNOWN = 255  # 7.6: a side whose ego map is not in the frame
 
 
 @dataclass
@@ -388,8 +389,11 @@ def report(
     w: int,
     cfg: Any,
     ego_tops: tuple[float | None, float | None],
+    drawn: tuple[bool, bool] = (True, True),
 ) -> list[Reported]:
-    """The lanes reported this frame (ALGORITHM.md 6), left to right, with their slots."""
+    """The lanes reported this frame (ALGORITHM.md 6), left to right, with their slots;
+    ``drawn`` says which selected ego lanes are drawn (7.6: one that is not still bounds
+    the others and sets the reference weight)."""
     centre = cfg.center_ratio * w
     egos = [lane for lane in (left, right) if lane is not None]
     if egos:
@@ -397,7 +401,9 @@ def report(
     else:
         ref_weight = max((tr.weight for tr in cache), default=0.0)
     ranked = sorted(range(len(cache)), key=lambda q: -cache[q].weight)  # ties: the older
-    chosen: list[Lane] = list(egos)
+    chosen: list[Lane] = [
+        lane for lane, shown in zip((left, right), drawn, strict=True) if lane is not None and shown
+    ]
     for q in ranked:
         tr = cache[q]
         if any(tr is e for e in egos):
@@ -473,7 +479,13 @@ class Reference:
         dets = [d for i in range(k_maps) if (d := build_lane(maps[i], t, i, cfg)) is not None]
         for d in dets:  # 2.7: w_f = psi c N
             d.weight = self._psi(d.map_index) * d.confidence * d.n_points
-        return self._track(dets, h, w, t)
+        # 7.6: what each side's ego map shows, points extracted before outlier removal (a
+        # side whose ego map is not in the frame: unknown, the decision does not apply)
+        shown = tuple(
+            len(extract(maps[i], t)) if i is not None and i < k_maps else SIDE_POINTS_UNKNOWN
+            for i in cfg.ego_maps
+        )
+        return self._track(dets, h, w, t, (shown[0], shown[1]))
 
     def update_lanes(
         self,
@@ -519,9 +531,21 @@ class Reference:
                 psi[best] = True
         for q, d in enumerate(dets):
             d.weight = (cfg.ego_psi if psi[q] else 1.0) * d.confidence * d.n_points
-        return self._track(dets, height, width, 0)
+        # 7.6: a side shows the input points of its ego lane (the built lane that took psi
+        # on that side), 0 without one
+        shown = [0, 0]
+        for q, d in enumerate(dets):
+            if psi[q]:
+                hinted = det_slots[q]
+                side = (
+                    (hinted == SLOT_EGO_RIGHT)
+                    if hinted is not None
+                    else d.x_at(height - 1) > centre
+                )
+                shown[int(side)] = min(255, len(lanes[d.map_index]))
+        return self._track(dets, height, width, 0, (shown[0], shown[1]))
 
-    def _track(self, dets: list[Lane], h: int, w: int, t: int) -> Output:
+    def _track(self, dets: list[Lane], h: int, w: int, t: int, shown: tuple[int, int]) -> Output:
         cfg = self.cfg
         # 2.6: each detection picks its closest track (ties: the older); a track keeps
         # only its closest detection (ties: the earlier detection).
@@ -639,6 +663,15 @@ class Reference:
             self.curve_mode = True
         elif total <= CURVE_OFF:
             self.curve_mode = False
+        # 7.6: a selected ego lane not seen this frame is not drawn when its side shows
+        # fewer than absent_points points; it stays selected for the other lanes' bounds.
+        shown_ego = tuple(
+            lane is not None and not (cfg.absent_points and not lane.seen and n < cfg.absent_points)
+            for lane, n in zip((left, right), shown, strict=True)
+        )
+        sel_left, sel_right = left, right
+        left = left if shown_ego[0] else None
+        right = right if shown_ego[1] else None
         # 2.12: the common top row of straight lanes (7.1: or each lane's own).
         horizon = h * (1 - cfg.lane_ratio)
         tops = [lane.points[0, 1] for lane in (left, right) if lane is not None]
@@ -653,5 +686,15 @@ class Reference:
             bool(self.curve_mode and lane is not None and lane.n_points > MIN_CURVE)
             for lane in (left, right)
         )
-        reported = report(cache, left, right, self.curve_mode, h, w, cfg, top_y)
+        reported = report(
+            cache,
+            sel_left,
+            sel_right,
+            self.curve_mode,
+            h,
+            w,
+            cfg,
+            top_y,
+            (shown_ego[0], shown_ego[1]),
+        )
         return Output(left, right, self.curve_mode, top_y, drawn, t, dets, list(cache), reported)

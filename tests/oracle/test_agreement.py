@@ -167,6 +167,7 @@ def test_the_grid_covers_the_issue_list() -> None:
         assert (name, True) in knobs
     assert {v for k, v in knobs if k == "coast_limit"} >= {1, 3}
     assert {v for k, v in knobs if k == "merge_gate"} >= {0.25, 1.0}
+    assert {v for k, v in knobs if k == "absent_points"} >= {4}
     datas = {d for c in GRID for d in c.data}
     assert {"straight", "curve", "sample"} <= datas
 
