@@ -53,12 +53,24 @@ DEFAULT_DETECTOR_LEVEL = "noisy"
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``ldw-demo`` argument parser (its options in the order ``--help`` lists them)."""
     p = argparse.ArgumentParser(
         prog="ldw-demo",
         description="Lane departure warning from RONELDv2-tracked ego lanes, sent as CAN frames "
         "(ldw_demo/ldw.dbc) with python-can. Default input: a ~1 minute synthetic drive through "
         "the named scenarios of pyroneld.synth.",
     )
+    _add_input_options(p)
+    _add_clip_options(p)
+    _add_output_options(p)
+    _add_ldw_options(p)
+    _add_drive_options(p)
+    p.add_argument("--version", action="version", version=f"ldw-demo {__version__}")
+    return p
+
+
+def _add_input_options(p: argparse.ArgumentParser) -> None:
+    """What the LDW runs on: a scenario or a clip, maps or a detector's lanes."""
     src = p.add_mutually_exclusive_group()
     src.add_argument(
         "--scenario",
@@ -90,6 +102,10 @@ def build_parser() -> argparse.ArgumentParser:
         "clip's frames (NAME.lines.txt, image pixels; as pyroneld track --lanes reads them), "
         "tracked instead of the maps",
     )
+
+
+def _add_clip_options(p: argparse.ArgumentParser) -> None:
+    """A clip's calibration, speed and frame rate."""
     p.add_argument(
         "--camera",
         metavar="FILE",
@@ -121,6 +137,10 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"frame rate the clip's frame numbers count in, (0, {MAX_CLIP_FPS:g}] "
         "(default %(default)s)",
     )
+
+
+def _add_output_options(p: argparse.ArgumentParser) -> None:
+    """The CAN bus and the files written."""
     p.add_argument(
         "--interface",
         default=DEFAULT_INTERFACE,
@@ -142,6 +162,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--realtime", action="store_true", help="pace the cycles to the DBC's cycle time"
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _add_ldw_options(p: argparse.ArgumentParser) -> None:
+    """The warning rules and the tracker preset."""
     p.add_argument(
         "--speed-gate",
         type=float_in(0.0, MAX_SPEED_KMH),
@@ -172,6 +196,10 @@ def build_parser() -> argparse.ArgumentParser:
         default="roneldv2",
         help="tracker preset (default %(default)s)",
     )
+
+
+def _add_drive_options(p: argparse.ArgumentParser) -> None:
+    """The synthetic drive's seed and frame rate, and its scenario list."""
     p.add_argument(
         "--seed",
         type=int_in(0, MAX_SEED),
@@ -187,8 +215,6 @@ def build_parser() -> argparse.ArgumentParser:
         f"{DRIVE_FPS_RANGE[1]:g}] (default the scenarios' {DRIVE_FPS:g})",
     )
     p.add_argument("--list-scenarios", action="store_true", help="list --scenario names")
-    p.add_argument("--version", action="version", version=f"ldw-demo {__version__}")
-    return p
 
 
 def _segments(args: argparse.Namespace) -> tuple[list[InputSegment], dict[str, Any]]:
