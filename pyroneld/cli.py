@@ -111,7 +111,18 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     presets = sorted(PRESETS)
+    track = _add_track_parser(sub, presets)
+    ev = _add_eval_parser(sub)
+    be = _add_bench_parser(sub, presets)
+    for command in (track, ev, be):  # usage errors found after parsing print this usage
+        command.set_defaults(subparser=command)
+    return parser
 
+
+def _add_track_parser(
+    sub: argparse._SubParsersAction[argparse.ArgumentParser], presets: list[str]
+) -> argparse.ArgumentParser:
+    """``pyroneld track``: a clip, its lanes input, the files written."""
     track = sub.add_parser("track", help="track a clip, write lanes.json (and an MP4)")
     track.add_argument("clip_dir", metavar="CLIP_DIR", help="a CULane-layout clip folder")
     track.add_argument("--out", required=True, metavar="LANES_JSON", help="lanes output file")
@@ -150,7 +161,13 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"MP4 frame rate, (0, {MAX_FPS:g}] (%(default)s)",
     )
     track.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return track
 
+
+def _add_eval_parser(
+    sub: argparse._SubParsersAction[argparse.ArgumentParser],
+) -> argparse.ArgumentParser:
+    """``pyroneld eval``: the dataset, the methods and metrics, the workers."""
     ev = sub.add_parser("eval", help="accuracy and precision tables over a dataset")
     ev.add_argument("data_dir", metavar="DATA_DIR", help="folder searched for clips")
     ev.add_argument(
@@ -191,7 +208,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", default=DEFAULT_EVAL_OUT, metavar="DIR", help="output folder (%(default)s/)"
     )
     ev.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return ev
 
+
+def _add_bench_parser(
+    sub: argparse._SubParsersAction[argparse.ArgumentParser], presets: list[str]
+) -> argparse.ArgumentParser:
+    """``pyroneld bench``: the clip, the repeats and the inputs timed."""
     be = sub.add_parser("bench", help="time the core against one streaming pass")
     be.add_argument("clip_dir", metavar="CLIP_DIR", help="a CULane-layout clip folder")
     be.add_argument(
@@ -220,9 +243,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     be.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     be.add_argument("--no-progress", action="store_true", help="no progress bar")
-    for command in (track, ev, be):  # usage errors found after parsing print this usage
-        command.set_defaults(subparser=command)
-    return parser
+    return be
 
 
 def _frame_size(text: str | None, default: tuple[int, int]) -> tuple[int, int]:
