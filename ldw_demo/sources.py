@@ -154,6 +154,30 @@ def synthetic_segment(
         marking_width=scenario.simulator.road.styles[0].width,
         source="scenario",
     )
+    info: dict[str, object] = {"seed": scenario.seed, "tags": sorted(scenario.tags)}
+    frames = _map_frames(scenario, n)
+    if detector is not None:
+        lane_detector = SimulatedLaneDetector(scenario.camera, detector, seed=scenario.seed)
+        info["detector"] = {
+            "kind": "simulated lane-output detector",
+            "level": detector if isinstance(detector, str) else "custom",
+        }
+        frames = _lane_frames(scenario, n, lane_detector)
+    return InputSegment(
+        name=name or scenario.name,
+        description=scenario.description,
+        fps=scenario.fps,
+        n_frames=n,
+        calibration=calibration,
+        frames=frames,
+        crossings=crossings,
+        synthetic=True,
+        info=info,
+    )
+
+
+def _map_frames(scenario: Scenario, n: int) -> Callable[[bool], Iterator[FrameInput]]:
+    """The scenario's first ``n`` frames with the network's maps (and the rendered image)."""
 
     def map_frames(with_images: bool) -> Iterator[FrameInput]:
         for i in range(n):
@@ -168,49 +192,37 @@ def synthetic_segment(
                 image=_constant(fr.rgb),
             )
 
-    info: dict[str, object] = {"seed": scenario.seed, "tags": sorted(scenario.tags)}
-    frames: Callable[[bool], Iterator[FrameInput]] = map_frames
-    if detector is not None:
-        lane_detector = SimulatedLaneDetector(scenario.camera, detector, seed=scenario.seed)
-        width, height = lane_detector.image_size
-        info["detector"] = {
-            "kind": "simulated lane-output detector",
-            "level": detector if isinstance(detector, str) else "custom",
-        }
+    return map_frames
 
-        def lane_frames(with_images: bool) -> Iterator[FrameInput]:
-            for i in range(n):
-                rgb = None
-                if with_images:  # the camera image only comes with a rendered frame
-                    fr = scenario.frame(i, rgb=True)
-                    truth, rgb = fr.truth, fr.rgb
-                else:
-                    truth = scenario.truth(i)
-                lanes = LaneInput.from_detected(lane_detector.detect(truth), width, height)
-                yield FrameInput(
-                    index=i,
-                    t=scenario.time(i),
-                    maps=None,
-                    speed=truth.speed,
-                    turn_signal=truth.turn_signal.value,
-                    truth=truth,
-                    image=_constant(rgb),
-                    lanes=lanes,
-                )
 
-        frames = lane_frames
+def _lane_frames(
+    scenario: Scenario, n: int, lane_detector: SimulatedLaneDetector
+) -> Callable[[bool], Iterator[FrameInput]]:
+    """The scenario's first ``n`` frames with the simulated detector's point lanes instead of
+    maps (a frame is rendered only for its camera image)."""
+    width, height = lane_detector.image_size
 
-    return InputSegment(
-        name=name or scenario.name,
-        description=scenario.description,
-        fps=scenario.fps,
-        n_frames=n,
-        calibration=calibration,
-        frames=frames,
-        crossings=crossings,
-        synthetic=True,
-        info=info,
-    )
+    def lane_frames(with_images: bool) -> Iterator[FrameInput]:
+        for i in range(n):
+            rgb = None
+            if with_images:  # the camera image only comes with a rendered frame
+                fr = scenario.frame(i, rgb=True)
+                truth, rgb = fr.truth, fr.rgb
+            else:
+                truth = scenario.truth(i)
+            lanes = LaneInput.from_detected(lane_detector.detect(truth), width, height)
+            yield FrameInput(
+                index=i,
+                t=scenario.time(i),
+                maps=None,
+                speed=truth.speed,
+                turn_signal=truth.turn_signal.value,
+                truth=truth,
+                image=_constant(rgb),
+                lanes=lanes,
+            )
+
+    return lane_frames
 
 
 def _crossing(d: dict[str, Any]) -> LineCrossing:
@@ -292,6 +304,167 @@ def _clip_lanes(
     return LaneInput.from_detected(detected, *size)
 
 
+@dataclass(frozen=True)
+class _ClipFiles:
+    """A clip's readable frames and what the tracker reads of each: its maps, or with a lanes
+    folder a lane-output detector's lanes (camera pixels, ``lane_size``)."""
+
+    folder: Path
+    frames: list[Frame]
+    geometry: tuple[int, int] | None
+    lanes_folder: Path | None
+    lane_size: tuple[int, int]
+    skipped: list[str]
+
+    def read(self, frame: Frame) -> NDArray[np.generic] | LaneInput | None:
+        """The tracker's input of ``frame``, or None (recorded in ``skipped``)."""
+        if self.lanes_folder is None:
+            return _clip_maps(frame, self.geometry, self.skipped)
+        return _clip_lanes(frame, self.lanes_folder, self.lane_size, self.skipped)
+
+
+def _open_clip(clip_dir: str | Path, lanes_dir: str | Path | None) -> _ClipFiles:
+    """The clip's readable frames, its geometry and the lanes folder, checked."""
+    folder = Path(clip_dir)
+    skipped: list[str] = []
+    frames_meta = _readable_frames(folder, skipped)
+    lanes_folder = None if lanes_dir is None else Path(lanes_dir)
+    if lanes_folder is not None and not lanes_folder.is_dir():
+        raise ClipFormatError(f"{lanes_folder}: not a directory (--lanes)")
+    geometry, _ = clip_geometry(folder, [f.name for f in frames_meta])
+    image_size = frames_meta[0].camera_size
+    lane_size = (image_size.width, image_size.height)  # a detector's lanes are camera pixels
+    return _ClipFiles(folder, frames_meta, geometry, lanes_folder, lane_size, skipped)
+
+
+def _clip_sidecar(
+    folder: Path, fps: float
+) -> tuple[float, dict[str, FrameTruth], tuple[LineCrossing, ...]]:
+    """A synthetic clip's frame rate, ground truth and line crossings (``synth_truth.json``);
+    without the file ``fps``, no truth and no crossings."""
+    if not (folder / SIDECAR_NAME).is_file():
+        return fps, {}, ()
+    meta, truths = read_truth_sidecar(folder)
+    crossings = tuple(_crossing(c) for c in meta.get("crossings", []))
+    return float(meta.get("fps", fps)), truths, crossings
+
+
+def _clip_calibration(
+    files: _ClipFiles, camera_file: str | Path | None, lane_width: float, preset: Preset
+) -> Calibration:
+    """The calibration file's, checked against the clip's image size, or the
+    auto-calibration on the clip's readable frames."""
+    if camera_file is None:
+        readable = (files.read(f) for f in files.frames)
+        return auto_calibrate(
+            (item for item in readable if item is not None),
+            files.lane_size,
+            lane_width=lane_width,
+            preset=preset,
+        )
+    calibration = load_calibration(camera_file)
+    image_size = files.frames[0].camera_size
+    if (calibration.camera.width, calibration.camera.height) != tuple(image_size):
+        raise ClipFormatError(
+            f"{camera_file}: calibrated for {calibration.camera.width}x"
+            f"{calibration.camera.height} px images, but {files.folder} has "
+            f"{image_size.width}x{image_size.height} px frames"
+        )
+    return calibration
+
+
+def _clip_annotations(
+    frames_meta: list[Frame], calibration: Calibration
+) -> dict[str, AnnotationTruth | None]:
+    """The truth derived from each annotated frame's lanes (None: no marking)."""
+    cam = calibration.camera
+    return {
+        f.name: annotation_truth(f.lanes, cam, calibration.track_width, calibration.marking_width)
+        for f in frames_meta
+        if f.lanes is not None
+    }
+
+
+def _clip_info(
+    files: _ClipFiles,
+    truths: dict[str, FrameTruth],
+    annotations: dict[str, AnnotationTruth | None],
+    calibration: Calibration,
+) -> dict[str, object]:
+    """The segment's ``info``: the clip, its lanes folder, the annotations and their horizon."""
+    info: dict[str, object] = {"clip": str(files.folder), "ground_truth": bool(truths)}
+    if files.lanes_folder is not None:
+        info["lanes"] = str(files.lanes_folder)
+    if annotations:
+        info["annotations"] = {
+            "frames_annotated": len(annotations),
+            "frames_without_marking": sum(1 for a in annotations.values() if a is None),
+        }
+        info["horizon_check"] = horizon_check([f.lanes for f in files.frames], calibration.camera)
+    return info
+
+
+def _camera_image(path: Path) -> Callable[[], Image | None]:
+    """Loads the camera frame at ``path``; None when it is missing or cannot be decoded."""
+
+    def image() -> Image | None:
+        if not path.is_file():
+            return None
+        try:
+            return read_image(path, cv2.IMREAD_COLOR, "camera frame")
+        except ClipFormatError:  # drawn on a blank frame, like a missing image
+            return None
+
+    return image
+
+
+def _clip_frames(
+    files: _ClipFiles,
+    truths: dict[str, FrameTruth],
+    annotations: dict[str, AnnotationTruth | None],
+    fps: float,
+    speed_kmh: float | None,
+) -> Callable[[bool], Iterator[FrameInput]]:
+    """The segment's frames: each readable frame with its time, speed and turn signal (the
+    sidecar's truth, else from the frame number and ``speed_kmh``) and its annotation."""
+    first_t = _frame_time(files.frames[0], 0, fps)
+
+    def frames(with_images: bool) -> Iterator[FrameInput]:
+        for i, fr in enumerate(files.frames):
+            item = files.read(fr)
+            if item is None:
+                continue
+            maps: NDArray[np.generic] | None = None
+            lanes: LaneInput | None = None
+            if isinstance(item, LaneInput):
+                lanes = item
+            else:
+                maps = item
+            truth = truths.get(fr.name)
+            speed: float | None
+            if truth is not None:
+                t, speed, signal = truth.t, truth.speed, truth.turn_signal.value
+            else:
+                t = _frame_time(fr, i, fps) - first_t
+                speed = None if speed_kmh is None else speed_kmh * KMH
+                signal = "off"
+            yield FrameInput(
+                i,
+                t,
+                maps,
+                speed,
+                signal,
+                truth,
+                _camera_image(fr.image_path),
+                annotated=fr.lanes is not None,
+                annotation=annotations.get(fr.name),
+                exist=fr.exist if lanes is None else None,
+                lanes=lanes,
+            )
+
+    return frames
+
+
 def clip_segment(
     clip_dir: str | Path,
     *,
@@ -309,112 +482,19 @@ def clip_segment(
     ``lanes_dir``: a lane-output detector's ``.lines.txt`` predictions for the clip's frames
     (camera pixels), tracked instead of the maps.
     """
-    folder = Path(clip_dir)
-    skipped: list[str] = []
-    frames_meta = _readable_frames(folder, skipped)
-    lanes_folder = None if lanes_dir is None else Path(lanes_dir)
-    if lanes_folder is not None and not lanes_folder.is_dir():
-        raise ClipFormatError(f"{lanes_folder}: not a directory (--lanes)")
-    geometry, _ = clip_geometry(folder, [f.name for f in frames_meta])
-    truths: dict[str, FrameTruth] = {}
-    crossings: tuple[LineCrossing, ...] = ()
-    if (folder / SIDECAR_NAME).is_file():
-        meta, truths = read_truth_sidecar(folder)
-        fps = float(meta.get("fps", fps))
-        crossings = tuple(_crossing(c) for c in meta.get("crossings", []))
-    image_size = frames_meta[0].camera_size
-    lane_size = (image_size.width, image_size.height)  # a detector's lanes are camera pixels
-    if camera_file is not None:
-        calibration = load_calibration(camera_file)
-        if (calibration.camera.width, calibration.camera.height) != tuple(image_size):
-            raise ClipFormatError(
-                f"{camera_file}: calibrated for {calibration.camera.width}x"
-                f"{calibration.camera.height} px images, but {folder} has "
-                f"{image_size.width}x{image_size.height} px frames"
-            )
-    else:
-        readable: Iterator[NDArray[np.generic] | LaneInput | None] = (
-            (_clip_maps(f, geometry, skipped) for f in frames_meta)
-            if lanes_folder is None
-            else (_clip_lanes(f, lanes_folder, lane_size, skipped) for f in frames_meta)
-        )
-        calibration = auto_calibrate(
-            (item for item in readable if item is not None),
-            lane_size,
-            lane_width=lane_width,
-            preset=preset,
-        )
-    first_t = _frame_time(frames_meta[0], 0, fps)
-    annotated = [f.lanes for f in frames_meta]
-    cam = calibration.camera
-    annotations = {
-        f.name: annotation_truth(f.lanes, cam, calibration.track_width, calibration.marking_width)
-        for f in frames_meta
-        if f.lanes is not None
-    }
-    info: dict[str, object] = {"clip": str(folder), "ground_truth": bool(truths)}
-    if lanes_folder is not None:
-        info["lanes"] = str(lanes_folder)
-    if annotations:
-        info["annotations"] = {
-            "frames_annotated": len(annotations),
-            "frames_without_marking": sum(1 for a in annotations.values() if a is None),
-        }
-        info["horizon_check"] = horizon_check(annotated, cam)
-
-    def frames(with_images: bool) -> Iterator[FrameInput]:
-        for i, fr in enumerate(frames_meta):
-            maps: NDArray[np.generic] | None = None
-            lanes: LaneInput | None = None
-            if lanes_folder is None:
-                maps = _clip_maps(fr, geometry, skipped)
-                if maps is None:
-                    continue
-            else:
-                lanes = _clip_lanes(fr, lanes_folder, lane_size, skipped)
-                if lanes is None:
-                    continue
-            truth = truths.get(fr.name)
-            speed: float | None
-            if truth is not None:
-                t, speed, signal = truth.t, truth.speed, truth.turn_signal.value
-            else:
-                t = _frame_time(fr, i, fps) - first_t
-                speed = None if speed_kmh is None else speed_kmh * KMH
-                signal = "off"
-            path = fr.image_path
-
-            def image(p: Path = path) -> Image | None:
-                if not p.is_file():
-                    return None
-                try:
-                    return read_image(p, cv2.IMREAD_COLOR, "camera frame")
-                except ClipFormatError:  # drawn on a blank frame, like a missing image
-                    return None
-
-            yield FrameInput(
-                i,
-                t,
-                maps,
-                speed,
-                signal,
-                truth,
-                image,
-                annotated=fr.lanes is not None,
-                annotation=annotations.get(fr.name),
-                exist=fr.exist if lanes is None else None,
-                lanes=lanes,
-            )
-
+    files = _open_clip(clip_dir, lanes_dir)
+    fps, truths, crossings = _clip_sidecar(files.folder, fps)
+    calibration = _clip_calibration(files, camera_file, lane_width, preset)
+    annotations = _clip_annotations(files.frames, calibration)
     return InputSegment(
-        name=folder.name,
-        description=f"CULane clip {folder}",
+        name=files.folder.name,
+        description=f"CULane clip {files.folder}",
         fps=fps,
-        n_frames=len(frames_meta),
+        n_frames=len(files.frames),
         calibration=calibration,
-        frames=frames,
+        frames=_clip_frames(files, truths, annotations, fps, speed_kmh),
         crossings=crossings,
         synthetic=False,
-        info=info,
-        skipped=skipped,
+        info=_clip_info(files, truths, annotations, calibration),
+        skipped=files.skipped,
     )
