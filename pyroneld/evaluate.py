@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from pyroneld import culane
-from pyroneld.clip import ClipReader, frame_names
+from pyroneld.clip import ClipFrame, ClipReader, frame_names
 from pyroneld.culane_f1 import CulaneF1
 from pyroneld.detections import (
     CULANE_LINES_SUFFIX,
@@ -35,7 +35,7 @@ from pyroneld.detections import (
     read_culane_lines,
 )
 from pyroneld.errors import InvalidInputError
-from pyroneld.methods import MethodSpec
+from pyroneld.methods import LanePoints, MethodRunner, MethodSpec
 from pyroneld.metrics import LaneMetric
 from pyroneld.optional import require
 
@@ -147,22 +147,33 @@ def evaluate_clip(
         except DetectionFormatError as error:
             reader.issues.append(f"{error} (frame skipped)")
         else:
-            for spec, runner, predictions in zip(methods, runners, lanes, strict=True):
-                outcome.metrics[spec.label].add_frame(
-                    item.frame.lanes,
-                    predictions,
-                    camera_size=item.frame.camera_size,
-                    map_size=item.map_size,
-                )
-                if outcome.f1:
-                    outcome.f1[spec.label].add_frame(runner.image_lanes, item.frame.lanes)
-            outcome.frames_processed += 1
+            _score_frame(outcome, methods, runners, lanes, item)
         if on_progress is not None:
             on_progress(reader.handled - reported)
             reported = reader.handled
     if on_progress is not None and reader.handled > reported:
         on_progress(reader.handled - reported)
     return outcome
+
+
+def _score_frame(
+    outcome: ClipOutcome,
+    methods: Sequence[MethodSpec],
+    runners: Sequence[MethodRunner],
+    lanes: Sequence[Sequence[LanePoints]],
+    item: ClipFrame,
+) -> None:
+    """Add one processed frame's lanes, method by method, to the clip's metrics."""
+    for spec, runner, predictions in zip(methods, runners, lanes, strict=True):
+        outcome.metrics[spec.label].add_frame(
+            item.frame.lanes,
+            predictions,
+            camera_size=item.frame.camera_size,
+            map_size=item.map_size,
+        )
+        if outcome.f1:
+            outcome.f1[spec.label].add_frame(runner.image_lanes, item.frame.lanes)
+    outcome.frames_processed += 1
 
 
 def _detected(lanes_dir: Path | None, name: str) -> DetectedFrame | None:
@@ -340,55 +351,105 @@ def evaluate_dataset(
         ``data_dir`` is not a directory.
     """
     root = Path(data_dir)
+    wanted = _known_metrics(metrics)
+    clips = culane.find_clips(root)
+    clip_lanes = _clip_lanes_dirs(root, clips, lanes_dir)
+    workers = _pool_jobs(jobs, len(clips))
+    total = sum(len(frame_names(clip)) for clip in clips)
+    with tqdm(total=total, desc="eval", unit="frame", disable=not progress) as bar:
+        if workers == 1:
+            outcomes = _evaluate_here(clips, methods, wanted, clip_lanes, bar.update)
+        else:
+            outcomes = _evaluate_in_pool(clips, methods, wanted, clip_lanes, workers, bar.update)
+    return _dataset_result(root, methods, outcomes, wanted)
+
+
+def _known_metrics(metrics: Sequence[str]) -> tuple[str, ...]:
+    """``metrics`` in table order; ValueError for a name not in :data:`METRICS`."""
     wanted = tuple(name for name in METRICS if name in metrics)
     if len(wanted) != len(set(metrics)):
         raise ValueError(f"unknown metric in {list(metrics)}; choose from {list(METRICS)}")
-    clips = culane.find_clips(root)
+    return wanted
+
+
+def _clip_lanes_dirs(
+    root: Path, clips: Sequence[Path], lanes_dir: str | os.PathLike[str] | None
+) -> list[Path | None]:
+    """Each clip's predictions folder under ``lanes_dir`` (all None without it)."""
     lanes_root = None if lanes_dir is None else Path(lanes_dir)
     if lanes_root is not None and not lanes_root.is_dir():
         raise FileNotFoundError(f"{lanes_root}: no such directory")
-    clip_lanes = [
+    return [
         None if lanes_root is None else clip_lanes_dir(lanes_root, root, clip) for clip in clips
     ]
-    workers = _pool_jobs(jobs, len(clips))
-    total = sum(len(frame_names(clip)) for clip in clips)
+
+
+def _evaluate_here(
+    clips: Sequence[Path],
+    methods: Sequence[MethodSpec],
+    wanted: tuple[str, ...],
+    clip_lanes: Sequence[Path | None],
+    on_progress: Callable[[int], object],
+) -> list[ClipOutcome | None]:
+    """Every clip in this process, in order; a clip that raises is reported as failed."""
     outcomes: list[ClipOutcome | None] = [None] * len(clips)
-    with tqdm(total=total, desc="eval", unit="frame", disable=not progress) as bar:
-        if workers == 1:
-            for i, clip in enumerate(clips):
-                try:
-                    outcomes[i] = evaluate_clip(
-                        clip,
-                        methods,
-                        on_progress=bar.update,
-                        metrics=wanted,
-                        lanes_dir=clip_lanes[i],
-                    )
-                except Exception as error:  # reported per clip; the other clips go on
-                    outcomes[i] = _failed_clip(clip, methods, _reason(error))
-        else:
-            context = multiprocessing.get_context(POOL_START_METHOD)
-            orphans: list[int] = []
-            with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-                futures: dict[Future[ClipOutcome], int] = {
-                    pool.submit(evaluate_clip, clip, list(methods), None, wanted, clip_lanes[i]): i
-                    for i, clip in enumerate(clips)
-                }
-                for future in as_completed(futures):
-                    i = futures[future]
-                    try:
-                        outcome = future.result()
-                    except BrokenProcessPool:  # some worker died: which clip is not known
-                        orphans.append(i)
-                        continue
-                    except Exception as error:
-                        outcome = _failed_clip(clips[i], methods, _reason(error))
-                    outcomes[i] = outcome
-                    bar.update(outcome.frames_total)
-            for i in sorted(orphans):
-                outcome = _run_isolated(clips[i], methods, context, wanted, clip_lanes[i])
-                outcomes[i] = outcome
-                bar.update(outcome.frames_total)
+    for i, clip in enumerate(clips):
+        try:
+            outcomes[i] = evaluate_clip(
+                clip,
+                methods,
+                on_progress=on_progress,
+                metrics=wanted,
+                lanes_dir=clip_lanes[i],
+            )
+        except Exception as error:  # reported per clip; the other clips go on
+            outcomes[i] = _failed_clip(clip, methods, _reason(error))
+    return outcomes
+
+
+def _evaluate_in_pool(
+    clips: Sequence[Path],
+    methods: Sequence[MethodSpec],
+    wanted: tuple[str, ...],
+    clip_lanes: Sequence[Path | None],
+    workers: int,
+    on_progress: Callable[[int], object],
+) -> list[ClipOutcome | None]:
+    """Every clip in a pool of ``workers`` processes, one task each; the clips a broken pool
+    left without a result run again, each in a fresh worker (:func:`_run_isolated`)."""
+    outcomes: list[ClipOutcome | None] = [None] * len(clips)
+    context = multiprocessing.get_context(POOL_START_METHOD)
+    orphans: list[int] = []
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        futures: dict[Future[ClipOutcome], int] = {
+            pool.submit(evaluate_clip, clip, list(methods), None, wanted, clip_lanes[i]): i
+            for i, clip in enumerate(clips)
+        }
+        for future in as_completed(futures):
+            i = futures[future]
+            try:
+                outcome = future.result()
+            except BrokenProcessPool:  # some worker died: which clip is not known
+                orphans.append(i)
+                continue
+            except Exception as error:
+                outcome = _failed_clip(clips[i], methods, _reason(error))
+            outcomes[i] = outcome
+            on_progress(outcome.frames_total)
+    for i in sorted(orphans):
+        outcome = _run_isolated(clips[i], methods, context, wanted, clip_lanes[i])
+        outcomes[i] = outcome
+        on_progress(outcome.frames_total)
+    return outcomes
+
+
+def _dataset_result(
+    root: Path,
+    methods: Sequence[MethodSpec],
+    outcomes: Sequence[ClipOutcome | None],
+    wanted: tuple[str, ...],
+) -> DatasetResult:
+    """The clips' outcomes, their metrics merged in clip order."""
     done = [outcome for outcome in outcomes if outcome is not None]
     merged = {
         spec.label: LaneMetric.merged(outcome.metrics[spec.label] for outcome in done)
