@@ -132,6 +132,26 @@ def prepare_lanes(
     """
     w = _check_size("width", width)
     h = _check_size("height", height)
+    count = _lane_count(lanes)
+    slot_list = _slot_list(slots, count)
+    conf_list = _per_lane(confidences, count, "confidences")
+    sigma_list = _per_lane(sigmas, count, "sigmas")
+    out = PreparedLanes(xys=[], confidences=[], sigmas=[], slots=slot_list)
+    for i, lane in enumerate(lanes):
+        pts = _lane_points(lane, i, w, h)
+        n = pts.shape[0]
+        c = _lane_confidence(pts, conf_list[i], i)
+        sig = sigma_list[i]
+        s = None if sig is None else _column(sig, n, i, "sigma", 0.0, _core.MAX_POINT_SIGMA)
+        order = _row_order(pts[:, 1], i)
+        out.xys.append(np.ascontiguousarray(pts[order, :2], dtype=np.float32))
+        out.confidences.append(None if c is None else np.ascontiguousarray(c[order]))
+        out.sigmas.append(None if s is None else np.ascontiguousarray(s[order]))
+    return out
+
+
+def _lane_count(lanes: Sequence[npt.ArrayLike]) -> int:
+    """How many lanes: ``lanes`` must be a sequence of lanes, at most MAX_INPUT_LANES."""
     if isinstance(lanes, np.ndarray) and lanes.ndim == 2:
         raise _arg_error("lanes must be a sequence of (N, 2) or (N, 3) arrays, not one array")
     if isinstance(lanes, (str, bytes)) or not isinstance(lanes, (Sequence, np.ndarray)):
@@ -139,61 +159,70 @@ def prepare_lanes(
     count = len(lanes)
     if count > _core.MAX_INPUT_LANES:
         raise _arg_error(f"{count} lanes, at most {_core.MAX_INPUT_LANES} (MAX_INPUT_LANES)")
+    return count
+
+
+def _slot_list(slots: Sequence[int | None] | None, count: int) -> list[int]:
+    """The lanes' slots as the library's ints, no slot given twice."""
     slot_list = [_slot(v, i) for i, v in enumerate(_per_lane(slots, count, "slots"))]
     used = [s for s in slot_list if s != SLOT_UNKNOWN]
     if len(used) != len(set(used)):
         dup = next(s for s in used if used.count(s) > 1)
         raise _arg_error(f"two lanes have slot {dup} ({SLOT_NAMES[dup]})")
-    conf_list = _per_lane(confidences, count, "confidences")
-    sigma_list = _per_lane(sigmas, count, "sigmas")
-    out = PreparedLanes(xys=[], confidences=[], sigmas=[], slots=slot_list)
-    for i, lane in enumerate(lanes):
-        try:
-            # checked as the float32 values the library will see
-            pts = np.asarray(lane, dtype=np.float64).astype(np.float32).astype(np.float64)
-        except (TypeError, ValueError) as error:
-            raise _arg_error(f"lane {i}: not an array of numbers ({error})") from None
-        if pts.ndim != 2 or pts.shape[1] not in (2, 3):
-            raise _arg_error(f"lane {i}: expected an (N, 2) or (N, 3) array, got shape {pts.shape}")
-        n = pts.shape[0]
-        if n == 0:
-            raise _arg_error(f"lane {i}: has no points")
-        if n > _core.MAX_INPUT_POINTS:
-            raise _arg_error(f"lane {i}: {n} points, at most {_core.MAX_INPUT_POINTS}")
-        bad = ~np.isfinite(pts[:, :2]).all(axis=1)
-        if bad.any():
-            raise _arg_error(f"lane {i} point {int(np.argmax(bad))}: x or y is not finite")
-        x, y = pts[:, 0], pts[:, 1]
-        outside = (x < 0) | (x > w - 1) | (y < 0) | (y > h - 1)
-        if outside.any():
-            j = int(np.argmax(outside))
-            raise _arg_error(
-                f"lane {i} point {j}: ({x[j]}, {y[j]}) is outside the {w}x{h} frame "
-                f"[0, {w - 1}] x [0, {h - 1}]"
-            )
-        conf = conf_list[i]
-        if pts.shape[1] == 3:
-            if conf is not None:
-                raise _arg_error(f"lane {i}: confidence given twice (third column and confidences)")
-            conf = pts[:, 2]
-        c = None if conf is None else _column(conf, n, i, "confidence", 0.0, 1.0)
-        sig = sigma_list[i]
-        s = None if sig is None else _column(sig, n, i, "sigma", 0.0, _core.MAX_POINT_SIGMA)
-        dy = np.diff(y)
-        if n > 1 and (dy < 0).all():
-            order = slice(None, None, -1)  # bottom to top, as CULane's files list them
-        elif (dy > 0).all():
-            order = slice(None)
-        else:
-            j = int(np.argmax(dy <= 0)) if (dy <= 0).any() else 0
-            raise _arg_error(
-                f"lane {i} point {j + 1}: rows must be strictly increasing or strictly "
-                f"decreasing (y {y[j]} then {y[j + 1]})"
-            )
-        out.xys.append(np.ascontiguousarray(pts[order, :2], dtype=np.float32))
-        out.confidences.append(None if c is None else np.ascontiguousarray(c[order]))
-        out.sigmas.append(None if s is None else np.ascontiguousarray(s[order]))
-    return out
+    return slot_list
+
+
+def _lane_points(lane: npt.ArrayLike, i: int, w: int, h: int) -> npt.NDArray[np.float64]:
+    """Lane ``i``'s (N, 2) or (N, 3) points, checked as the float32 values the library will
+    see: at least one, at most MAX_INPUT_POINTS, finite, inside the w x h frame."""
+    try:
+        pts = np.asarray(lane, dtype=np.float64).astype(np.float32).astype(np.float64)
+    except (TypeError, ValueError) as error:
+        raise _arg_error(f"lane {i}: not an array of numbers ({error})") from None
+    if pts.ndim != 2 or pts.shape[1] not in (2, 3):
+        raise _arg_error(f"lane {i}: expected an (N, 2) or (N, 3) array, got shape {pts.shape}")
+    n = pts.shape[0]
+    if n == 0:
+        raise _arg_error(f"lane {i}: has no points")
+    if n > _core.MAX_INPUT_POINTS:
+        raise _arg_error(f"lane {i}: {n} points, at most {_core.MAX_INPUT_POINTS}")
+    bad = ~np.isfinite(pts[:, :2]).all(axis=1)
+    if bad.any():
+        raise _arg_error(f"lane {i} point {int(np.argmax(bad))}: x or y is not finite")
+    x, y = pts[:, 0], pts[:, 1]
+    outside = (x < 0) | (x > w - 1) | (y < 0) | (y > h - 1)
+    if outside.any():
+        j = int(np.argmax(outside))
+        raise _arg_error(
+            f"lane {i} point {j}: ({x[j]}, {y[j]}) is outside the {w}x{h} frame "
+            f"[0, {w - 1}] x [0, {h - 1}]"
+        )
+    return pts
+
+
+def _lane_confidence(pts: npt.NDArray[np.float64], conf: object, i: int) -> F32Array | None:
+    """Lane ``i``'s confidences, from its third column or ``conf`` (not both), checked."""
+    if pts.shape[1] == 3:
+        if conf is not None:
+            raise _arg_error(f"lane {i}: confidence given twice (third column and confidences)")
+        conf = pts[:, 2]
+    return None if conf is None else _column(conf, pts.shape[0], i, "confidence", 0.0, 1.0)
+
+
+def _row_order(y: npt.NDArray[np.float64], i: int) -> slice:
+    """Lane ``i``'s points top to bottom: rows must be strictly monotonic (listed bottom to
+    top, as CULane's files list them, they are reversed)."""
+    n = y.shape[0]
+    dy = np.diff(y)
+    if n > 1 and (dy < 0).all():
+        return slice(None, None, -1)  # bottom to top, as CULane's files list them
+    if (dy > 0).all():
+        return slice(None)
+    j = int(np.argmax(dy <= 0)) if (dy <= 0).any() else 0
+    raise _arg_error(
+        f"lane {i} point {j + 1}: rows must be strictly increasing or strictly "
+        f"decreasing (y {y[j]} then {y[j + 1]})"
+    )
 
 
 def detector_lanes(
