@@ -458,21 +458,9 @@ def decode_ufld(
         Wrong shape, fewer than two grid cells, anchors that do not match, non-finite logits.
     """
     _check_min_points(min_points)
-    logits = np.asarray(output, dtype=np.float64)
-    if logits.ndim == 4 and logits.shape[0] == 1:
-        logits = logits[0]
-    if logits.ndim != 3:
-        raise DetectionFormatError(
-            "UFLD output: expected (griding_num + 1, num_anchors, num_lanes), "
-            f"got shape {np.shape(output)}"
-        )
+    logits = _ufld_logits(output)
     cells, num_anchors, num_lanes = logits.shape
     griding_num = cells - 1
-    if griding_num < 2:
-        raise DetectionFormatError(
-            f"UFLD output: {cells} cells along the first axis; need at least 3 "
-            "(griding_num >= 2 location cells plus the no-lane cell)"
-        )
     anchors = np.asarray(row_anchors, dtype=np.float64)
     if anchors.ndim != 1 or anchors.size != num_anchors:
         raise DetectionFormatError(
@@ -488,6 +476,24 @@ def decode_ufld(
     cell_index = np.arange(1, griding_num + 1, dtype=np.float64).reshape(-1, 1, 1)
     loc = np.sum(prob * cell_index, axis=0)  # (num_anchors, num_lanes), in [1, griding_num]
     present = np.argmax(logits, axis=0) != griding_num
+    x_image, y_image = _ufld_pixels(
+        loc, anchors, griding_num, (image_w, image_h), (input_w, input_h), integer
+    )
+    return _ufld_frame(present, x_image, y_image, min_points, name)
+
+
+def _ufld_pixels(
+    loc: FloatArray,
+    anchors: FloatArray,
+    griding_num: int,
+    image_size: tuple[float, float],
+    input_size: tuple[float, float],
+    integer: bool,
+) -> tuple[FloatArray, FloatArray]:
+    """The image pixels of the expected cells ``loc`` (num_anchors, num_lanes) and of the
+    anchor rows (see :func:`decode_ufld`)."""
+    image_w, image_h = image_size
+    input_w, input_h = input_size
     # the same floating-point steps as UFLD's scripts, so that ``integer=True`` truncates
     # exactly as they do
     columns = np.linspace(0.0, input_w - 1.0, griding_num)
@@ -495,14 +501,42 @@ def decode_ufld(
     x_scaled = loc * cell_width * image_w / input_w
     y_scaled = image_h * (anchors / input_h)
     if integer:
-        x_image = np.trunc(x_scaled) - 1.0
-        y_image = np.trunc(y_scaled) - 1.0
-    else:
-        x_image = x_scaled - 1.0
-        y_image = y_scaled - 1.0
+        return np.trunc(x_scaled) - 1.0, np.trunc(y_scaled) - 1.0
+    return x_scaled - 1.0, y_scaled - 1.0
+
+
+def _ufld_logits(output: npt.ArrayLike) -> FloatArray:
+    """UFLD's (griding_num + 1, num_anchors, num_lanes) logits as float64 (a leading batch
+    axis of size 1 dropped), with at least two location cells."""
+    logits = np.asarray(output, dtype=np.float64)
+    if logits.ndim == 4 and logits.shape[0] == 1:
+        logits = logits[0]
+    if logits.ndim != 3:
+        raise DetectionFormatError(
+            "UFLD output: expected (griding_num + 1, num_anchors, num_lanes), "
+            f"got shape {np.shape(output)}"
+        )
+    cells = logits.shape[0]
+    if cells - 1 < 2:
+        raise DetectionFormatError(
+            f"UFLD output: {cells} cells along the first axis; need at least 3 "
+            "(griding_num >= 2 location cells plus the no-lane cell)"
+        )
+    return logits
+
+
+def _ufld_frame(
+    present: npt.NDArray[np.bool_],
+    x_image: FloatArray,
+    y_image: FloatArray,
+    min_points: int,
+    name: str,
+) -> DetectedFrame:
+    """The lanes with at least ``min_points`` present rows, bottom to top, each in the slot
+    of its index in the tensor."""
     lanes: list[FloatArray] = []
     slots: list[int | None] = []
-    for lane in range(num_lanes):
+    for lane in range(present.shape[1]):
         rows = np.flatnonzero(present[:, lane])
         if rows.size < min_points:
             continue
