@@ -219,11 +219,7 @@ def run_bench(
     ValueError
         Bad repeats or dtypes, or no readable frame.
     """
-    if repeats < 1 or decode_repeats < 1:
-        raise ValueError(f"repeats must be at least 1, got {repeats} and {decode_repeats}")
-    unknown = sorted(set(dtypes) - set(DTYPES))
-    if unknown or not dtypes:
-        raise ValueError(f"unknown input type(s) {unknown}; choose from {list(DTYPES)}")
+    _check_bench_args(repeats, decode_repeats, dtypes)
     reader = ClipReader(clip_dir)
     trackers = {dtype: Tracker(preset=preset) for dtype in dtypes}
     figures: dict[str, dict[str, list[float]]] = {
@@ -236,19 +232,10 @@ def run_bench(
         for item in reader:
             if len(decode) >= total:
                 break
-            frame = item.frame
-            decode.append(_median_seconds(partial(culane.load_maps, frame), decode_repeats))
+            decode.append(_median_seconds(partial(culane.load_maps, item.frame), decode_repeats))
             shape = item.maps.shape
             for dtype in dtypes:
-                maps = _as_input(item.maps, dtype)
-                tracker = trackers[dtype]
-                out = figures[dtype]
-                core, call, overhead = _paired_seconds(tracker, maps, repeats)
-                out[CORE].append(core)
-                out[PYTHON].append(call)
-                out[OVERHEAD].append(overhead)
-                out[STREAM].append(float(np.median(_core.time_stream(maps, repeats=repeats))))
-                out[NUMPY].append(_median_seconds(maps.max, repeats))
+                _time_frame(figures[dtype], trackers[dtype], _as_input(item.maps, dtype), repeats)
             bar.update(1)
     if not decode:
         raise ValueError(f"{reader.clip_dir}: no readable frame to time")
@@ -261,12 +248,40 @@ def run_bench(
         preset=preset,
         issues=reader.issues,
     )
-    for dtype in dtypes:
-        result.stats[dtype] = {name: Stat.of(values) for name, values in figures[dtype].items()}
+    _add_stats(result, figures, decode)
+    return result
+
+
+def _check_bench_args(repeats: int, decode_repeats: int, dtypes: Sequence[str]) -> None:
+    """ValueError for repeats below 1 or an unknown input type."""
+    if repeats < 1 or decode_repeats < 1:
+        raise ValueError(f"repeats must be at least 1, got {repeats} and {decode_repeats}")
+    unknown = sorted(set(dtypes) - set(DTYPES))
+    if unknown or not dtypes:
+        raise ValueError(f"unknown input type(s) {unknown}; choose from {list(DTYPES)}")
+
+
+def _time_frame(
+    out: dict[str, list[float]], tracker: Tracker, maps: npt.NDArray[np.generic], repeats: int
+) -> None:
+    """Add one frame's medians (C core, Python call, overhead, streaming pass, numpy max)."""
+    core, call, overhead = _paired_seconds(tracker, maps, repeats)
+    out[CORE].append(core)
+    out[PYTHON].append(call)
+    out[OVERHEAD].append(overhead)
+    out[STREAM].append(float(np.median(_core.time_stream(maps, repeats=repeats))))
+    out[NUMPY].append(_median_seconds(maps.max, repeats))
+
+
+def _add_stats(
+    result: BenchResult, figures: dict[str, dict[str, list[float]]], decode: list[float]
+) -> None:
+    """The per-frame figures as statistics, each input's floor the faster streaming pass."""
+    for dtype, measures in figures.items():
+        result.stats[dtype] = {name: Stat.of(values) for name, values in measures.items()}
         stream, numpy_max = result.stats[dtype][STREAM], result.stats[dtype][NUMPY]
         result.floor[dtype] = STREAM if stream.median_us <= numpy_max.median_us else NUMPY
     result.stats["png"] = {DECODE: Stat.of(decode)}
-    return result
 
 
 def format_bench(result: BenchResult) -> str:
