@@ -211,8 +211,7 @@ def forbidden(symbols: set[str]) -> tuple[list[str], list[str]]:
     )
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Check one target; exit status 1 names every budget that was broken."""
+def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--arch", required=True, help="target name for the table")
     ap.add_argument("--tool-prefix", default="arm-none-eabi-", help="binutils prefix")
@@ -225,20 +224,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-tracker", type=int, required=True, help="bytes of roneld_tracker_t")
     ap.add_argument("--max-stack", type=int, required=True, help="bytes of worst-case stack")
     ap.add_argument("--out", type=Path, required=True, help="where to write the table")
-    args = ap.parse_args(argv)
-    pre = args.tool_prefix
-    failures: list[str] = []
+    return ap
 
-    # 1. heap and double precision, in the library and in the linked image
+
+def symbol_failures(pre: str, lib: Path, elf: Path) -> list[str]:
+    """Heap and double precision, in the library and in the linked image."""
+    failures = []
     lib_undef = {
         ln.split()[-1]
-        for ln in run([f"{pre}nm", "-u", str(args.lib)]).splitlines()
+        for ln in run([f"{pre}nm", "-u", str(lib)]).splitlines()
         if ln.strip().startswith("U ")
     }
     elf_syms = {
-        ln.split()[-1]
-        for ln in run([f"{pre}nm", str(args.elf)]).splitlines()
-        if len(ln.split()) >= 2
+        ln.split()[-1] for ln in run([f"{pre}nm", str(elf)]).splitlines() if len(ln.split()) >= 2
     }
     for where, syms in (
         ("libroneld.a references", lib_undef),
@@ -249,27 +247,32 @@ def main(argv: list[str] | None = None) -> int:
             failures.append(f"heap: {where} {', '.join(heap)}")
         if double:
             failures.append(f"double precision: {where} {', '.join(double)}")
+    return failures
 
-    # 2. sizes
-    sizes = section_sizes(f"{pre}size", args.lib)
-    code = sizes["text"] + sizes["rodata"]
-    if code > args.max_text:
-        failures.append(f".text + .rodata {code} B > {args.max_text} B")
-    syms = symbol_sizes(f"{pre}nm", args.sizeof_obj)
-    tracker = syms.get("roneld_sizeof_tracker", -1)
-    result = syms.get("roneld_sizeof_result", -1)
-    if tracker < 0 or tracker > args.max_tracker:
-        failures.append(f"sizeof(roneld_tracker_t) {tracker} B > {args.max_tracker} B")
 
-    # 3. stack over the call graph
-    graph = disassembly(f"{pre}objdump", args.elf)
-    lib = library_graph(args.objdir)
+@dataclass
+class StackBound:
+    """The call graph from the public functions and its deepest path."""
+
+    graph: dict[str, Function]
+    deepest: tuple[int, list[str]]
+    per_entry: dict[str, int]
+    reached: set[str]
+
+
+def stack_bound(
+    pre: str, elf: Path, objdir: Path, headers: Path, failures: list[str]
+) -> StackBound:
+    """The worst-case stack over the call graph; missing public functions, indirect calls and
+    dynamic stack go to ``failures``."""
+    graph = disassembly(f"{pre}objdump", elf)
+    lib = library_graph(objdir)
     for name, fn in lib.items():
         if name in graph:
             fn.calls |= graph[name].calls  # libcalls the .ci file does not list
         graph[name] = fn
-    entries = sorted(public_functions(args.headers) & set(lib))
-    missing = sorted(public_functions(args.headers) - set(lib))
+    entries = sorted(public_functions(headers) & set(lib))
+    missing = sorted(public_functions(headers) - set(lib))
     if missing:
         failures.append(f"public functions not in the library: {', '.join(missing)}")
     memo: dict[str, tuple[int, list[str]]] = {}
@@ -291,11 +294,17 @@ def main(argv: list[str] | None = None) -> int:
             failures.append(f"indirect call in {name} (the stack bound needs a static call graph)")
         if graph[name].dynamic:
             failures.append(f"dynamic stack in {name} (alloca or a VLA)")
-    if deepest[0] > args.max_stack:
-        failures.append(f"worst-case stack {deepest[0]} B > {args.max_stack} B")
-    externals = sorted(n for n in reached if not graph[n].exact)
+    return StackBound(graph, deepest, per_entry, reached)
 
-    lines = [
+
+def footprint_lines(
+    args: argparse.Namespace, sizes: dict[str, int], tracker: int, result: int, stack: StackBound
+) -> list[str]:
+    """The footprint table, without its result line."""
+    code = sizes["text"] + sizes["rodata"]
+    graph, deepest, per_entry = stack.graph, stack.deepest, stack.per_entry
+    externals = sorted(n for n in stack.reached if not graph[n].exact)
+    return [
         f"footprint of libroneld for {args.arch} (budgets of docs/EMBEDDED.md)",
         f"  {'item':<34}{'bytes':>8}{'budget':>9}",
         f"  {'code (.text)':<34}{sizes['text']:>8}",
@@ -316,6 +325,29 @@ def main(argv: list[str] | None = None) -> int:
             f"{n} {per_entry[n]}" for n in sorted(per_entry, key=per_entry.get, reverse=True)
         ),
     ]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Check one target; exit status 1 names every budget that was broken."""
+    args = build_parser().parse_args(argv)
+    pre = args.tool_prefix
+    # 1. heap and double precision, in the library and in the linked image
+    failures = symbol_failures(pre, args.lib, args.elf)
+    # 2. sizes
+    sizes = section_sizes(f"{pre}size", args.lib)
+    code = sizes["text"] + sizes["rodata"]
+    if code > args.max_text:
+        failures.append(f".text + .rodata {code} B > {args.max_text} B")
+    syms = symbol_sizes(f"{pre}nm", args.sizeof_obj)
+    tracker = syms.get("roneld_sizeof_tracker", -1)
+    result = syms.get("roneld_sizeof_result", -1)
+    if tracker < 0 or tracker > args.max_tracker:
+        failures.append(f"sizeof(roneld_tracker_t) {tracker} B > {args.max_tracker} B")
+    # 3. stack over the call graph
+    stack = stack_bound(pre, args.elf, args.objdir, args.headers, failures)
+    if stack.deepest[0] > args.max_stack:
+        failures.append(f"worst-case stack {stack.deepest[0]} B > {args.max_stack} B")
+    lines = footprint_lines(args, sizes, tracker, result, stack)
     if sizes["data"] or sizes["bss"]:
         failures.append(
             f"static data {sizes['data']} B, bss {sizes['bss']} B: state must live "
