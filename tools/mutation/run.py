@@ -279,7 +279,7 @@ def check_stage() -> None:
         )
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--ci", action="store_true", help="only the bounded CI subset")
     ap.add_argument("--only", nargs="+", metavar="ID", help="only these mutants")
@@ -302,8 +302,11 @@ def main(argv: list[str] | None = None) -> int:
         default=0.9,
         help="fail below this share of killed libroneld mutants (default 0.9)",
     )
-    args = ap.parse_args(argv)
+    return ap
 
+
+def choose(args: argparse.Namespace) -> list[mutant_list.Mutant]:
+    """The mutants the options select, the CI subset first."""
     chosen = [
         m
         for m in mutant_list.ALL
@@ -312,70 +315,66 @@ def main(argv: list[str] | None = None) -> int:
         and (args.kind == "all" or (m.file is None) == (args.kind == "c"))
     ]
     chosen.sort(key=lambda m: not m.ci)  # the CI subset first: a cut-short run still has it
-    try:
-        for m in mutant_list.ALL:  # every snippet must still be found, chosen or not
-            locate(m)
-        lib_objs, ext_objs = prepare()
-        check_stage()
-        base_times = {}
-        for group in sorted({m.tests for m in chosen}):
-            if args.skip_baseline:
-                base_times[group] = 600.0
-                continue
-            if args.ci:
-                # make test has just run the whole suite on these sources: checking the
-                # staged build on the group's first stage is enough to trust its kills
-                status, dt = run_tests(stages(group, args.suite == "old")[0], False, 3600)
-                base_times[group] = max(dt, 120.0) * 4
-            else:
-                status, dt, _ = run_group(group, args.suite == "old", timeout=3600)
-                base_times[group] = dt
-            if status != "passed":
-                raise SetupError(f"the unmutated build fails test group {group!r}")
-            print(f"baseline {group}: passed in {dt:.1f} s", flush=True)
-    except SetupError as err:
-        print(f"mutation: set-up failed: {err}", file=sys.stderr)
-        return 2
+    return chosen
 
-    results = []
-    so = STAGE / "pyroneld" / f"_core{ext_suffix()}"
-    for m in chosen:
-        path = locate(m)
-        text = path.read_text()
-        mutated = text.replace(m.find, m.replace, 1)
-        t0 = time.monotonic()
-        try:
-            if m.file is None:
-                src = BUILD / "mut" / path.name
-                src.parent.mkdir(parents=True, exist_ok=True)
-                src.write_text(mutated)
-                obj = BUILD / "mut" / f"{path.stem}.o"
-                compile_c(src, obj, LIB_FLAGS)
-                objs = [obj if name == path.name else o for name, o in lib_objs.items()]
-                link(ext_objs + objs, so)
-            else:
-                staged = STAGE / m.file
-                staged.write_text(mutated)
-        except SetupError as err:
-            print(f"mutation: mutant {m.id} does not build: {err}", file=sys.stderr)
-            return 2
-        build_dt = time.monotonic() - t0
-        timeout = max(60.0, 5.0 * base_times[m.tests])
-        status, dt, stage = run_group(m.tests, args.suite == "old", timeout)
-        # restore
-        if m.file is None:
-            shutil.copy2(BUILD / "baseline.so", so)
+
+def baseline_times(chosen: list[mutant_list.Mutant], args: argparse.Namespace) -> dict[str, float]:
+    """Each chosen test group run on the unmutated build: its time, the base of a mutant's
+    timeout. SetupError when the unmutated build fails a group."""
+    base_times = {}
+    for group in sorted({m.tests for m in chosen}):
+        if args.skip_baseline:
+            base_times[group] = 600.0
+            continue
+        if args.ci:
+            # make test has just run the whole suite on these sources: checking the
+            # staged build on the group's first stage is enough to trust its kills
+            status, dt = run_tests(stages(group, args.suite == "old")[0], False, 3600)
+            base_times[group] = max(dt, 120.0) * 4
         else:
-            shutil.copy2(ROOT / m.file, STAGE / m.file)
-        killed = status != "passed"
-        results.append((m, killed))
-        by = " ".join(stages(m.tests, args.suite == "old")[stage]) if killed else "-"
-        print(
-            f"{m.id:4} {'killed' if killed else 'SURVIVED':8} ({status} in {by}, build"
-            f" {build_dt:.1f} s, tests {dt:.1f} s)  {m.what}",
-            flush=True,
-        )
+            status, dt, _ = run_group(group, args.suite == "old", timeout=3600)
+            base_times[group] = dt
+        if status != "passed":
+            raise SetupError(f"the unmutated build fails test group {group!r}")
+        print(f"baseline {group}: passed in {dt:.1f} s", flush=True)
+    return base_times
 
+
+def build_mutant(
+    m: mutant_list.Mutant,
+    path: Path,
+    mutated: str,
+    lib_objs: dict[str, Path],
+    ext_objs: list[Path],
+    so: Path,
+) -> None:
+    """Put mutant ``m`` (``mutated``, the text of ``path``) into the staging copy: a C
+    mutant recompiled and the extension relinked, a Python mutant's file edited.
+    SetupError when it does not build."""
+    if m.file is None:
+        src = BUILD / "mut" / path.name
+        src.parent.mkdir(parents=True, exist_ok=True)
+        src.write_text(mutated)
+        obj = BUILD / "mut" / f"{path.stem}.o"
+        compile_c(src, obj, LIB_FLAGS)
+        objs = [obj if name == path.name else o for name, o in lib_objs.items()]
+        link(ext_objs + objs, so)
+    else:
+        staged = STAGE / m.file
+        staged.write_text(mutated)
+
+
+def restore(m: mutant_list.Mutant, so: Path) -> None:
+    """Undo :func:`build_mutant`."""
+    if m.file is None:
+        shutil.copy2(BUILD / "baseline.so", so)
+    else:
+        shutil.copy2(ROOT / m.file, STAGE / m.file)
+
+
+def report(results: list[tuple[mutant_list.Mutant, bool]], min_score: float) -> int:
+    """Print the survivors and the scores; 1 for an unexplained survivor or a libroneld
+    score below ``min_score``, else 0."""
     survivors = [m for m, k in results if not k]
     c_res = [(m, k) for m, k in results if m.file is None]
     py_res = [(m, k) for m, k in results if m.file is not None]
@@ -392,9 +391,49 @@ def main(argv: list[str] | None = None) -> int:
     print(f"mutation score: {killed}/{len(results)}")
     unexplained = [m for m in survivors if not m.equivalent]
     c_score = sum(k for _, k in c_res) / len(c_res) if c_res else 1.0
-    if unexplained or c_score < args.min_score:
+    if unexplained or c_score < min_score:
         return 1
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    chosen = choose(args)
+    try:
+        for m in mutant_list.ALL:  # every snippet must still be found, chosen or not
+            locate(m)
+        lib_objs, ext_objs = prepare()
+        check_stage()
+        base_times = baseline_times(chosen, args)
+    except SetupError as err:
+        print(f"mutation: set-up failed: {err}", file=sys.stderr)
+        return 2
+
+    results = []
+    so = STAGE / "pyroneld" / f"_core{ext_suffix()}"
+    for m in chosen:
+        path = locate(m)
+        text = path.read_text()
+        mutated = text.replace(m.find, m.replace, 1)
+        t0 = time.monotonic()
+        try:
+            build_mutant(m, path, mutated, lib_objs, ext_objs, so)
+        except SetupError as err:
+            print(f"mutation: mutant {m.id} does not build: {err}", file=sys.stderr)
+            return 2
+        build_dt = time.monotonic() - t0
+        timeout = max(60.0, 5.0 * base_times[m.tests])
+        status, dt, stage = run_group(m.tests, args.suite == "old", timeout)
+        restore(m, so)
+        killed = status != "passed"
+        results.append((m, killed))
+        by = " ".join(stages(m.tests, args.suite == "old")[stage]) if killed else "-"
+        print(
+            f"{m.id:4} {'killed' if killed else 'SURVIVED':8} ({status} in {by}, build"
+            f" {build_dt:.1f} s, tests {dt:.1f} s)  {m.what}",
+            flush=True,
+        )
+    return report(results, args.min_score)
 
 
 if __name__ == "__main__":
