@@ -182,10 +182,31 @@ def run_in_vm(
         },
         accel=chosen,
     )
-    limit = host_timeout_s or (
-        timeouts.setup_s * len(job.setup) + timeouts.bind_s + timeouts.command_s
+    limit = host_timeout_s or host_limit(timeouts, len(job.setup))
+    result_path, wall_s = boot(spec, limit)
+    return VmRun(
+        result=GuestResult.read(result_path),
+        results_dir=results_dir,
+        console_log=console_log,
+        kernel=kernel,
+        accel=chosen,
+        wall_s=wall_s,
+    )
+
+
+def host_limit(timeouts: Timeouts, n_setup: int) -> float:
+    """The whole boot's default bound: the guest's own timeouts plus BOOT_MARGIN_S."""
+    return (
+        timeouts.setup_s * n_setup + timeouts.bind_s + timeouts.command_s
         + timeouts.drain_s + 2 * timeouts.stop_s + BOOT_MARGIN_S
     )  # fmt: skip
+
+
+def boot(spec: VmSpec, limit: float) -> tuple[Path, float]:
+    """Run QEMU on ``spec`` until the guest powers off (at most ``limit`` s); the guest's
+    result file and the boot's wall time (s). VmError when it does not power off in time or
+    leaves no result."""
+    results_dir, console_log = spec.results_dir, spec.console_log
     started = time.monotonic()
     with (results_dir / "qemu.stderr").open("wb") as qemu_err:
         try:
@@ -207,11 +228,4 @@ def run_in_vm(
             f"{', stderr: ' + qemu_stderr if qemu_stderr else ''}); console log: "
             f"{console_log}\n{console_tail(console_log)}"
         )
-    return VmRun(
-        result=GuestResult.read(result_path),
-        results_dir=results_dir,
-        console_log=console_log,
-        kernel=kernel,
-        accel=chosen,
-        wall_s=wall_s,
-    )
+    return result_path, wall_s
