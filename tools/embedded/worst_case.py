@@ -174,8 +174,7 @@ def sample_raw(sample_dir: Path, out: Path, geometry: tuple[int, int, int]) -> P
     return out
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Measure, print the table, check the bound; exit 1 on a broken bound."""
+def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--driver", type=Path, required=True, help="the built worst_case driver")
     ap.add_argument("--outdir", type=Path, required=True, help="folder for callgrind output")
@@ -183,65 +182,95 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--sample-dir", type=Path, default=Path(os.environ.get("RONELD_SAMPLE_DIR", default_sample))
     )
-    args = ap.parse_args(argv)
-    args.outdir.mkdir(parents=True, exist_ok=True)
+    return ap
+
+
+def measure_all(driver: Path, outdir: Path, sample_dir: Path) -> list[Frame]:
+    """Every kind of frame at every geometry (the sample's only where it is found)."""
     frames: list[Frame] = []
     for geometry in GEOMETRIES:
         for kind in TYPICAL + ADVERSARIAL:
             raw = None
             if kind == "sample":
-                raw = sample_raw(args.sample_dir, args.outdir / "sample.u8", geometry)
+                raw = sample_raw(sample_dir, outdir / "sample.u8", geometry)
                 if raw is None:
                     if geometry == GEOMETRIES[0]:
                         print(
-                            f"worst-case: CULane sample not found at {args.sample_dir} "
+                            f"worst-case: CULane sample not found at {sample_dir} "
                             "(set RONELD_SAMPLE_DIR); typical = synthetic drives only"
                         )
                     continue
-            frames.extend(measure(args.driver, args.outdir, kind, geometry, raw))
+            frames.extend(measure(driver, outdir, kind, geometry, raw))
+    return frames
 
+
+def check_kind(
+    kind: str,
+    geometry: tuple[int, int, int],
+    mine: list[Frame],
+    terms: tuple[int, int, int],
+    typ_mean: float,
+) -> list[str]:
+    """Print one kind's row at one geometry; the terms of the bound its frames break."""
+    failures = []
+    k, h, w = geometry
+    worst = max(mine, key=lambda f: f.total)
+    mean = sum(f.total for f in mine) / len(mine)
+    print(
+        f"{kind:<14}{f'{k}x{h}x{w}':>12}{mean:>12,.0f}{worst.total:>12,}"
+        f"{worst.scan:>11,}{worst.walk:>10,}{worst.other:>10,}{worst.tracks:>7}"
+        f"{sum(terms):>12,}{worst.total / typ_mean:>7.2f}"
+    )
+    for f in mine:
+        for name, got, limit in (
+            ("scan", f.scan, terms[0]),
+            ("walk", f.walk, terms[1]),
+            ("other", f.other, terms[2]),
+            ("total", f.total, sum(terms)),
+        ):
+            if got > limit:
+                failures.append(f"{kind} {k}x{h}x{w}: {name} {got:,} > bound {limit:,}")
+                print(f.listing[:6000])
+    return failures
+
+
+def check_geometry(geometry: tuple[int, int, int], frames: list[Frame]) -> list[str]:
+    """Print the rows of one geometry and its adversarial/typical ratio; what breaks."""
+    k, h, w = geometry
+    terms = bound_terms(k, h, w)
+    here = [f for f in frames if f.geometry == geometry]
+    typical = [f.total for f in here if f.kind in TYPICAL]
+    typ_mean = sum(typical) / len(typical)
+    failures = []
+    for kind in TYPICAL + ADVERSARIAL:
+        mine = [f for f in here if f.kind == kind]
+        if mine:
+            failures += check_kind(kind, geometry, mine, terms, typ_mean)
+    adversarial = [f for f in here if f.kind in ADVERSARIAL]
+    worst_adv = max(adversarial, key=lambda f: f.total)
+    ratio = worst_adv.total / typ_mean
+    print(
+        f"{k}x{h}x{w}: typical mean {typ_mean:,.0f}, worst adversarial "
+        f"{worst_adv.total:,} ({worst_adv.kind}), ratio {ratio:.2f} (limit {MAX_RATIO})"
+    )
+    if ratio > MAX_RATIO:
+        failures.append(f"{k}x{h}x{w}: adversarial/typical {ratio:.2f} > {MAX_RATIO}")
+        print(worst_adv.listing[:6000])
+    return failures
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Measure, print the table, check the bound; exit 1 on a broken bound."""
+    args = build_parser().parse_args(argv)
+    args.outdir.mkdir(parents=True, exist_ok=True)
+    frames = measure_all(args.driver, args.outdir, args.sample_dir)
     failures: list[str] = []
     print(
         f"{'frames':<14}{'K x H x W':>12}{'mean':>12}{'max':>12}{'scan':>11}{'walk':>10}"
         f"{'other':>10}{'tracks':>7}{'bound':>12}{'x typ':>7}"
     )
     for geometry in GEOMETRIES:
-        k, h, w = geometry
-        terms = bound_terms(k, h, w)
-        here = [f for f in frames if f.geometry == geometry]
-        typical = [f.total for f in here if f.kind in TYPICAL]
-        typ_mean = sum(typical) / len(typical)
-        for kind in TYPICAL + ADVERSARIAL:
-            mine = [f for f in here if f.kind == kind]
-            if not mine:
-                continue
-            worst = max(mine, key=lambda f: f.total)
-            mean = sum(f.total for f in mine) / len(mine)
-            print(
-                f"{kind:<14}{f'{k}x{h}x{w}':>12}{mean:>12,.0f}{worst.total:>12,}"
-                f"{worst.scan:>11,}{worst.walk:>10,}{worst.other:>10,}{worst.tracks:>7}"
-                f"{sum(terms):>12,}{worst.total / typ_mean:>7.2f}"
-            )
-            for f in mine:
-                for name, got, limit in (
-                    ("scan", f.scan, terms[0]),
-                    ("walk", f.walk, terms[1]),
-                    ("other", f.other, terms[2]),
-                    ("total", f.total, sum(terms)),
-                ):
-                    if got > limit:
-                        failures.append(f"{kind} {k}x{h}x{w}: {name} {got:,} > bound {limit:,}")
-                        print(f.listing[:6000])
-        adversarial = [f for f in here if f.kind in ADVERSARIAL]
-        worst_adv = max(adversarial, key=lambda f: f.total)
-        ratio = worst_adv.total / typ_mean
-        print(
-            f"{k}x{h}x{w}: typical mean {typ_mean:,.0f}, worst adversarial "
-            f"{worst_adv.total:,} ({worst_adv.kind}), ratio {ratio:.2f} (limit {MAX_RATIO})"
-        )
-        if ratio > MAX_RATIO:
-            failures.append(f"{k}x{h}x{w}: adversarial/typical {ratio:.2f} > {MAX_RATIO}")
-            print(worst_adv.listing[:6000])
+        failures += check_geometry(geometry, frames)
     print("worst-case: " + ("PASS" if not failures else "FAIL"))
     for f in failures:
         print(f"worst-case: FAIL: {f}")
