@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from pyroneld import Tracker
-from pyroneld.clip import ClipReader
+from pyroneld.clip import ClipFrame, ClipReader
 from pyroneld.culane import ImageSize
 from pyroneld.culane_f1 import CulaneF1
 from pyroneld.detections import read_culane_lines
@@ -84,6 +84,20 @@ def _row(label: str, metric: LaneMetric, f1: CulaneF1) -> str:
     )
 
 
+def _frame_lanes(lines: Path, item: ClipFrame) -> tuple[list[np.ndarray], list[int | None] | None]:
+    """A clip frame's detector lanes from ``lines``/NAME.lines.txt (none without the file),
+    made acceptable to the tracker, and their slot hints (None when no lane has one)."""
+    cam = item.frame.camera_size
+    path = lines / (item.frame.name + ".lines.txt")
+    det = read_culane_lines(path) if path.is_file() else None
+    lanes, slots = (
+        detector_lanes(det.lanes, det.slots, width=cam.width, height=cam.height)
+        if det is not None
+        else ([], [])
+    )
+    return lanes, slots if any(s is not None for s in slots) else None
+
+
 def run_sigma(clip: Path, lines: Path) -> None:
     print("| sigma rule | acc@0.5 | prec@0.5 | F1 | F1 prec | F1 recall |")
     print("|---|---|---|---|---|---|")
@@ -93,17 +107,10 @@ def run_sigma(clip: Path, lines: Path) -> None:
         metric, f1 = LaneMetric(), CulaneF1()
         for item in items:
             cam = item.frame.camera_size
-            path = lines / (item.frame.name + ".lines.txt")
-            det = read_culane_lines(path) if path.is_file() else None
-            lanes, slots = (
-                detector_lanes(det.lanes, det.slots, width=cam.width, height=cam.height)
-                if det is not None
-                else ([], [])
-            )
+            lanes, hinted = _frame_lanes(lines, item)
             sigmas = None
             if rule is not None:
                 sigmas = [np.full(len(p), min(rule(p, cam.width), 255.0)) for p in lanes]
-            hinted = slots if any(s is not None for s in slots) else None
             res = tracker.update_lanes(
                 lanes, width=cam.width, height=cam.height, slots=hinted, sigmas=sigmas
             )
@@ -175,14 +182,7 @@ def run_report(clip: Path, lines: Path | None) -> None:
                 res = tracker.update(item.maps)
                 size = item.map_size
             else:
-                path = lines / (item.frame.name + ".lines.txt")
-                det = read_culane_lines(path) if path.is_file() else None
-                lanes, slots = (
-                    detector_lanes(det.lanes, det.slots, width=cam.width, height=cam.height)
-                    if det is not None
-                    else ([], [])
-                )
-                hinted = slots if any(s is not None for s in slots) else None
+                lanes, hinted = _frame_lanes(lines, item)
                 res = tracker.update_lanes(lanes, width=cam.width, height=cam.height, slots=hinted)
                 size = cam
             for t in tracker.tracks:
