@@ -309,72 +309,121 @@ class MapRenderer:
         beyond, which the blur's mirroring at the rectangle's edges only reflects back, and at
         the map's own edges the rectangle ends where the map does.
         """
-        rows, width = self.net_rows, self.width
-        b = self.response.box
         ksize = _gaussian_ksize(blur_sigma) if blur_sigma > 0.0 else 1
-        margin = b // 2 + ksize // 2 + (1 if blur_sigma > 0.0 else 0)
-        u8 = dst.dtype == np.uint8
-        rect: tuple[int, int, int] | None = None  # first row, first and last + 1 column
-        box = self._bbox[k]
-        if box is not None:
-            r0, c0, c1 = box[0], max(box[2], 0), min(box[3], width)
-            if c1 > c0:
-                rect = (max(r0 - margin, 0), max(c0 - margin, 0), min(c1 + margin, width))
+        rect = self._active_rect(k, ksize, blur_sigma)
         if rect is None and noise is None:
             return
-        base = src  # zero outside what was drawn
+        u8 = dst.dtype == np.uint8
+        base: NDArray[Any] = src  # zero outside what was drawn
+        if rect is not None:
+            base = self._filtered(k, src, dst, rect, ksize, blur_sigma, u8)
+        if u8:
+            self._finish_u8(k, base, dst, rect, noise, noise_top)
+        else:
+            self._finish_f32(k, base, dst, rect, noise, noise_top)
+
+    def _active_rect(self, k: int, ksize: int, blur_sigma: float) -> tuple[int, int, int] | None:
+        """The rectangle of map ``k`` that can be non-zero (first row, first and last + 1
+        column): what was drawn, widened by the filters' reach and one more pixel; None when
+        nothing was drawn inside the map."""
+        width = self.width
+        margin = self.response.box // 2 + ksize // 2 + (1 if blur_sigma > 0.0 else 0)
+        box = self._bbox[k]
+        if box is None:
+            return None
+        r0, c0, c1 = box[0], max(box[2], 0), min(box[3], width)
+        if not c1 > c0:
+            return None
+        return (max(r0 - margin, 0), max(c0 - margin, 0), min(c1 + margin, width))
+
+    def _filtered(
+        self,
+        k: int,
+        src: NDArray[np.float32],
+        dst: NDArray[Any],
+        rect: tuple[int, int, int],
+        ksize: int,
+        blur_sigma: float,
+        u8: bool,
+    ) -> NDArray[Any]:
+        """Blur (if asked) and mean-filter the rectangle of map ``k``; returns the buffer that
+        holds the result (``src`` when neither filter applies, ``dst`` when a float map is
+        mean-filtered into it)."""
+        y0, x0, x1 = rect
+        b = self.response.box
+        base: NDArray[Any] = src
+        if blur_sigma > 0.0:
+            cv2.GaussianBlur(
+                src[y0:, x0:x1],
+                (ksize, ksize),
+                blur_sigma,
+                dst=self._blurred[y0:, x0:x1],
+            )
+            base = self._blurred
+        if b > 1:
+            target = self._net[k] if u8 else dst
+            cv2.blur(
+                base[y0:, x0:x1],
+                (b, b),
+                dst=target[y0:, x0:x1],
+                borderType=cv2.BORDER_CONSTANT,
+            )
+            base = target
+        return base
+
+    def _finish_u8(
+        self,
+        k: int,
+        base: NDArray[Any],
+        dst: NDArray[Any],
+        rect: tuple[int, int, int] | None,
+        noise: NDArray[np.float32] | None,
+        noise_top: int,
+    ) -> None:
+        """Scale the filtered map ``k`` (``base``) into the uint8 rows ``dst``, with noise."""
+        # Without noise the values are >= 0 up to float rounding, so convertScaleAbs's
+        # absolute value is harmless and it rounds and saturates at 255 (the clip at 1).
         if rect is not None:
             y0, x0, x1 = rect
-            if blur_sigma > 0.0:
-                cv2.GaussianBlur(
-                    src[y0:, x0:x1],
-                    (ksize, ksize),
-                    blur_sigma,
-                    dst=self._blurred[y0:, x0:x1],
-                )
-                base = self._blurred
-            if b > 1:
-                target = self._net[k] if u8 else dst
-                cv2.blur(
-                    base[y0:, x0:x1],
-                    (b, b),
-                    dst=target[y0:, x0:x1],
-                    borderType=cv2.BORDER_CONSTANT,
-                )
-                base = target
-        if u8:
-            # Without noise the values are >= 0 up to float rounding, so convertScaleAbs's
-            # absolute value is harmless and it rounds and saturates at 255 (the clip at 1).
-            if rect is not None:
-                y0, x0, x1 = rect
-                y1 = rows if noise is None else noise_top
-                if y0 < y1:
-                    cv2.convertScaleAbs(base[y0:y1, x0:x1], dst=dst[y0:y1, x0:x1], alpha=U8_SCALE)
-            if noise is None:
-                return
-            # With noise: map + noise (the map is zero outside the rectangle); multiply with an
-            # 8-bit result rounds and saturates to 0..255 (the clip to 0..1).
+            y1 = self.net_rows if noise is None else noise_top
+            if y0 < y1:
+                cv2.convertScaleAbs(base[y0:y1, x0:x1], dst=dst[y0:y1, x0:x1], alpha=U8_SCALE)
+        if noise is None:
+            return
+        # With noise: map + noise (the map is zero outside the rectangle); multiply with an
+        # 8-bit result rounds and saturates to 0..255 (the clip to 0..1).
+        total = self._with_noise[noise_top:]
+        self._noise_plane(noise[k], total)
+        if rect is not None:
+            y0, x0, x1 = rect
+            ys = max(y0, noise_top)
+            part = total[ys - noise_top :, x0:x1]
+            cv2.add(part, base[ys:, x0:x1], dst=part)
+        cv2.multiply(total, U8_SCALE, dst=dst[noise_top:], dtype=cv2.CV_8U)
+
+    def _finish_f32(
+        self,
+        k: int,
+        base: NDArray[Any],
+        dst: NDArray[Any],
+        rect: tuple[int, int, int] | None,
+        noise: NDArray[np.float32] | None,
+        noise_top: int,
+    ) -> None:
+        """Copy the filtered map ``k`` (``base``) into the float32 rows ``dst``, add noise,
+        clip to [0, 1]."""
+        first = self.net_rows
+        if rect is not None:
+            y0, x0, x1 = rect
+            if base is not dst:
+                dst[y0:, x0:x1] = base[y0:, x0:x1]
+            first = y0
+        if noise is not None:
             total = self._with_noise[noise_top:]
             self._noise_plane(noise[k], total)
-            if rect is not None:
-                y0, x0, x1 = rect
-                ys = max(y0, noise_top)
-                part = total[ys - noise_top :, x0:x1]
-                cv2.add(part, base[ys:, x0:x1], dst=part)
-            cv2.multiply(total, U8_SCALE, dst=dst[noise_top:], dtype=cv2.CV_8U)
-        else:
-            first = rows
-            if rect is not None:
-                y0, x0, x1 = rect
-                if base is not dst:
-                    dst[y0:, x0:x1] = base[y0:, x0:x1]
-                first = y0
-            if noise is not None:
-                total = self._with_noise[noise_top:]
-                self._noise_plane(noise[k], total)
-                dst[noise_top:] += total
-                first = min(first, noise_top)
-            np.clip(dst[first:], 0.0, 1.0, out=dst[first:])
+            dst[noise_top:] += total
+            first = min(first, noise_top)
+        np.clip(dst[first:], 0.0, 1.0, out=dst[first:])
 
     def _draw_ridge(self, ridge: Ridge, horizon: float) -> None:
         mr = ridge.rows
