@@ -267,6 +267,30 @@ def curve_drift(
     )
 
 
+def _lane_change_manoeuvre(
+    road: Road, side: str, lateral_speed: float
+) -> tuple[LateralProfile, SignalInterval, float]:
+    """From the middle lane one lane width to ``side``: two LANE_CHANGE_RAMP_S ramps around a steady
+    ``lateral_speed`` (m/s), the turn signal on from SIGNAL_LEAD_S before to SIGNAL_TRAIL_S
+    after; the lateral profile, the signal and the time the manoeuvre ends (s)."""
+    lane = 1
+    sign = 1.0 if side == "left" else -1.0
+    t0 = LEAD_IN_S + 2.0 + SIGNAL_LEAD_S
+    hold = road.lane_width / lateral_speed - LANE_CHANGE_RAMP_S
+    t1 = t0 + LANE_CHANGE_RAMP_S + hold
+    steps = (
+        VelocityStep(t0, LANE_CHANGE_RAMP_S, sign * lateral_speed),
+        VelocityStep(t1, LANE_CHANGE_RAMP_S, -sign * lateral_speed),
+    )
+    t_end = t1 + LANE_CHANGE_RAMP_S
+    signal = SignalInterval(
+        TurnSignal.LEFT if side == "left" else TurnSignal.RIGHT,
+        t0 - SIGNAL_LEAD_S,
+        t_end + SIGNAL_TRAIL_S,
+    )
+    return LateralProfile(road.lane_centre(lane), steps=steps), signal, t_end
+
+
 def lane_change(
     side: str,
     seed: int = 0,
@@ -292,22 +316,7 @@ def lane_change(
         )
     if not after_s > 0.0:
         raise ValueError(f"after_s must be positive, got {after_s} s")
-    lane = 1
-    sign = 1.0 if side == "left" else -1.0
-    t0 = LEAD_IN_S + 2.0 + SIGNAL_LEAD_S
-    hold = road.lane_width / lateral_speed - LANE_CHANGE_RAMP_S
-    t1 = t0 + LANE_CHANGE_RAMP_S + hold
-    steps = (
-        VelocityStep(t0, LANE_CHANGE_RAMP_S, sign * lateral_speed),
-        VelocityStep(t1, LANE_CHANGE_RAMP_S, -sign * lateral_speed),
-    )
-    t_end = t1 + LANE_CHANGE_RAMP_S
-    signal = SignalInterval(
-        TurnSignal.LEFT if side == "left" else TurnSignal.RIGHT,
-        t0 - SIGNAL_LEAD_S,
-        t_end + SIGNAL_TRAIL_S,
-    )
-    profile = LateralProfile(road.lane_centre(lane), steps=steps)
+    profile, signal, t_end = _lane_change_manoeuvre(road, side, lateral_speed)
     duration = t_end + after_s
     name = f"lane_change_{side}"
     description = (
