@@ -232,7 +232,7 @@ def _print_rows(
                 print(f"{n:26s} {m:34s} {seed:>6s}{cells}")
 
 
-def main(argv: Sequence[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
         "names",
@@ -255,6 +255,47 @@ def main(argv: Sequence[str] | None = None) -> int:
         "weighting=linear, alpha=0.25,1)",
     )
     ap.add_argument("--per-seed", action="store_true", help="also print the accuracy of every seed")
+    return ap
+
+
+def _print_table(results: Sequence[ScenarioResult], names: Sequence[str]) -> None:
+    """Each scenario's pooled accuracy per method and IoU threshold."""
+    head = " ".join(f"{m}@{t:g}".rjust(14) for m in METHODS for t in REPORT_THRESHOLDS)
+    print(f"{'scenario':26s} {head}")
+    for n in names:
+        cells = []
+        for m in METHODS:
+            met = pooled(results, n, m)
+            cells += [f"{met.accuracy(t):14.3f}" for t in REPORT_THRESHOLDS]
+        print(f"{n:26s} {' '.join(cells)}")
+
+
+def _print_lane_changes(results: Sequence[ScenarioResult]) -> None:
+    """Per lane-change run: how soon each method holds the new ego lanes, and for how many
+    frames around the swap it does not have both."""
+    changes = [r for r in results if r.lane_change_frame is not None]
+    if not changes:
+        return
+    print(
+        "\nlane changes: frames from the swap until the new ego lanes are held, and frames "
+        f"within {DISRUPTION_BEFORE_S:g} s before / {DISRUPTION_AFTER_S:g} s after it "
+        "without both correct ego lanes"
+    )
+    for r in changes:
+        adopt = " ".join(f"{m}={r.adoption_frames(m)}" for m in METHODS)
+        miss = " ".join(f"{m}={r.disruption_frames(m)}" for m in METHODS)
+        print(f"  {r.name} seed {r.seed}: adopted after {adopt}; frames without both: {miss}")
+        if r.marking_back_frame is not None:
+            back = " ".join(f"{m}={r.adoption_frames_after_return(m)}" for m in METHODS)
+            print(
+                f"    crossed marking back at frame {r.marking_back_frame} "
+                f"({r.marking_back_frame - (r.lane_change_frame or 0)} after the swap): "
+                f"adopted {back} frames after it"
+            )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = build_parser()
     args = ap.parse_args(argv)
     try:
         variants = [v for text in args.ablate for v in parse_ablation(text)]
@@ -275,34 +316,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     ]
     seeds = list(range(args.seeds))
     results = evaluate(names, seeds, variants)
-    head = " ".join(f"{m}@{t:g}".rjust(14) for m in METHODS for t in REPORT_THRESHOLDS)
-    print(f"{'scenario':26s} {head}")
-    for n in names:
-        cells = []
-        for m in METHODS:
-            met = pooled(results, n, m)
-            cells += [f"{met.accuracy(t):14.3f}" for t in REPORT_THRESHOLDS]
-        print(f"{n:26s} {' '.join(cells)}")
+    _print_table(results, names)
     if variants or args.per_seed:
         _print_rows(results, names, [*METHODS, *(v.label for v in variants)], args.per_seed)
-    changes = [r for r in results if r.lane_change_frame is not None]
-    if changes:
-        print(
-            "\nlane changes: frames from the swap until the new ego lanes are held, and frames "
-            f"within {DISRUPTION_BEFORE_S:g} s before / {DISRUPTION_AFTER_S:g} s after it "
-            "without both correct ego lanes"
-        )
-        for r in changes:
-            adopt = " ".join(f"{m}={r.adoption_frames(m)}" for m in METHODS)
-            miss = " ".join(f"{m}={r.disruption_frames(m)}" for m in METHODS)
-            print(f"  {r.name} seed {r.seed}: adopted after {adopt}; frames without both: {miss}")
-            if r.marking_back_frame is not None:
-                back = " ".join(f"{m}={r.adoption_frames_after_return(m)}" for m in METHODS)
-                print(
-                    f"    crossed marking back at frame {r.marking_back_frame} "
-                    f"({r.marking_back_frame - (r.lane_change_frame or 0)} after the swap): "
-                    f"adopted {back} frames after it"
-                )
+    _print_lane_changes(results)
     if speeds:
         _print_sweep(lateral_speed_sweep(speeds, seeds))
     return 0
