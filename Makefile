@@ -158,8 +158,8 @@ bench: venv
 	  pyroneld/_floor.c tools/bench/roneld_bench.c -o build/bench/roneld_bench -lm
 	build/bench/roneld_bench build/bench/sample.raw 20
 	build/bench/roneld_bench build/bench/sample.raw 20 f32
-	$(CC) -std=c99 -O2 $(LIB_CPPFLAGS) tools/bench/bench_lanes_in.c $(LIB_SRCS) \
-	  -o build/bench/bench_lanes_in -lm
+	$(CC) -std=c99 -O2 $(LIB_CPPFLAGS) -I$(TESTSUPPORT) tools/bench/bench_lanes_in.c \
+	  $(TESTSUPPORT)/synth_lanes.c $(LIB_SRCS) -o build/bench/bench_lanes_in -lm
 	build/bench/bench_lanes_in
 
 # Every C file of the repository, in one style (.clang-format).

@@ -24,6 +24,7 @@
 #include "roneld.h"
 #include "roneld_stages.h"
 #include "semihost.h"
+#include "synth_lanes.h"
 #include "synth_maps.h"
 
 #define COST_K            4U
@@ -155,40 +156,24 @@ static int cost_run(float per_tick, int f32)
     return 0;
 }
 
-/* Lanes in: COST_LANES lanes of COST_LANE_POINTS points in a CULane frame,
- * moving a quarter pixel per frame, with +-2 px of deterministic jitter. */
-#define COST_LANES        4U
-#define COST_LANE_POINTS  30U
-#define COST_LANE_FRAME_W 1640U /* CULane image */
-#define COST_LANE_FRAME_H 590U
-static float cost_xy[COST_LANES][2U * COST_LANE_POINTS];
+/* Lanes in: the frame of synth_lanes.h (4 lanes of 30 points in a CULane
+ * image), moving a quarter pixel per frame. */
+#define COST_LANE_SHIFT_PX 0.25f
+static synth_lanes_xy_t cost_xy;
 
 static int cost_lanes_in(float per_tick)
 {
     roneld_config_t cfg;
     (void)roneld_config_default(&cfg, RONELD_PRESET_RONELDV2);
     (void)roneld_init(&cost_tracker, &cfg);
-    /* bottom x of each lane, px; the lanes meet at (820, 250), the horizon */
-    static const float bottoms[COST_LANES] = {150.0f, 600.0f, 1040.0f, 1490.0f};
-    roneld_lane_in_t lanes[COST_LANES];
+    roneld_lane_in_t lanes[SYNTH_LANES];
     cost_stat_t stat = {0.0f, 0.0f};
     for (uint32_t f = 0U; f < COST_WARMUP + COST_MEASURED; f++) {
-        for (uint32_t i = 0U; i < COST_LANES; i++) {
-            for (uint32_t j = 0U; j < COST_LANE_POINTS; j++) {
-                float y = 299.0f + 10.0f * (float)j;
-                float x = 820.0f + (bottoms[i] + 0.25f * (float)f - 820.0f) * (y - 250.0f) / 339.0f;
-                cost_xy[i][2U * j] = x + (float)((j * 7U + i * 3U + f) % 5U) - 2.0f;
-                cost_xy[i][2U * j + 1U] = y;
-            }
-            lanes[i].xy = cost_xy[i];
-            lanes[i].confidence = NULL;
-            lanes[i].sigma = NULL;
-            lanes[i].n_points = COST_LANE_POINTS;
-            lanes[i].slot = RONELD_SLOT_UNKNOWN;
-        }
+        synth_lanes_frame(cost_xy, lanes, f, COST_LANE_SHIFT_PX * (float)f);
         uint32_t start = cost_ticks();
-        roneld_status_t st = roneld_process_lanes(
-            &cost_tracker, lanes, COST_LANES, COST_LANE_FRAME_W, COST_LANE_FRAME_H, &cost_result);
+        roneld_status_t st =
+            roneld_process_lanes(&cost_tracker, lanes, SYNTH_LANES, SYNTH_LANE_FRAME_W,
+                                 SYNTH_LANE_FRAME_H, &cost_result);
         float insns = (float)cost_elapsed(start, cost_ticks()) * per_tick;
         if (st != RONELD_OK) {
             sh_puts("m7-cost: roneld_process_lanes failed\n");

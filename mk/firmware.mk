@@ -99,6 +99,7 @@ build/$(1)/footprint.txt: build/$(1)/libroneld.a build/$(1)/link_probe.elf \
 	@mv $$@.tmp $$@
 
 build/$(1)/cost.elf: build/$(1)/harness/cost_main.o build/$(1)/harness/synth_maps.o \
+		build/$(1)/harness/synth_lanes.o \
 		build/$(1)/harness/startup.o build/$(1)/harness/semihost.o build/$(1)/libroneld.a firmware/mps2.ld
 	$$(ARM_CC) $$(FW_CPU_$(1)) $$(FW_LDFLAGS) $$(filter %.o %.a,$$^) $$(FW_LDLIBS) -o $$@
 
