@@ -21,11 +21,11 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 
+from pyroneld.image_size import ImageSize
 from pyroneld.optional import require
 
 cv2 = require("cv2", "io")
@@ -47,13 +47,6 @@ __all__ = [
     "read_frame",
     "read_image",
 ]
-
-
-class ImageSize(NamedTuple):
-    """Width and height of an image in pixels (OpenCV's order: width first)."""
-
-    width: int
-    height: int
 
 
 #: CULane's camera frame size (Pan et al., "Spatial As Deep", AAAI 2018, CULane dataset:

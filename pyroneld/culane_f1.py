@@ -23,8 +23,9 @@ Two cases where the evaluators would fail are given a defined result: repeated
 consecutive points (the spline cannot be fitted through them) are dropped before the fit,
 and a pair of lanes that both lie wholly outside the image has IoU 0.
 
-OpenCV and SciPy are needed only here; they are imported when a frame is scored, and a
-missing one raises :class:`ImportError` naming the ``pyroneld[metrics]`` extra.
+Drawing, interpolation and matching use OpenCV and SciPy when they are installed (the
+``metrics`` extra) and otherwise numpy versions that give the same pixels, samples and
+assignments (:mod:`pyroneld._metric_backend`).
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld.optional import require
+from pyroneld._metric_backend import assign, draw_polyline, spline_samples
 
 __all__ = [
     "CULANE_F1_IMAGE_SIZE",
@@ -72,16 +73,6 @@ LaneLike = npt.ArrayLike
 
 #: Pixel coordinates must fit OpenCV's 32-bit points.
 _INT32_LIMIT = 2.0**31
-
-
-def _require_cv2() -> Any:
-    return require("cv2", "metrics")
-
-
-def _require_scipy() -> tuple[Any, Any, Any]:
-    interpolate = require("scipy.interpolate", "metrics")
-    optimize = require("scipy.optimize", "metrics")
-    return interpolate.splprep, interpolate.splev, optimize.linear_sum_assignment
 
 
 def _check_image_size(image_size: Sequence[int]) -> tuple[int, int]:
@@ -146,7 +137,6 @@ def spline_lane(
     ValueError
         Fewer than two distinct points, a non-finite value, or a fit SciPy rejects.
     """
-    splprep, splev, _ = _require_scipy()
     lane = _distinct_points(_as_lane(points, "lane"))
     if lane.shape[0] < MIN_LANE_POINTS:
         raise ValueError(f"lane: needs at least {MIN_LANE_POINTS} distinct points")
@@ -154,11 +144,9 @@ def spline_lane(
         raise ValueError(f"samples per segment must be at least 1, got {samples_per_segment}")
     degree = min(MAX_SPLINE_DEGREE, lane.shape[0] - 1)
     try:
-        tck, _ = splprep([lane[:, 0], lane[:, 1]], s=0, k=degree)
-    except (ValueError, TypeError) as error:
+        return spline_samples(lane, degree, (lane.shape[0] - 1) * samples_per_segment + 1)
+    except (ValueError, TypeError, np.linalg.LinAlgError, ZeroDivisionError) as error:
         raise ValueError(f"lane: the spline fit failed ({error})") from None
-    u = np.linspace(0.0, 1.0, num=(lane.shape[0] - 1) * samples_per_segment + 1)
-    return np.asarray(splev(u, tck), dtype=np.float64).T
 
 
 def draw_lane(
@@ -182,20 +170,16 @@ def draw_lane(
     numpy.ndarray
         (height, width) bool mask; a single point draws nothing.
     """
-    cv2 = _require_cv2()
     image_width, image_height = _check_image_size(image_size)
-    canvas = np.zeros((image_height, image_width), dtype=np.uint8)
     points = _as_lane(samples, "lane samples")
     if np.any(np.abs(points) >= _INT32_LIMIT):
         raise ValueError("lane samples: a coordinate does not fit a 32-bit pixel index")
     corners = points.astype(np.int32)  # truncation towards zero, as the evaluators do
-    if corners.shape[0] >= 2:
-        # one open polyline draws the same pixels as the evaluators' cv2.line per segment
-        # (each segment a thick line with round ends; tests compare the two), in one call
-        cv2.polylines(
-            canvas, [corners.reshape(-1, 1, 2)], isClosed=False, color=1, thickness=int(width)
-        )
-    return canvas.view(np.bool_)  # the canvas holds only 0 and 1
+    if corners.shape[0] < 2:
+        return np.zeros((image_height, image_width), dtype=np.bool_)
+    # one open polyline draws the same pixels as the evaluators' cv2.line per segment
+    # (each segment a thick line with round ends; tests compare the two), in one call
+    return np.asarray(draw_polyline(corners, (image_width, image_height), int(width)))
 
 
 def culane_ious(
@@ -329,9 +313,8 @@ def culane_frame_f1(
             pred_index=pred_index,
             truth_index=truth_index,
         )
-    _, _, linear_sum_assignment = _require_scipy()
     ious = culane_ious(pred_lanes, truth_lanes, width=width, image_size=image_size)
-    rows, cols = linear_sum_assignment(1.0 - ious)
+    rows, cols = assign(1.0 - ious)
     pred_iou[rows] = ious[rows, cols]
     tp = int(np.count_nonzero(ious[rows, cols] > iou_threshold))
     return FrameF1(
@@ -508,8 +491,6 @@ def culane_f1(
     ------
     ValueError
         Different numbers of frames, a lane that is not (N, 2) finite values, bad options.
-    ImportError
-        OpenCV or SciPy is not installed (the ``pyroneld[metrics]`` extra).
     """
     if len(preds) != len(truths):
         raise ValueError(f"{len(preds)} frames of predictions but {len(truths)} of ground truth")

@@ -2,7 +2,8 @@
 
 Spec section 4. Ground truth (camera pixels, scaled to the map and rounded to the nearest
 pixel) and predictions (map pixels, rounded) are drawn as open polylines with OpenCV's
-default 8-connected lines on masks of the probability map's size, truth
+default 8-connected lines (OpenCV when installed, else numpy drawing the same pixels:
+:mod:`pyroneld._metric_backend`) on masks of the probability map's size, truth
 ``round(16 * W / 800)`` px wide and predictions ``round(30 * W / 800)`` px wide. Each
 (truth, prediction) pair gets the IoU of its two masks; truth and predictions are matched
 one to one so that the summed IoU is largest (Hungarian method); a truth lane is a true
@@ -25,13 +26,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld.culane import ImageSize
+from pyroneld._metric_backend import assign, draw_polyline
 from pyroneld.culane_f1 import CulaneF1, FrameF1, culane_f1, culane_frame_f1
 from pyroneld.culane_f1 import _as_lane as _as_points  # one check of an (N, 2) lane
-from pyroneld.optional import require
-
-cv2 = require("cv2", "metrics")
-linear_sum_assignment = require("scipy.optimize", "metrics").linear_sum_assignment
+from pyroneld.image_size import ImageSize
 
 __all__ = [
     "CURVE_THRESHOLDS",
@@ -147,12 +145,11 @@ def lane_mask(points: Lane, map_size: ImageSize, width: int) -> npt.NDArray[np.b
         ``polylines`` draws no segment for it).
     """
     _check_size(map_size, "map size")
-    mask = np.zeros((map_size.height, map_size.width), dtype=np.uint8)
     vertices = _as_points(points, "lane")
-    if vertices.shape[0] >= 2:
-        pixels = np.rint(vertices).astype(np.int32).reshape(-1, 1, 2)
-        cv2.polylines(mask, [pixels], isClosed=False, color=1, thickness=int(width))
-    return mask.astype(bool)
+    if vertices.shape[0] < 2:
+        return np.zeros((map_size.height, map_size.width), dtype=np.bool_)
+    pixels = np.rint(vertices).astype(np.int32)
+    return np.array(draw_polyline(pixels, (map_size.width, map_size.height), int(width)))
 
 
 def iou_matrix(
@@ -205,7 +202,7 @@ def match_lanes(ious: npt.ArrayLike) -> FloatArray:
         raise ValueError(f"IoU matrix must be 2-D, got shape {matrix.shape}")
     matched = np.zeros(matrix.shape[0], dtype=np.float64)
     if matrix.size:
-        rows, cols = linear_sum_assignment(matrix, maximize=True)
+        rows, cols = assign(matrix, maximize=True)
         matched[rows] = matrix[rows, cols]
     return matched
 

@@ -4,7 +4,9 @@ The tracker itself (:class:`pyroneld.Tracker`) needs only numpy. Everything else
 into extras named after what they are for (pyproject.toml, ``[project.optional-dependencies]``):
 
 ``io``       OpenCV and Pillow: CULane clips, probability-map PNGs, video files
-``metrics``  ``io`` plus SciPy: the papers' lane-IoU metric (masks, Hungarian matching)
+``metrics``  ``io`` plus SciPy: the reference backends of the lane metrics (OpenCV masks,
+             SciPy spline and matching); without them the metrics use numpy versions that
+             give the same pixels and numbers (pyroneld._metric_backend)
 ``tools``    ``metrics`` plus Matplotlib and tqdm: ``pyroneld track/eval/bench``, plots, synth
 ``video``    OpenCV and PyAV: annotated MP4 output (H.264)
 ``ldw``      ``tools`` plus python-can and cantools: the ``ldw-demo`` application

@@ -382,8 +382,8 @@ def test_bad_options_are_rejected(options: dict) -> None:
         culane_f1([[]], [[]], **options)
 
 
-def test_missing_opencv_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_without_opencv_the_numpy_path_scores_the_same(monkeypatch: pytest.MonkeyPatch) -> None:
+    expected = culane_f1([[vertical(300)]], [[vertical(300), vertical(900)]]).as_dict()
     # None in sys.modules makes any import of cv2 fail, as when it is not installed.
     monkeypatch.setitem(sys.modules, "cv2", None)
-    with pytest.raises(ImportError, match=r"pyroneld\[metrics\]"):
-        culane_f1([[vertical(300)]], [[vertical(300)]])
+    assert culane_f1([[vertical(300)]], [[vertical(300), vertical(900)]]).as_dict() == expected

@@ -66,6 +66,25 @@ def test_tracker_runs_with_numpy_alone() -> None:
     assert done.stdout.split() == ["1", "[]"]
 
 
+def test_the_metrics_score_with_numpy_alone() -> None:
+    done = run_without(
+        OPTIONAL,
+        """
+        from pyroneld.metrics import LaneMetric, culane_f1
+        from pyroneld.image_size import ImageSize
+        lane = [[800.0, 590.0], [760.0, 400.0], [740.0, 300.0]]
+        f1 = culane_f1([[lane]], [[lane]])
+        metric = LaneMetric()
+        metric.add_frame([lane], [[[200.0, 288.0], [190.0, 188.0]]],
+                         camera_size=ImageSize(1640, 590), map_size=ImageSize(800, 288))
+        loaded = sorted(m for m in sys.modules if m.partition(".")[0] in BLOCKED)
+        print(f1.tp, f1.fp, f1.fn, len(metric.matched_ious), loaded)
+        """,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["1", "0", "0", "1", "[]"]
+
+
 @pytest.mark.parametrize(
     ("module", "extra"),
     [
@@ -89,7 +108,6 @@ def test_a_module_of_an_extra_names_it(module: str, extra: str) -> None:
 @pytest.mark.parametrize(
     ("module", "blocked", "extra", "dist"),
     [
-        ("pyroneld.metrics", ("scipy",), "metrics", "scipy"),
         ("pyroneld.plots", ("matplotlib",), "tools", "matplotlib"),
         ("pyroneld.evaluate", ("tqdm",), "tools", "tqdm"),
         ("pyroneld.cli", ("tqdm",), "tools", "tqdm"),
