@@ -14,7 +14,7 @@ pixels without OpenCV, by following OpenCV's ``imgproc/src/drawing.cpp`` step by
 Integer arithmetic is done on Python/numpy int64 values with C semantics (``>>`` is an
 arithmetic shift, ``/`` truncates towards zero); the double-precision steps (the rectangle's
 half-width, ``clipLine``'s intersections) are the same IEEE operations in the same order.
-``tests/metrics/test_raster.py`` compares the result with OpenCV on random polylines.
+``tests/metrics/test_numpy_backend.py`` compares the result with OpenCV on random polylines.
 """
 
 from __future__ import annotations

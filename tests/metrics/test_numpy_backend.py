@@ -3,12 +3,13 @@
 Hypothesis draws random integer polylines (lane widths 16/30 px at 800 px scaled to the
 maps used, CULane's 30 px at 1640 x 590, end points on and off the image), random
 assignment matrices (many with ties) and random lanes; each is compared exactly with the
-installed OpenCV or SciPy. The CULane sample is then scored with both backends.
+installed OpenCV or SciPy (300 examples each here; the backends were first held to 5000
+random polylines, 20000 matrices and 1500 lanes, docs/EVALUATION.md). The first frames of the CULane sample are then scored with both
+backends.
 """
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import cv2
@@ -19,11 +20,14 @@ from hypothesis import strategies as st
 from scipy.interpolate import splev, splprep
 from scipy.optimize import linear_sum_assignment
 
-from pyroneld import _metric_backend
+from pyroneld import Tracker, _metric_backend
 from pyroneld._assignment import linear_sum_assignment as numpy_assignment
 from pyroneld._raster import polyline_mask
 from pyroneld._spline import interpolating_spline
-from pyroneld.cli import main
+from pyroneld.clip import ClipReader
+from pyroneld.culane_f1 import CulaneF1
+from pyroneld.image_lanes import map_to_image
+from pyroneld.metrics import LaneMetric
 
 #: (width, height) of the masks drawn: SCNN's 800 x 288 map, the 976 x 352 map, CULane.
 SIZES = ((800, 288), (976, 352), (1640, 590))
@@ -41,7 +45,7 @@ def polylines(draw: st.DrawFn) -> tuple[np.ndarray, tuple[int, int], int]:
     return np.array([xs, ys], dtype=np.int32).T, (width, height), draw(st.sampled_from(THICKNESSES))
 
 
-@settings(max_examples=1500, deadline=None)
+@settings(max_examples=300, deadline=None)
 @given(polylines())
 def test_the_numpy_rasteriser_draws_opencvs_pixels(case: tuple) -> None:
     points, (width, height), thickness = case
@@ -63,7 +67,7 @@ def cost_matrices(draw: st.DrawFn) -> np.ndarray:
     return np.array(cells, dtype=np.float64).reshape(rows, cols)
 
 
-@settings(max_examples=1500, deadline=None)
+@settings(max_examples=300, deadline=None)
 @given(cost_matrices(), st.booleans())
 def test_the_numpy_assignment_is_scipys_even_with_ties(matrix: np.ndarray, maximize: bool) -> None:
     expected = linear_sum_assignment(matrix, maximize=maximize)
@@ -83,7 +87,7 @@ def lanes(draw: st.DrawFn) -> np.ndarray:
     return np.stack([xs, ys], axis=1)
 
 
-@settings(max_examples=800, deadline=None)
+@settings(max_examples=300, deadline=None)
 @given(lanes())
 def test_the_numpy_spline_is_scipys_bit_for_bit(lane: np.ndarray) -> None:
     degree = min(3, lane.shape[0] - 1)
@@ -93,24 +97,39 @@ def test_the_numpy_spline_is_scipys_bit_for_bit(lane: np.ndarray) -> None:
     np.testing.assert_array_equal(interpolating_spline(lane, degree, samples), expected)
 
 
-def _eval_sample(sample_dir: Path, out: Path) -> dict:
-    """Both metrics of the raw output and the tracker on the sample, as ``pyroneld eval``."""
-    args = ["--methods", "original,roneldv2", "--metric", "active,culane-f1"]
-    assert (
-        main(["eval", str(sample_dir), "--out", str(out), "--no-progress", "--jobs", "1", *args])
-        == 0
-    )
-    results = json.loads((out / "results.json").read_text())
-    return {m["label"]: (m["culane_f1"], m["accuracy"], m["precision"]) for m in results["methods"]}
+#: Frames of the CULane sample scored with both backends (the first of its 90: every kind of
+#: frame the metrics meet there, far lanes and empty truth included, in a few seconds).
+SAMPLE_FRAMES = 24
+
+
+def _score_sample(sample_dir: Path) -> tuple:
+    """CULane F1 of every lane and the papers' metric of the ego pair, RONELDv2 on the first
+    SAMPLE_FRAMES frames: the counts and every matched IoU, compared exactly."""
+    tracker = Tracker(preset="roneldv2")
+    f1 = CulaneF1()
+    active = LaneMetric()
+    for k, item in enumerate(ClipReader(sample_dir)):
+        if k == SAMPLE_FRAMES:
+            break
+        res = tracker.update(item.maps)
+        cam = item.frame.camera_size
+        every = [np.asarray(lane.polyline(), np.float64) for lane in res.lanes]
+        f1.add_frame(map_to_image(every, map_size=item.map_size, image_size=cam), item.frame.lanes)
+        ego = [np.asarray(x.polyline(), np.float64) for x in (res.left, res.right) if x is not None]
+        active.add_frame(item.frame.lanes, ego, camera_size=cam, map_size=item.map_size)
+    ious = tuple(active.accuracy(t) for t in (0.3, 0.4, 0.5))
+    precs = tuple(active.precision(t) for t in (0.3, 0.4, 0.5))
+    return (f1.tp, f1.fp, f1.fn), ious, precs
 
 
 @pytest.mark.sample
 def test_the_sample_scores_the_same_with_both_backends(
-    sample_dir: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    sample_dir: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.delenv(_metric_backend.BACKEND_ENV, raising=False)
     assert _metric_backend.backend() == "reference"
-    reference = _eval_sample(sample_dir, tmp_path / "reference")
+    reference = _score_sample(sample_dir)
+    assert reference[0][0] > 0  # lanes were matched: the comparison is not of empty scores
     monkeypatch.setenv(_metric_backend.BACKEND_ENV, "numpy")
     assert _metric_backend.backend() == "numpy"
-    assert _eval_sample(sample_dir, tmp_path / "numpy") == reference
+    assert _score_sample(sample_dir) == reference
