@@ -14,7 +14,8 @@ check-manifest from the ``test`` extra):
    ``pip install`` does it, in two visible steps (``pip wheel`` of the sdist, the wheel that
    step 3 checks, then ``pip install`` of that wheel; timed; only numpy is pulled in), so
    the extension is compiled once; then from that directory: import, a Tracker on one
-   synthetic frame finds both ego lanes, and a module of an extra names the extra it needs;
+   synthetic frame finds both ego lanes, a module of an extra names the extra it needs, and
+   ``pyroneld.metrics.culane_f1`` scores with numpy alone;
    then the ``ldw`` extra is added and ``pyroneld --version`` and ``ldw-demo --help`` run;
 5. ``twine check --strict`` of the sdist and the wheel.
 
@@ -64,9 +65,16 @@ except MissingDependencyError as error:
     assert "pyroneld[io]" in str(error), error
 else:
     sys.exit("pyroneld.culane imported without the io extra installed")
+# the metrics need numpy only (their numpy backend): the lanes scored against themselves
+import pyroneld.metrics
+
+lanes = [lane.polyline() * (1640 / 488, 590 / 176) for lane in (result.left, result.right)]
+score = pyroneld.metrics.culane_f1([lanes], [lanes])
+assert (score.tp, score.fp, score.fn) == (2, 0, 0), score
 xl, xr = (lane.a * 175 + lane.b for lane in (result.left, result.right))
 print(f"smoke: pyroneld {pyroneld.__version__} from {where.parent}: one frame, "
-      f"left x={xl:.1f} right x={xr:.1f}; pyroneld.culane without [io]: the extra is named")
+      f"left x={xl:.1f} right x={xr:.1f}; pyroneld.culane without [io]: the extra is named; "
+      f"culane_f1 of the lanes against themselves with numpy alone: {score.f1:.3f}")
 """
 
 
