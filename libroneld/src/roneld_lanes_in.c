@@ -176,7 +176,8 @@ static void lanes_in_ego_weights(roneld_tracker_t *t, const roneld_lane_in_t *la
     for (uint32_t i = 0U; i < t->n_dets; ++i) {
         int32_t slot = lanes[det_lane[i]].slot;
         if (slot == RONELD_SLOT_EGO_LEFT || slot == RONELD_SLOT_EGO_RIGHT) {
-            uint32_t s = slot == RONELD_SLOT_EGO_RIGHT ? 1U : 0U;
+            uint32_t s = (slot == RONELD_SLOT_EGO_RIGHT) ? (uint32_t)RONELD_SIDE_RIGHT
+                                                         : (uint32_t)RONELD_SIDE_LEFT;
             ego[s] = (int)i;
             hinted[s] = 1;
             continue;
@@ -188,7 +189,7 @@ static void lanes_in_ego_weights(roneld_tracker_t *t, const roneld_lane_in_t *la
         if (slot != RONELD_SLOT_UNKNOWN || d == 0.0f) {
             continue;
         }
-        uint32_t s = d > 0.0f ? 1U : 0U;
+        uint32_t s = (d > 0.0f) ? (uint32_t)RONELD_SIDE_RIGHT : (uint32_t)RONELD_SIDE_LEFT;
         float dist = fabsf(d);
         if (!hinted[s] && (ego[s] < 0 || dist < near_d[s])) {
             ego[s] = (int)i;
