@@ -19,6 +19,8 @@ inside the lane). :mod:`ldw_demo.motion` adds the time filtering (rate of depart
 
 from __future__ import annotations
 
+import math
+import sys
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -84,17 +86,121 @@ class MarkingFit:
     def distance(self) -> float:
         """Perpendicular distance of the marking centre from the vehicle reference point,
         signed like y (m, positive left): ``c0 / sqrt(1 + c1^2)``."""
-        return float(self.c0 / np.hypot(1.0, self.c1))
+        return self.c0 / math.hypot(1.0, self.c1)
 
     @property
     def heading(self) -> float:
         """Heading of the marking relative to the vehicle's x axis at the axle (rad)."""
-        return float(np.arctan(self.c1))
+        return math.atan(self.c1)
 
     def lateral(self, x: FloatArray | float) -> FloatArray:
         """``y(x)`` of the fitted marking (m)."""
         xa = np.asarray(x, dtype=np.float64)
         return self.c0 + self.c1 * xa + 0.5 * self.c2 * xa * xa
+
+
+@dataclass(frozen=True)
+class _GroundProjection:
+    """:meth:`CameraModel.image_to_ground` of one camera as plain floats: the same operations
+    in the same order, point by point (a lane has about ten points, where numpy's per-call cost
+    is most of the time)."""
+
+    cx: float
+    cy: float
+    fx: float
+    fy: float
+    rot: tuple[float, ...]  # the camera's rotation, row by row
+    height: float
+    forward: float
+    lateral: float
+
+    @classmethod
+    def of(cls, camera: CameraModel) -> _GroundProjection:
+        return cls(
+            float(camera.cx),
+            float(camera.cy),
+            float(camera.fx),
+            float(camera.fy),
+            tuple(float(v) for v in camera.rotation.reshape(-1)),
+            float(camera.mount_height),
+            float(camera.mount_forward),
+            float(camera.mount_lateral),
+        )
+
+
+# The last camera's projection: a run uses one camera for thousands of frames.
+_projection: tuple[CameraModel, _GroundProjection] | None = None
+
+
+def _projection_of(camera: CameraModel) -> _GroundProjection:
+    global _projection
+    last = _projection
+    if last is not None and last[0] is camera:
+        return last[1]
+    proj = _GroundProjection.of(camera)
+    _projection = (camera, proj)
+    return proj
+
+
+def _sigma_px(value: float) -> float:
+    """A point's ridge sigma as the weights use it: NaN is the floor, +-inf the largest float
+    (as ``numpy.nan_to_num``), never below MIN_POINT_SIGMA_PX."""
+    if math.isnan(value):
+        value = MIN_POINT_SIGMA_PX
+    elif math.isinf(value):
+        value = math.copysign(sys.float_info.max, value)
+    return max(value, MIN_POINT_SIGMA_PX)
+
+
+def _solve3(m: list[list[float]], rhs: list[float]) -> list[float]:
+    """``m a = rhs`` for a symmetric positive definite 3x3 ``m`` (Gaussian elimination)."""
+    (a00, a01, a02), (_, a11, a12), (_, _, a22) = m
+    b0, b1, b2 = rhs
+    l1, l2 = a01 / a00, a02 / a00
+    a11, a12, b1 = a11 - l1 * a01, a12 - l1 * a02, b1 - l1 * b0
+    a22, b2 = a22 - l2 * a02, b2 - l2 * b0
+    l3 = a12 / a11
+    a22, b2 = a22 - l3 * a12, b2 - l3 * b1
+    x2 = b2 / a22
+    x1 = (b1 - a12 * x2) / a11
+    x0 = (b0 - a01 * x1 - a02 * x2) / a00
+    return [x0, x1, x2]
+
+
+def _weighted_polyfit(
+    x: list[float], y: list[float], w: list[float], deg: int
+) -> tuple[float, float, float]:
+    """Coefficients (c0, c1, c2) of ``c0 + c1 x + c2 x^2`` (c2 = 0 for ``deg`` 1) minimising
+    ``sum((w (y - p(x)))^2)``, as ``numpy.polynomial.polynomial.polyfit(x, y, deg, w=w)``.
+
+    Solved on ``z = (x - centre) / half_span`` in [-1, 1], where the normal equations are well
+    conditioned, then expanded back to powers of x; agrees with numpy's SVD solution to about
+    1e-13 relative.
+    """
+    lo, hi = min(x), max(x)
+    centre, half = (lo + hi) / 2.0, (hi - lo) / 2.0
+    s0 = s1 = s2 = s3 = s4 = t0 = t1 = t2 = 0.0
+    for xi, yi, wi in zip(x, y, w, strict=True):
+        ww = wi * wi
+        z = (xi - centre) / half
+        wz = ww * z
+        wzz = wz * z
+        s0 += ww
+        s1 += wz
+        s2 += wzz
+        s3 += wzz * z
+        s4 += wzz * z * z
+        t0 += ww * yi
+        t1 += wz * yi
+        t2 += wzz * yi
+    if deg == 1:
+        det = s0 * s2 - s1 * s1
+        a0, a1, a2 = (t0 * s2 - s1 * t1) / det, (s0 * t1 - s1 * t0) / det, 0.0
+    else:
+        a0, a1, a2 = _solve3([[s0, s1, s2], [s1, s2, s3], [s2, s3, s4]], [t0, t1, t2])
+    # p(x) = a0 + a1 z + a2 z^2 with z = (x - centre) / half
+    k1, k2 = a1 / half, a2 / (half * half)
+    return a0 - k1 * centre + k2 * centre * centre, k1 - 2.0 * k2 * centre, k2
 
 
 def fit_marking(
@@ -110,34 +216,56 @@ def fit_marking(
     ``camera`` must be the camera at the maps' resolution (``CameraModel.scaled_to``).
     ``sigma_px``: per-point ridge sigma (px) for the weights, or None for equal pixel noise.
     """
-    pts = np.asarray(points_px, dtype=np.float64).reshape(-1, 2)
-    gx, gy = camera.image_to_ground(pts[:, 0], pts[:, 1])
-    # Distance ahead of the front axle: the camera's own x is relative to the axle already.
-    keep = np.isfinite(gx) & np.isfinite(gy) & (gx >= MIN_FIT_RANGE_M) & (gx <= max_range_m)
-    if np.count_nonzero(keep) < MIN_FIT_POINTS:
-        return None
-    x, y = gx[keep], gy[keep]
-    if sigma_px is None:
-        spx = np.ones_like(x)
-    else:
-        spx = np.asarray(sigma_px, dtype=np.float64).reshape(-1)[keep]
-    spx = np.maximum(np.nan_to_num(spx, nan=MIN_POINT_SIGMA_PX), MIN_POINT_SIGMA_PX)
-    sigma_m = spx * np.maximum(x - camera.mount_forward, camera.mount_height) / camera.fx
-    weights = 1.0 / sigma_m
-    span = float(x.max() - x.min())
-    if x.size >= CURVE_FIT_MIN_POINTS and span >= CURVE_FIT_MIN_SPAN_M:
-        coef = np.polynomial.polynomial.polyfit(x, y, 2, w=weights)
-        c0, c1, c2 = float(coef[0]), float(coef[1]), float(2.0 * coef[2])
-    elif span > 0.0:
-        coef = np.polynomial.polynomial.polyfit(x, y, 1, w=weights)
-        c0, c1, c2 = float(coef[0]), float(coef[1]), 0.0
-    else:
-        return None
-    fit = MarkingFit(c0, c1, c2, float(x.min()), float(x.max()), int(x.size), 0.0, seen)
-    resid = y - fit.lateral(x)
-    return MarkingFit(
-        c0, c1, c2, fit.x_min, fit.x_max, fit.n_points, float(np.sqrt(np.mean(resid**2))), seen
+    proj = _projection_of(camera)
+    cx, cy, fx, fy = proj.cx, proj.cy, proj.fx, proj.fy
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = proj.rot
+    height, forward, lateral = proj.height, proj.forward, proj.lateral
+    pts = np.asarray(points_px, dtype=np.float64).reshape(-1, 2).tolist()
+    sig = (
+        [1.0] * len(pts)
+        if sigma_px is None
+        else np.asarray(sigma_px, dtype=np.float64).reshape(-1).tolist()
     )
+    xs: list[float] = []
+    ys: list[float] = []
+    ws: list[float] = []
+    for (u, v), s in zip(pts, sig, strict=True):
+        # CameraModel.image_to_ground, one point
+        a = (u - cx) / fx
+        b = (v - cy) / fy
+        dz = r02 * a + r12 * b + r22
+        if not dz < 0.0:  # the ray does not meet the road in front of the camera
+            continue
+        t = -height / dz
+        gx = forward + t * (r00 * a + r10 * b + r20)
+        gy = lateral + t * (r01 * a + r11 * b + r21)
+        # Distance ahead of the front axle: the camera's own x is relative to the axle already.
+        if not (math.isfinite(gx) and math.isfinite(gy)):
+            continue
+        if not MIN_FIT_RANGE_M <= gx <= max_range_m:
+            continue
+        xs.append(gx)
+        ys.append(gy)
+        ws.append(1.0 / (_sigma_px(s) * max(gx - forward, height) / fx))
+    n = len(xs)
+    if n < MIN_FIT_POINTS:
+        return None
+    x_min, x_max = min(xs), max(xs)
+    span = x_max - x_min
+    if n >= CURVE_FIT_MIN_POINTS and span >= CURVE_FIT_MIN_SPAN_M:
+        c0, c1, coef2 = _weighted_polyfit(xs, ys, ws, 2)
+        c2 = 2.0 * coef2
+    elif span > 0.0:
+        c0, c1, _ = _weighted_polyfit(xs, ys, ws, 1)
+        c2 = 0.0
+    else:
+        return None
+    half_c2 = 0.5 * c2
+    sq = 0.0
+    for xi, yi in zip(xs, ys, strict=True):
+        r = yi - (c0 + c1 * xi + half_c2 * xi * xi)
+        sq += r * r
+    return MarkingFit(c0, c1, c2, x_min, x_max, n, math.sqrt(sq / n), seen)
 
 
 def fit_lane(lane: LaneLike | None, camera: CameraModel) -> MarkingFit | None:
@@ -187,7 +315,7 @@ def dlc(
     right marking to the right). The outer tyre edge lies ``track_width / 2`` along the axle,
     i.e. ``track_width / 2 * cos(heading)`` across the lane.
     """
-    return float(marking_distance - marking_width / 2.0 - track_width / 2.0 * np.cos(heading))
+    return float(marking_distance - marking_width / 2.0 - track_width / 2.0 * math.cos(heading))
 
 
 def lane_position(

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ldw_demo.geometry import dlc, fit_marking, lane_position
 from pyroneld.camera import CameraModel
@@ -80,3 +82,76 @@ def test_lane_position_by_hand() -> None:
 def test_lane_position_rejects_swapped_markings() -> None:
     with pytest.raises(ValueError, match="left marking must lie left"):
         lane_position(-1.8, 1.8, 0.0, TRACK)
+
+
+# ---------------------------------------------------------------- the float fit against numpy
+# fit_marking back-projects and fits point by point in plain floats; the oracle is the
+# vectorised camera model and numpy's polyfit (SVD least squares) over the same points.
+
+
+def _numpy_fit(points: np.ndarray, cam: CameraModel, sigma: np.ndarray | None) -> tuple | None:
+    gx, gy = cam.image_to_ground(points[:, 0].astype(np.float64), points[:, 1].astype(np.float64))
+    keep = np.isfinite(gx) & np.isfinite(gy) & (gx >= 0.0) & (gx <= 40.0)
+    if np.count_nonzero(keep) < 2:
+        return None
+    x, y = gx[keep], gy[keep]
+    spx = np.ones_like(x) if sigma is None else sigma.astype(np.float64)[keep]
+    spx = np.maximum(np.nan_to_num(spx, nan=0.5), 0.5)
+    w = 1.0 / (spx * np.maximum(x - cam.mount_forward, cam.mount_height) / cam.fx)
+    span = float(x.max() - x.min())
+    if x.size >= 5 and span >= 12.0:
+        c = np.polynomial.polynomial.polyfit(x, y, 2, w=w)
+        return float(c[0]), float(c[1]), float(2.0 * c[2]), x.size, x.min(), x.max()
+    if span > 0.0:
+        c = np.polynomial.polynomial.polyfit(x, y, 1, w=w)
+        return float(c[0]), float(c[1]), 0.0, x.size, x.min(), x.max()
+    return None
+
+
+CAMERAS = (
+    CameraModel.culane().scaled_to(976, 351),
+    CameraModel(
+        pitch=0.04, yaw=-0.02, mount_height=1.4, mount_lateral=0.3, mount_forward=0.6
+    ).scaled_to(976, 351),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    cam=st.sampled_from(CAMERAS),
+    c0=st.floats(-4.0, 4.0),
+    c1=st.floats(-0.08, 0.08),
+    c2=st.floats(-1.0 / 250.0, 1.0 / 250.0),
+    x=st.lists(st.floats(0.5, 60.0), min_size=1, max_size=25, unique=True),
+    noise=st.lists(st.floats(-0.2, 0.2), min_size=25, max_size=25),
+    sigma=st.one_of(
+        st.none(),
+        st.lists(st.one_of(st.floats(0.0, 4.0), st.just(float("nan"))), min_size=25, max_size=25),
+    ),
+)
+def test_the_float_fit_is_numpys_polyfit(
+    cam: CameraModel,
+    c0: float,
+    c1: float,
+    c2: float,
+    x: list[float],
+    noise: list[float],
+    sigma: list[float] | None,
+) -> None:
+    xa = np.asarray(x)
+    y = c0 + c1 * xa + 0.5 * c2 * xa * xa + np.asarray(noise[: len(x)])
+    u, v = cam.ground_to_image(xa, y)
+    pts = np.column_stack([u, v]).astype(np.float32)  # as the tracker's points are
+    pts = pts[np.all(np.isfinite(pts), axis=1)]
+    sig = None if sigma is None else np.asarray(sigma[: len(pts)], dtype=np.float32)
+    want = _numpy_fit(pts, cam, sig)
+    got = fit_marking(pts, cam, sig)
+    if want is None:
+        assert got is None
+        return
+    assert got is not None
+    assert (got.n_points, got.x_min, got.x_max) == (want[3], want[4], want[5])
+    # both solve the same least squares; they agree far below a CAN signal's resolution
+    assert got.c0 == pytest.approx(want[0], rel=1e-9, abs=1e-9)
+    assert got.c1 == pytest.approx(want[1], rel=1e-9, abs=1e-10)
+    assert got.c2 == pytest.approx(want[2], rel=1e-9, abs=1e-11)
