@@ -34,15 +34,16 @@ departing.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-
-import numpy as np
-from numpy.typing import NDArray
 
 from ldw_demo.geometry import DEFAULT_MARKING_WIDTH_M, MarkingFit, lane_position
 from ldw_demo.timing import FrameClock, frames_for
 
-FloatArray = NDArray[np.float64]
+# The filter's state and covariance as plain floats: at three states numpy's per-call cost is
+# most of the time, and the arithmetic is written out below.
+Vector = list[float]
+Matrix = list[list[float]]
 
 # Process noise: white lateral acceleration (m/s^2, 1 sigma). The scripted drifts ramp their
 # lateral velocity up along a 1 s cosine (pyroneld.synth.scenarios.DRIFT_RAMP_S): peak
@@ -196,9 +197,9 @@ class _Obs:
         return self.index in (EGO_LEFT, EGO_RIGHT)
 
     @property
-    def row(self) -> FloatArray:
+    def row(self) -> tuple[float, float, float]:
         """Observation row of [offset, rate, width]: only the ego markings measure the width."""
-        return np.array([-1.0, 0.0, self.index + 0.5 if self.ego else 0.0])
+        return (-1.0, 0.0, self.index + 0.5 if self.ego else 0.0)
 
     @property
     def variance(self) -> float:
@@ -211,6 +212,10 @@ def _observations(left: MarkingFit | None, right: MarkingFit | None) -> list[_Ob
         if fit is not None and fit.seen:
             out.append(_Obs(side, fit, index))
     return out
+
+
+def _diagonal(a: float, b: float, c: float) -> Matrix:
+    return [[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]]
 
 
 def _side(dlc_m: float, rate: float, detected: bool, accepted: bool) -> SideState:
@@ -227,8 +232,8 @@ class LaneFilter:
 
     track_width: float
     marking_width: float = DEFAULT_MARKING_WIDTH_M
-    x: FloatArray = field(default_factory=lambda: np.zeros(3))
-    p: FloatArray = field(default_factory=lambda: np.eye(3))
+    x: Vector = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    p: Matrix = field(default_factory=lambda: _diagonal(1.0, 1.0, 1.0))
     started: bool = False
     lane_shift: int = 0
     heading: float = 0.0
@@ -330,7 +335,7 @@ class LaneFilter:
         # RATE_STEP_MARGIN): a marking off by a few decimetres, inside the gate, moves the
         # offset but is not read as a lateral speed of a metre a second.
         step = RATE_STEP_MARGIN * MAX_LATERAL_ACCEL_MPS2 * dt
-        self.x[1] = float(np.clip(self.x[1], rate_predicted - step, rate_predicted + step))
+        self.x[1] = min(max(self.x[1], rate_predicted - step), rate_predicted + step)
         changed = self._reindex()
         shifted = [_Obs(o.side, o.fit, o.index - changed) for o in kept]
         return self._state(detected, shifted, changed)
@@ -354,7 +359,7 @@ class LaneFilter:
             h_left, h_right = sides["left"].heading, sides["right"].heading
             parallel = abs(h_left - h_right) <= START_PARALLEL_RAD
             if speed is not None:
-                rate = speed * abs(np.sin((h_left + h_right) / 2.0))
+                rate = speed * abs(math.sin((h_left + h_right) / 2.0))
                 parallel = parallel and rate <= MAX_START_RATE_MPS
             known = self._width_frames >= self._frames(WIDTH_MEMORY_MIN_S, 3)
             if (
@@ -369,19 +374,21 @@ class LaneFilter:
         else:
             self._candidates.clear()
         if len(self._candidates) >= n_confirm:
-            pairs = np.asarray(self._candidates)
-            widths = pairs[:, 0] - pairs[:, 1]
-            offsets = -(pairs[:, 0] + pairs[:, 1]) / 2.0
-            if np.ptp(widths) <= START_CONSISTENCY_M and np.ptp(offsets) <= START_CONSISTENCY_M:
-                self.x = np.array([offsets[-1], 0.0, widths[-1]])
-                self.p = np.diag([INIT_OFFSET_SIGMA, INIT_RATE_SIGMA, INIT_WIDTH_SIGMA]) ** 2
+            widths = [d_l - d_r for d_l, d_r in self._candidates]
+            offsets = [-(d_l + d_r) / 2.0 for d_l, d_r in self._candidates]
+            if (
+                max(widths) - min(widths) <= START_CONSISTENCY_M
+                and max(offsets) - min(offsets) <= START_CONSISTENCY_M
+            ):
+                self.x = [offsets[-1], 0.0, widths[-1]]
+                self.p = _diagonal(INIT_OFFSET_SIGMA**2, INIT_RATE_SIGMA**2, INIT_WIDTH_SIGMA**2)
                 self._started()
                 return True
         if not obs:
             self._single_run = 0
             return False
         # The lane width remembered from the ego pair (the default before one was seen).
-        width = float(self.x[2]) if self.started else self._width_memory
+        width = self.x[2] if self.started else self._width_memory
         one = min(obs, key=lambda o: abs(abs(o.fit.distance) - width / 2.0))
         # A single marking must itself be steady over the start's frames and lie along the
         # lane, as a pair must.
@@ -391,14 +398,14 @@ class LaneFilter:
             and last[0] == one.side
             and abs(last[1] - one.fit.distance) <= START_CONSISTENCY_M
         )
-        along = speed is None or speed * abs(np.sin(one.fit.heading)) <= MAX_START_RATE_MPS
+        along = speed is None or speed * abs(math.sin(one.fit.heading)) <= MAX_START_RATE_MPS
         self._single_run = self._single_run + 1 if steady and along else int(along)
         self._single_last = (one.side, one.fit.distance)
         if not one_sided or self._single_run < n_confirm:
             return False
         sign = 1.0 if one.side == "left" else -1.0
-        self.x = np.array([sign * width / 2.0 - one.fit.distance, 0.0, width])
-        self.p = np.diag([ONE_SIDED_WIDTH_SIGMA, INIT_RATE_SIGMA, ONE_SIDED_WIDTH_SIGMA]) ** 2
+        self.x = [sign * width / 2.0 - one.fit.distance, 0.0, width]
+        self.p = _diagonal(ONE_SIDED_WIDTH_SIGMA**2, INIT_RATE_SIGMA**2, ONE_SIDED_WIDTH_SIGMA**2)
         self._started()
         return True
 
@@ -431,16 +438,16 @@ class LaneFilter:
         if EGO_LEFT in heads and EGO_RIGHT in heads:
             var = (heads[EGO_LEFT] - heads[EGO_RIGHT]) ** 2 / 2.0
         if speed is not None and speed >= MIN_HEADING_SPEED_MPS:
-            predicted = float(np.arcsin(np.clip(float(self.x[1]) / speed, -1.0, 1.0)))
-            err = float(np.mean(list(heads.values()))) - predicted
-            var = max(var, err * err - float(self.p[1, 1]) / speed**2)
+            predicted = math.asin(min(max(self.x[1] / speed, -1.0), 1.0))
+            err = sum(heads.values()) / len(heads) - predicted
+            var = max(var, err * err - self.p[1][1] / speed**2)
         gain = min(dt / HEADING_NOISE_MEMORY_S, 1.0)
         self._heading_var += gain * (var - self._heading_var)
 
     @property
     def heading_sigma(self) -> float:
         """Heading noise of one marking (rad): learnt, at least HEADING_SIGMA_RAD."""
-        return float(max(HEADING_SIGMA_RAD, np.sqrt(self._heading_var)))
+        return max(HEADING_SIGMA_RAD, math.sqrt(self._heading_var))
 
     def _started(self) -> None:
         self.started = True
@@ -450,24 +457,26 @@ class LaneFilter:
         self._waiting = 0
 
     def _predict(self, dt: float) -> None:
-        f = np.array([[1.0, dt, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+        # x = F x, P = F P F' + Q with F = [[1, dt, 0], [0, 1, 0], [0, 0, 1]] and Q the white
+        # lateral acceleration's (offset, rate) block and the lane width's random walk.
         qa = LATERAL_ACCEL_SIGMA**2
-        q = np.array(
-            [
-                [qa * dt**4 / 4.0, qa * dt**3 / 2.0, 0.0],
-                [qa * dt**3 / 2.0, qa * dt**2, 0.0],
-                [0.0, 0.0, LANE_WIDTH_WALK**2 * dt],
-            ]
-        )
-        self.x = f @ self.x
-        self.p = f @ self.p @ f.T + q
+        q01 = qa * dt**3 / 2.0
+        x, p = self.x, self.p
+        self.x = [x[0] + dt * x[1], x[1], x[2]]
+        (p00, p01, p02), (p10, p11, p12), (p20, p21, p22) = p
+        fp0 = [p00 + dt * p10, p01 + dt * p11, p02 + dt * p12]  # first row of F P
+        self.p = [
+            [fp0[0] + dt * fp0[1] + qa * dt**4 / 4.0, fp0[1] + q01, fp0[2]],
+            [p10 + dt * p11 + q01, p11 + qa * dt**2, p12],
+            [p20 + dt * p21, p21, p22 + LANE_WIDTH_WALK**2 * dt],
+        ]
 
     def _innovation(self, o: _Obs) -> float:
         return o.fit.distance - self._predicted(o)
 
     def _predicted(self, o: _Obs) -> float:
         """Where the filter expects grid marking ``o.index`` (m)."""
-        return float(-self.x[0] + (o.index + 0.5) * self.x[2])
+        return -self.x[0] + (o.index + 0.5) * self.x[2]
 
     def _measure(self, o: _Obs) -> None:
         """Correct with a marking: an ego marking measures offset and width, one further out
@@ -476,8 +485,8 @@ class LaneFilter:
             self._correct(o.fit.distance, o.row, o.variance)
             return
         k = o.index + 0.5
-        z = o.fit.distance - k * float(self.x[2])
-        self._correct(z, o.row, o.variance + k * k * float(self.p[2, 2]))
+        z = o.fit.distance - k * self.x[2]
+        self._correct(z, o.row, o.variance + k * k * self.p[2][2])
 
     def _associate(self, obs: list[_Obs], speed: float | None, dt: float) -> list[_Obs]:
         """The detected markings on their nearest grid marking, outliers dropped.
@@ -487,10 +496,10 @@ class LaneFilter:
         false line). Both gates are fixed (OUTLIER_GATE_M, HEADING_GATE_RAD) but for what one
         frame interval ``dt`` (s) of lateral acceleration can add.
         """
-        offset, width = float(self.x[0]), float(self.x[2])
+        offset, width = self.x[0], self.x[2]
         expected_heading = heading_gate = None
         if speed is not None and speed >= MIN_HEADING_SPEED_MPS:
-            expected_heading = float(np.arcsin(np.clip(float(self.x[1]) / speed, -1.0, 1.0)))
+            expected_heading = math.asin(min(max(self.x[1] / speed, -1.0), 1.0))
             heading_gate = HEADING_GATE_RAD + MAX_LATERAL_ACCEL_MPS2 * dt / speed
         gate = OUTLIER_GATE_M + 0.5 * MAX_LATERAL_ACCEL_MPS2 * dt * dt
         kept: dict[int, _Obs] = {}
@@ -530,40 +539,47 @@ class LaneFilter:
         headings = [-o.fit.heading for o in kept]
         if speed is not None and len(headings) == 2:
             if abs(headings[0] - headings[1]) > HEADING_AGREEMENT_RAD:
-                rate = float(self.x[1])
-                headings = [min(headings, key=lambda h: abs(speed * np.sin(h) - rate))]
-        self.heading = float(np.mean(headings))
+                rate = self.x[1]
+                headings = [min(headings, key=lambda h: abs(speed * math.sin(h) - rate))]
+        self.heading = sum(headings) / len(headings)
         if speed is None:
             return
-        v_meas = float(speed * np.sin(self.heading))
-        row = np.array([0.0, 1.0, 0.0])
+        v_meas = speed * math.sin(self.heading)
+        row = (0.0, 1.0, 0.0)
         r = (max(speed, MIN_HEADING_SPEED_MPS) * self.heading_sigma) ** 2 / len(headings)
         # At a (re)start the rate is unknown: the heading gives it, ungated.
-        if start or abs(v_meas - float(self.x[1])) <= RATE_GATE_MPS + MAX_LATERAL_ACCEL_MPS2 * dt:
+        if start or abs(v_meas - self.x[1]) <= RATE_GATE_MPS + MAX_LATERAL_ACCEL_MPS2 * dt:
             self._correct(v_meas, row, r)
 
-    def _correct(self, z: float, h: FloatArray, r: float) -> None:
-        s = float(h @ self.p @ h) + r
-        k = self.p @ h / s
-        self.x = self.x + k * (z - float(h @ self.x))
-        self.p = (np.eye(3) - np.outer(k, h)) @ self.p
-        self.x[2] = float(np.clip(self.x[2], *LANE_WIDTH_RANGE_M))
+    def _correct(self, z: float, h: tuple[float, float, float], r: float) -> None:
+        """Kalman update with the scalar measurement ``z = h x`` of variance ``r``."""
+        x, p = self.x, self.p
+        h0, h1, h2 = h
+        hp = [h0 * p[0][j] + h1 * p[1][j] + h2 * p[2][j] for j in range(3)]  # h' P
+        ph = [row[0] * h0 + row[1] * h1 + row[2] * h2 for row in p]  # P h
+        s = hp[0] * h0 + hp[1] * h1 + hp[2] * h2 + r
+        k = [v / s for v in ph]
+        nu = z - (h0 * x[0] + h1 * x[1] + h2 * x[2])
+        lo, hi = LANE_WIDTH_RANGE_M
+        self.x = [x[0] + k[0] * nu, x[1] + k[1] * nu, min(max(x[2] + k[2] * nu, lo), hi)]
+        # P = (I - k h') P
+        self.p = [[p[i][j] - k[i] * hp[j] for j in range(3)] for i in range(3)]
 
     def _reindex(self) -> int:
         """Move into the neighbouring lane once the centre is past a marking (+1 left)."""
-        half = float(self.x[2]) / 2.0 + REINDEX_HYSTERESIS_M
+        half = self.x[2] / 2.0 + REINDEX_HYSTERESIS_M
         if self.x[0] > half:
             direction = 1
         elif self.x[0] < -half:
             direction = -1
         else:
             return 0
-        self.x[0] -= direction * float(self.x[2])
+        self.x[0] -= direction * self.x[2]
         self.lane_shift += direction
         return direction
 
     def _state(self, detected: set[str], kept: list[_Obs], changed: int) -> LaneState:
-        offset, rate, width = (float(v) for v in self.x)
+        offset, rate, width = self.x
         pos = lane_position(
             width / 2.0 - offset,
             -width / 2.0 - offset,

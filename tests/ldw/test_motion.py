@@ -8,9 +8,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ldw_demo.geometry import MarkingFit
 from ldw_demo.motion import (
+    LANE_WIDTH_RANGE_M,
+    LANE_WIDTH_WALK,
+    LATERAL_ACCEL_SIGMA,
     MIN_CONFIRM_FRAMES,
     START_CONFIRM_S,
     LaneFilter,
@@ -162,3 +167,60 @@ def test_tlc_by_hand() -> None:
     assert time_to_line_crossing(-0.2, 0.5) == 0.0
     assert time_to_line_crossing(0.5, 0.0) is None
     assert time_to_line_crossing(0.5, -0.3) is None
+
+
+# ---------------------------------------------------------------- the float Kalman steps
+# The filter's prediction and update are written out in plain floats; the oracle is the
+# textbook matrix form in numpy: x = F x, P = F P F' + Q; k = P h / (h' P h + r),
+# x += k (z - h' x), P = (I - k h') P (and the lane width clipped to its range).
+
+finite = st.floats(-3.0, 3.0)
+
+
+@st.composite
+def covariances(draw: st.DrawFn) -> np.ndarray:
+    a = np.asarray(draw(st.lists(finite, min_size=9, max_size=9))).reshape(3, 3)
+    return a @ a.T + 1e-3 * np.eye(3)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    x=st.lists(finite, min_size=3, max_size=3),
+    p=covariances(),
+    dt=st.floats(0.0, 1.5),
+    h=st.sampled_from([(-1.0, 0.0, 0.5), (-1.0, 0.0, -0.5), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0)]),
+    z=finite,
+    r=st.floats(1e-6, 1.0),
+)
+def test_the_float_kalman_steps_are_the_matrix_form(
+    x: list[float],
+    p: np.ndarray,
+    dt: float,
+    h: tuple[float, float, float],
+    z: float,
+    r: float,
+) -> None:
+    x[2] = 2.5 + abs(x[2])  # a lane width in range
+    f = LaneFilter(TRACK)
+    f.x, f.p = list(x), p.tolist()
+    f._predict(dt)
+    fm = np.array([[1.0, dt, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    q = np.array(
+        [
+            [dt**4 / 4.0, dt**3 / 2.0, 0.0],
+            [dt**3 / 2.0, dt**2, 0.0],
+            [0.0, 0.0, LANE_WIDTH_WALK**2 * dt],
+        ]
+    )
+    xm = fm @ np.asarray(x)
+    pm = fm @ p @ fm.T + LATERAL_ACCEL_SIGMA**2 * q
+    np.testing.assert_allclose(f.x, xm, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(f.p, pm, rtol=1e-12, atol=1e-12)
+    f._correct(z, h, r)
+    hv = np.asarray(h)
+    k = pm @ hv / (hv @ pm @ hv + r)
+    xm = xm + k * (z - hv @ xm)
+    xm[2] = np.clip(xm[2], *LANE_WIDTH_RANGE_M)
+    pm = (np.eye(3) - np.outer(k, hv)) @ pm
+    np.testing.assert_allclose(f.x, xm, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(f.p, pm, rtol=1e-10, atol=1e-10)
