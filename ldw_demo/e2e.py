@@ -6,7 +6,12 @@ prescribes). :func:`configure` copies them into each cantools message's
 ``autosar.e2e`` properties, so that ``cantools.autosar.apply_profile2_crc`` and
 ``check_profile2_crc`` find the data ID of a frame from its counter themselves. Layout of a
 protected frame: byte 0 the CRC-8 (AUTOSAR polynomial 0x2F), the low nibble of byte 1 the
-counter; the CRC covers bytes 1..7 and the data ID. No CRC is computed here by hand.
+counter; the CRC covers bytes 1..7 and the data ID.
+
+The CRC is cantools' (``compute_profile2_crc``, CRC-8H2F), asked once per byte value for a
+256-entry table when this module loads: the sender (:func:`protect`) then looks each of a
+frame's bytes up instead of running crccheck's bit-by-bit loop (64 steps of Python per frame).
+The receiver checks with cantools' ``check_profile2_crc`` itself.
 
 :class:`E2EReceiver` is the receiving side's check (AUTOSAR E2E_P02Check, simplified): a frame
 passes when its CRC is right and its counter is the previous one + 1 (mod 16); a repeated
@@ -20,7 +25,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 import cantools
-from cantools.autosar.end_to_end import apply_profile2_crc, check_profile2_crc
+from cantools.autosar.end_to_end import check_profile2_crc, compute_profile2_crc
 from cantools.database.can.formats.arxml.end_to_end_properties import AutosarEnd2EndProperties
 from cantools.database.can.formats.arxml.message_specifics import AutosarMessageSpecifics
 from cantools.database.can.message import Message
@@ -33,10 +38,39 @@ COUNTER_START_BIT, COUNTER_LENGTH = 8, 4
 CRC_SUFFIX = "_CRC"
 COUNTER_SUFFIX = "_Counter"
 CATEGORY = "PROFILE_02"
+# CRC-8H2F (AUTOSAR Crc_CalculateCRC8H2F): start value and final XOR value.
+CRC_START = 0xFF
+CRC_XOR = 0xFF
 
 
 class E2EError(ValueError):
     """The DBC's E2E description is missing or inconsistent; the message says where."""
+
+
+def _crc_table() -> tuple[int, ...]:
+    """The CRC-8H2F register after byte ``b`` from a zero register, for b = 0..255, from
+    cantools: its CRC of the two bytes (0xFF, b) (payload byte 1 0xFF, data ID b) is
+    ``table[b] ^ CRC_XOR``, as the start value 0xFF and the first byte cancel (table[0] = 0)."""
+    table = []
+    for b in range(256):
+        crc = compute_profile2_crc(bytes((0, 0xFF)), b)
+        if crc is None:
+            raise E2EError("cantools computes no Profile 2 CRC of a 2-byte payload")
+        table.append(crc ^ CRC_XOR)
+    return tuple(table)
+
+
+_CRC_TABLE = _crc_table()
+
+
+def profile2_crc(data: bytes, data_id: int) -> int:
+    """CRC-8H2F over ``data`` followed by ``data_id``: cantools' ``compute_profile2_crc`` of a
+    payload whose bytes 1.. are ``data``, one table look-up per byte."""
+    table = _CRC_TABLE
+    crc = CRC_START
+    for byte in data:
+        crc = table[crc ^ byte]
+    return table[crc ^ data_id] ^ CRC_XOR
 
 
 class E2EStatus(Enum):
@@ -123,11 +157,15 @@ def configure(db: cantools.database.can.Database) -> None:
 
 
 def protect(msg: Message, payload: bytes) -> bytes:
-    """The payload with its Profile 2 CRC in byte 0 (the counter must be encoded already)."""
-    out = apply_profile2_crc(payload, msg)
-    if out is None:
+    """The payload with its Profile 2 CRC in byte 0 (the counter must be encoded already), as
+    cantools' ``apply_profile2_crc(payload, msg)`` gives it."""
+    props = msg.autosar.e2e if msg.autosar is not None else None
+    if props is None or props.data_ids is None or len(props.data_ids) != COUNTER_MODULO:
         raise E2EError(f"{msg.name} is not configured for E2E Profile 2 (call configure())")
-    return bytes(out)
+    if len(payload) < 2:
+        raise E2EError(f"{msg.name}: a Profile 2 payload has at least 2 bytes")
+    crc = profile2_crc(payload[1 : props.payload_length], props.data_ids[payload[1] & 0x0F])
+    return bytes((crc,)) + bytes(payload[1:])
 
 
 @dataclass
