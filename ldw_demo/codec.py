@@ -12,10 +12,18 @@ sent as the DBC's ``NoCrossing`` value. "Not available" has one path: a side who
 its signal's reserved ``NotAvailable`` raw value (the DBC's value tables); so is the lane
 position (offset, width) when both sides are unavailable. A TLC of None with the side available
 means not departing: ``NoCrossing``.
+
+Each message is packed by a :class:`MessagePacker` made once from its cantools message: the
+values are saturated and checked against the DBC's ranges and value tables here, turned into
+raw numbers by each signal's own cantools conversion and packed with the bit layout cantools
+compiles for the message (``create_encode_decode_formats``), the bytes ``Message.encode`` gives
+(``tests/ldw/test_dbc_e2e.py`` holds the two equal), without ``encode``'s per-call checks,
+name look-ups and dictionaries, which cost several times the packing at 20 frames/s.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from importlib import resources
 from typing import Any
@@ -23,7 +31,9 @@ from typing import Any
 import can
 import cantools
 from cantools.database.can.message import Message
-from cantools.database.can.signal import Signal
+from cantools.database.conversion import BaseConversion
+from cantools.database.errors import EncodeError
+from cantools.database.utils import create_encode_decode_formats
 
 from ldw_demo import e2e
 from ldw_demo.rules import SystemState
@@ -87,10 +97,83 @@ def _estimate(value: float | None, available: bool) -> float | None:
     return float(value) if value is not None and available else None
 
 
-def _saturate(sig: Signal, value: float) -> float:
-    lo = sig.minimum if sig.minimum is not None else value
-    hi = sig.maximum if sig.maximum is not None else value
-    return float(min(max(value, lo), hi))
+@dataclass(frozen=True)
+class _SignalPlan:
+    """One signal of a message, as the packer needs it (taken from the DBC once)."""
+
+    name: str  # the DBC's name
+    conversion: BaseConversion  # cantools' physical -> raw scaling of the signal
+    minimum: float | None  # physical range: floats are saturated to it, integers checked
+    maximum: float | None
+    choices: dict[str, int]  # value-table names -> raw values
+
+
+class MessagePacker:
+    """Packs one plain (not multiplexed, not container) message of the DBC from its signals'
+    values, byte for byte as ``Message.encode(values, strict=True)`` after saturating floats.
+
+    :meth:`encode` takes every signal by its short name (without the message's prefix): a float
+    (saturated to the signal's range), an int (checked against it), a value-table name, or None
+    for the signal's ``NotAvailable`` value. It raises cantools' ``EncodeError`` where a strict
+    ``encode`` would (a NaN, an integer out of range, an unknown name), and KeyError for a None
+    where the signal has no ``NotAvailable``.
+    """
+
+    def __init__(self, msg: Message) -> None:
+        if msg.is_container or msg.is_multiplexed():
+            raise ValueError(f"{msg.name}: only plain messages are packed here")
+        self.msg = msg
+        self.length = msg.length
+        self._formats = create_encode_decode_formats(msg.signals, msg.length)
+        prefix = msg.name + "_"
+        self._plans: dict[str, _SignalPlan] = {}
+        for sig in msg.signals:
+            short = sig.name[len(prefix) :] if sig.name.startswith(prefix) else sig.name
+            choices = {str(text): int(raw) for raw, text in (sig.choices or {}).items()}
+            self._plans[short] = _SignalPlan(
+                sig.name, sig.conversion, sig.minimum, sig.maximum, choices
+            )
+
+    def _raw(self, plan: _SignalPlan, value: float | int | str | None) -> int | float:
+        if value is None:
+            raw = plan.choices.get(NOT_AVAILABLE)
+            if raw is None:
+                raise KeyError(f"{plan.name} has no {NOT_AVAILABLE} value in {DBC_NAME}")
+            return raw
+        if isinstance(value, str):
+            raw = plan.choices.get(value)
+            if raw is None:
+                raise EncodeError(f"{plan.name}: no value {value!r} in its value table")
+            return raw
+        lo, hi = plan.minimum, plan.maximum
+        if isinstance(value, float):
+            if math.isnan(value):
+                raise EncodeError(f"{plan.name}: NaN cannot be sent")
+            value = min(max(value, value if lo is None else lo), value if hi is None else hi)
+        elif (lo is not None and value < lo) or (hi is not None and value > hi):
+            raise EncodeError(f"{plan.name}: {value} is outside [{lo}, {hi}]")
+        return plan.conversion.numeric_scaled_to_raw(value)
+
+    def encode(self, values: dict[str, float | int | str | None]) -> bytes:
+        """The message's data bytes (see the class docstring)."""
+        plans = self._plans
+        if len(values) != len(plans):
+            missing = sorted(set(plans) - set(values))
+            raise EncodeError(f"{self.msg.name}: signals missing: {missing}")
+        raw = {}
+        for short, value in values.items():
+            plan = plans[short]
+            raw[plan.name] = self._raw(plan, value)
+        big, little = self._formats.big_endian, self._formats.little_endian
+        packed = int.from_bytes(big.pack(raw), "big") | int.from_bytes(little.pack(raw), "little")
+        return packed.to_bytes(self.length, "big")
+
+    def tlc_limit(self, short: str) -> float:
+        """The largest TLC (s) a TLC signal carries as a number; above it, ``NoCrossing``:
+        half a step above the signal's maximum (NotAvailable and NoCrossing are the raw
+        values above it)."""
+        plan = self._plans[short]
+        return (plan.maximum or 0.0) + float(plan.conversion.scale) / 2.0
 
 
 class LdwCodec:
@@ -101,6 +184,16 @@ class LdwCodec:
         self.status = self.db.get_message_by_name(STATUS_MESSAGE)
         self.lanes = {side: self.db.get_message_by_name(n) for side, n in LANE_MESSAGES.items()}
         self._counters: dict[int, int] = {m.frame_id: 0 for m in self.db.messages}
+        self._packers = {m.frame_id: MessagePacker(m) for m in (self.status, *self.lanes.values())}
+        self._crc_counter = {
+            m.frame_id: (
+                e2e.crc_signal(m)[len(m.name) + 1 :],
+                e2e.counter_signal(m)[len(m.name) + 1 :],
+            )
+            for m in (self.status, *self.lanes.values())
+        }
+        status = self._packers[self.status.frame_id]
+        self._tlc_limits = {short: status.tlc_limit(short) for short in ("TLCLeft", "TLCRight")}
 
     @property
     def cycle_time_s(self) -> float:
@@ -115,26 +208,17 @@ class LdwCodec:
 
     # ------------------------------------------------------------------ encoding
     def _frame(self, msg: Message, values: dict[str, Any]) -> can.Message:
-        counter = self._counters[msg.frame_id]
-        self._counters[msg.frame_id] = (counter + 1) % e2e.COUNTER_MODULO
-        signals: dict[str, Any] = {e2e.crc_signal(msg): 0, e2e.counter_signal(msg): counter}
-        for short, value in values.items():
-            name = signal_name(msg.name, short)
-            sig = msg.get_signal_by_name(name)
-            if value is None:
-                value = NOT_AVAILABLE
-                if sig.choices is None or NOT_AVAILABLE not in {
-                    str(c) for c in sig.choices.values()
-                }:
-                    raise KeyError(f"{name} has no {NOT_AVAILABLE} value in {DBC_NAME}")
-            signals[name] = _saturate(sig, value) if isinstance(value, float) else value
-        payload = e2e.protect(msg, msg.encode(signals, strict=True))
-        return can.Message(arbitration_id=msg.frame_id, data=payload, is_extended_id=False)
+        frame_id = msg.frame_id
+        counter = self._counters[frame_id]
+        self._counters[frame_id] = (counter + 1) % e2e.COUNTER_MODULO
+        crc_name, counter_name = self._crc_counter[frame_id]
+        values[crc_name] = 0
+        values[counter_name] = counter
+        payload = e2e.protect(msg, self._packers[frame_id].encode(values))
+        return can.Message(arbitration_id=frame_id, data=payload, is_extended_id=False)
 
-    def _tlc(self, msg: Message, short: str, tlc: float | None) -> float | str:
-        sig = msg.get_signal_by_name(signal_name(msg.name, short))
-        last_value = sig.maximum or 0.0  # NotAvailable and NoCrossing are the raw steps above
-        if tlc is None or tlc > last_value + sig.scale / 2.0:
+    def _tlc(self, short: str, tlc: float | None) -> float | str:
+        if tlc is None or tlc > self._tlc_limits[short]:
             return NO_CROSSING
         return max(float(tlc), 0.0)
 
@@ -152,8 +236,8 @@ class LdwCodec:
                 "QualityRight": int(v.quality_right),
                 "DLCLeft": _estimate(v.dlc_left, left),
                 "DLCRight": _estimate(v.dlc_right, right),
-                "TLCLeft": self._tlc(msg, "TLCLeft", v.tlc_left) if left else None,
-                "TLCRight": self._tlc(msg, "TLCRight", v.tlc_right) if right else None,
+                "TLCLeft": self._tlc("TLCLeft", v.tlc_left) if left else None,
+                "TLCRight": self._tlc("TLCRight", v.tlc_right) if right else None,
                 "LateralOffset": _estimate(v.lateral_offset, left or right),
                 "LaneWidth": _estimate(v.lane_width, left or right),
             },

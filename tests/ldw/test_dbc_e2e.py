@@ -15,8 +15,20 @@ from typing import Any
 import can
 import cantools
 import pytest
+from cantools.autosar.end_to_end import apply_profile2_crc, compute_profile2_crc
+from cantools.database.errors import EncodeError
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from ldw_demo.codec import NO_CROSSING, NOT_AVAILABLE, LaneValues, LdwCodec, StatusValues
+from ldw_demo import e2e
+from ldw_demo.codec import (
+    NO_CROSSING,
+    NOT_AVAILABLE,
+    LaneValues,
+    LdwCodec,
+    MessagePacker,
+    StatusValues,
+)
 from ldw_demo.e2e import E2EReceiver, E2EStatus
 from ldw_demo.rules import SystemState
 from ldw_demo.runner import RunResult
@@ -280,3 +292,77 @@ def test_a_plain_cantools_user_checks_e2e_from_the_attributes(
         if frame.arbitration_id in previous:
             assert 1 <= (counter - previous[frame.arbitration_id]) % 16 <= max_delta
         previous[frame.arbitration_id] = counter
+
+
+# ---------------------------------------------------------------- the sender's fast paths
+# The codec packs with cantools' compiled bit layout and the sender's CRC comes from a table
+# taken from cantools; the oracles are cantools' own Message.encode(strict=True) and
+# apply_profile2_crc, on random values of every signal.
+
+
+def _signal_value(sig: Any) -> st.SearchStrategy[Any]:
+    """Anything the codec may hand the packer for ``sig``: a number in its range (a float for
+    a scaled signal), a value-table name, None where it has NotAvailable."""
+    names = [str(text) for text in (sig.choices or {}).values()]
+    if sig.conversion.scale == 1 and sig.conversion.offset == 0 and not sig.unit:
+        numbers = st.integers(int(sig.minimum), int(sig.maximum))  # enums, flags, CRC, counter
+    else:
+        numbers = st.floats(sig.minimum, sig.maximum)
+    options = [numbers]
+    if names:
+        options.append(st.sampled_from(names))
+    if NOT_AVAILABLE in names:
+        options.append(st.none())
+    return st.one_of(options)
+
+
+@st.composite
+def _message_values(draw: st.DrawFn) -> tuple[Any, dict[str, Any]]:
+    msg = draw(st.sampled_from(LdwCodec().db.messages))
+    values = {sig.name: draw(_signal_value(sig)) for sig in msg.signals}
+    return msg, values
+
+
+@settings(max_examples=400, deadline=None)
+@given(_message_values())
+def test_the_packer_gives_the_bytes_of_cantools_encode(case: tuple[Any, dict[str, Any]]) -> None:
+    msg, values = case
+    packer = MessagePacker(msg)
+    short = {name.removeprefix(msg.name + "_"): value for name, value in values.items()}
+    plain = {name: NOT_AVAILABLE if value is None else value for name, value in values.items()}
+    assert packer.encode(short) == msg.encode(plain, strict=True)
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    index=st.integers(0, 2),
+    payload=st.binary(min_size=8, max_size=8),
+)
+def test_the_sender_crc_is_cantools_profile2_crc(index: int, payload: bytes) -> None:
+    msg = LdwCodec().db.messages[index]
+    assert e2e.protect(msg, payload) == bytes(apply_profile2_crc(payload, msg))
+    counter = payload[1] & 0x0F
+    data_id = msg.autosar.e2e.data_ids[counter]
+    assert e2e.profile2_crc(payload[1:], data_id) == compute_profile2_crc(payload, data_id)
+    assert e2e.profile2_crc(payload[1:], data_id) == crc8h2f(payload[1:] + bytes([data_id]))
+
+
+def test_the_sender_crc_has_the_autosar_check_value() -> None:
+    assert e2e.profile2_crc(b"12345678", ord("9")) == CRC8H2F_CHECK
+
+
+def test_the_packer_refuses_what_a_strict_encode_refuses() -> None:
+    packer = MessagePacker(LdwCodec().status)
+    good = {sig.name.removeprefix("LDW_Status_"): sig.minimum for sig in packer.msg.signals}
+    assert packer.encode(good) == packer.msg.encode(
+        {sig.name: sig.minimum for sig in packer.msg.signals}, strict=True
+    )
+    for short, bad in (("SystemState", 5), ("QualityLeft", -1), ("DLCLeft", float("nan"))):
+        with pytest.raises(EncodeError):
+            packer.encode({**good, short: bad})
+    with pytest.raises(EncodeError, match="no value"):
+        packer.encode({**good, "TLCLeft": "Soon"})
+    with pytest.raises(EncodeError, match="missing"):
+        packer.encode({k: v for k, v in good.items() if k != "LaneWidth"})
+    with pytest.raises(KeyError, match="NotAvailable"):
+        packer.encode({**good, "SystemState": None})

@@ -21,8 +21,9 @@ Stages: ``tracker`` the C call (``Tracker.update``: maps check, ``roneld_process
 Result); ``result`` the Lane objects and their point tables; ``geometry`` the markings on the
 road (``fit_lane``); ``gate``; ``filter`` (``LaneFilter.update``); ``rules``
 (``WarningRules.step``); ``codec`` the three messages' signal values; ``dbc encode`` the DBC
-packing (cantools); ``e2e`` the Profile 2 CRC; ``can_output`` stamping the frame; ``bus.send``
-python-can's virtual bus; ``log`` the candump line (``can.Logger``).
+packing (cantools' ``Message.encode``, or ``codec.MessagePacker``); ``e2e`` the Profile 2
+CRC; ``can_output`` stamping the frame; ``bus.send`` python-can's virtual bus; ``log`` the
+candump line (``can.Logger``).
 """
 
 from __future__ import annotations
@@ -58,6 +59,7 @@ STAGES: tuple[tuple[str, str, str], ...] = (
     ("rules", "ldw_demo.rules", "WarningRules.step"),
     ("codec", "ldw_demo.pipeline", "LdwPipeline._messages"),
     ("dbc encode", "cantools.database.can.message", "Message.encode"),
+    ("dbc encode", "ldw_demo.codec", "MessagePacker.encode"),
     ("e2e", "ldw_demo.e2e", "protect"),
     ("can_output", "ldw_demo.can_output", "CanOutput.send"),
     ("bus.send", "can.interfaces.virtual", "VirtualBus.send"),
