@@ -399,14 +399,17 @@ cdef class Lane:
         return self._l.slot
 
     cdef object _point_table(self):
+        # Filled through a typed view: one C loop, not four numpy item assignments per point.
+        cdef float[:, ::1] v
+        cdef Py_ssize_t i
         if self._points is None:
             t = np.empty((self._l.n_points, 4), dtype=np.float32)
+            v = t
             for i in range(self._l.n_points):
-                p = self._l.points[i]
-                t[i, 0] = p.x
-                t[i, 1] = p.y
-                t[i, 2] = p.confidence
-                t[i, 3] = p.sigma
+                v[i, 0] = self._l.points[i].x
+                v[i, 1] = self._l.points[i].y
+                v[i, 2] = self._l.points[i].confidence
+                v[i, 3] = self._l.points[i].sigma
             t.setflags(write=False)
             self._points = t
         return self._points
