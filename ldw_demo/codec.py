@@ -106,6 +106,8 @@ class _SignalPlan:
     minimum: float | None  # physical range: floats are saturated to it, integers checked
     maximum: float | None
     choices: dict[str, int]  # value-table names -> raw values
+    lo: float  # the range with -inf / +inf where the DBC gives no bound
+    hi: float
 
 
 class MessagePacker:
@@ -130,8 +132,10 @@ class MessagePacker:
         for sig in msg.signals:
             short = sig.name[len(prefix) :] if sig.name.startswith(prefix) else sig.name
             choices = {str(text): int(raw) for raw, text in (sig.choices or {}).items()}
+            lo = -math.inf if sig.minimum is None else float(sig.minimum)
+            hi = math.inf if sig.maximum is None else float(sig.maximum)
             self._plans[short] = _SignalPlan(
-                sig.name, sig.conversion, sig.minimum, sig.maximum, choices
+                sig.name, sig.conversion, sig.minimum, sig.maximum, choices, lo, hi
             )
 
     def _raw(self, plan: _SignalPlan, value: float | int | str | None) -> int | float:
@@ -145,13 +149,12 @@ class MessagePacker:
             if raw is None:
                 raise EncodeError(f"{plan.name}: no value {value!r} in its value table")
             return raw
-        lo, hi = plan.minimum, plan.maximum
         if isinstance(value, float):
             if math.isnan(value):
                 raise EncodeError(f"{plan.name}: NaN cannot be sent")
-            value = min(max(value, value if lo is None else lo), value if hi is None else hi)
-        elif (lo is not None and value < lo) or (hi is not None and value > hi):
-            raise EncodeError(f"{plan.name}: {value} is outside [{lo}, {hi}]")
+            value = min(max(value, plan.lo), plan.hi)
+        elif not plan.lo <= value <= plan.hi:
+            raise EncodeError(f"{plan.name}: {value} is outside [{plan.minimum}, {plan.maximum}]")
         return plan.conversion.numeric_scaled_to_raw(value)
 
     def encode(self, values: dict[str, float | int | str | None]) -> bytes:
@@ -163,7 +166,10 @@ class MessagePacker:
         raw = {}
         for short, value in values.items():
             plan = plans[short]
-            raw[plan.name] = self._raw(plan, value)
+            if type(value) is float and plan.lo <= value <= plan.hi:  # the common case, inline
+                raw[plan.name] = plan.conversion.numeric_scaled_to_raw(value)
+            else:
+                raw[plan.name] = self._raw(plan, value)
         big, little = self._formats.big_endian, self._formats.little_endian
         packed = int.from_bytes(big.pack(raw), "big") | int.from_bytes(little.pack(raw), "little")
         return packed.to_bytes(self.length, "big")

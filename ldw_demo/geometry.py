@@ -142,16 +142,6 @@ def _projection_of(camera: CameraModel) -> _GroundProjection:
     return proj
 
 
-def _sigma_px(value: float) -> float:
-    """A point's ridge sigma as the weights use it: NaN is the floor, +-inf the largest float
-    (as ``numpy.nan_to_num``), never below MIN_POINT_SIGMA_PX."""
-    if math.isnan(value):
-        value = MIN_POINT_SIGMA_PX
-    elif math.isinf(value):
-        value = math.copysign(sys.float_info.max, value)
-    return max(value, MIN_POINT_SIGMA_PX)
-
-
 def _solve3(m: list[list[float]], rhs: list[float]) -> list[float]:
     """``m a = rhs`` for a symmetric positive definite 3x3 ``m`` (Gaussian elimination)."""
     (a00, a01, a02), (_, a11, a12), (_, _, a22) = m
@@ -220,12 +210,11 @@ def fit_marking(
     cx, cy, fx, fy = proj.cx, proj.cy, proj.fx, proj.fy
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = proj.rot
     height, forward, lateral = proj.height, proj.forward, proj.lateral
-    pts = np.asarray(points_px, dtype=np.float64).reshape(-1, 2).tolist()
-    sig = (
-        [1.0] * len(pts)
-        if sigma_px is None
-        else np.asarray(sigma_px, dtype=np.float64).reshape(-1).tolist()
-    )
+    # tolist() turns float32 into the same doubles numpy's conversion gives
+    pts = np.asarray(points_px).reshape(-1, 2).tolist()
+    sig = [1.0] * len(pts) if sigma_px is None else np.asarray(sigma_px).reshape(-1).tolist()
+    isfinite = math.isfinite
+    big = sys.float_info.max
     xs: list[float] = []
     ys: list[float] = []
     ws: list[float] = []
@@ -240,13 +229,17 @@ def fit_marking(
         gx = forward + t * (r00 * a + r10 * b + r20)
         gy = lateral + t * (r01 * a + r11 * b + r21)
         # Distance ahead of the front axle: the camera's own x is relative to the axle already.
-        if not (math.isfinite(gx) and math.isfinite(gy)):
+        if not (MIN_FIT_RANGE_M <= gx <= max_range_m and isfinite(gx) and isfinite(gy)):
             continue
-        if not MIN_FIT_RANGE_M <= gx <= max_range_m:
-            continue
+        # The sigma floor, which NaN and -inf fall to; +inf is the largest float (as numpy's
+        # nan_to_num makes it).
+        if not s >= MIN_POINT_SIGMA_PX:
+            s = MIN_POINT_SIGMA_PX
+        elif s > big:
+            s = big
         xs.append(gx)
         ys.append(gy)
-        ws.append(1.0 / (_sigma_px(s) * max(gx - forward, height) / fx))
+        ws.append(1.0 / (s * max(gx - forward, height) / fx))
     n = len(xs)
     if n < MIN_FIT_POINTS:
         return None

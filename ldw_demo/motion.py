@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from ldw_demo.geometry import DEFAULT_MARKING_WIDTH_M, MarkingFit, lane_position
 from ldw_demo.timing import FrameClock, frames_for
@@ -183,27 +184,27 @@ def time_to_line_crossing(dlc_m: float, rate_mps: float) -> float | None:
     return max(dlc_m, 0.0) / rate_mps
 
 
-@dataclass(frozen=True)
-class _Obs:
+class _Obs(NamedTuple):
     """A marking detected in this frame: the tracker's side, the fit, and (once associated)
-    its grid marking and the observation row of [offset, rate, width]."""
+    its grid marking and the observation row of [offset, rate, width]. (A named tuple: a few
+    are made per frame, and a frozen dataclass costs several times as much to make.)"""
 
     side: str
     fit: MarkingFit
-    index: int = 0
+    grid: int = 0  # grid marking j
 
     @property
     def ego(self) -> bool:
-        return self.index in (EGO_LEFT, EGO_RIGHT)
+        return self.grid in (EGO_LEFT, EGO_RIGHT)
 
     @property
     def row(self) -> tuple[float, float, float]:
         """Observation row of [offset, rate, width]: only the ego markings measure the width."""
-        return (-1.0, 0.0, self.index + 0.5 if self.ego else 0.0)
+        return (-1.0, 0.0, self.grid + 0.5 if self.ego else 0.0)
 
     @property
     def variance(self) -> float:
-        return (MARKING_SIGMA_M * (1.0 + abs(self.index + 0.5) - 0.5)) ** 2
+        return (MARKING_SIGMA_M * (1.0 + abs(self.grid + 0.5) - 0.5)) ** 2
 
 
 def _observations(left: MarkingFit | None, right: MarkingFit | None) -> list[_Obs]:
@@ -337,7 +338,7 @@ class LaneFilter:
         step = RATE_STEP_MARGIN * MAX_LATERAL_ACCEL_MPS2 * dt
         self.x[1] = min(max(self.x[1], rate_predicted - step), rate_predicted + step)
         changed = self._reindex()
-        shifted = [_Obs(o.side, o.fit, o.index - changed) for o in kept]
+        shifted = [_Obs(o.side, o.fit, o.grid - changed) for o in kept]
         return self._state(detected, shifted, changed)
 
     # ------------------------------------------------------------------ pieces
@@ -411,7 +412,7 @@ class LaneFilter:
 
     def _remember_width(self, kept: list[_Obs], dt: float) -> None:
         """Slow memory of the lane width from frames with both ego markings accepted."""
-        sides = {o.index: o.fit.distance for o in kept}
+        sides = {o.grid: o.fit.distance for o in kept}
         if EGO_LEFT in sides and EGO_RIGHT in sides:
             width = sides[EGO_LEFT] - sides[EGO_RIGHT]
             if self._width_frames == 0:
@@ -433,7 +434,7 @@ class LaneFilter:
         """The heading noise of one marking, learnt over HEADING_NOISE_MEMORY_S."""
         if not kept:
             return
-        heads = {o.index: -o.fit.heading for o in kept}
+        heads = {o.grid: -o.fit.heading for o in kept}
         var = 0.0
         if EGO_LEFT in heads and EGO_RIGHT in heads:
             var = (heads[EGO_LEFT] - heads[EGO_RIGHT]) ** 2 / 2.0
@@ -475,8 +476,8 @@ class LaneFilter:
         return o.fit.distance - self._predicted(o)
 
     def _predicted(self, o: _Obs) -> float:
-        """Where the filter expects grid marking ``o.index`` (m)."""
-        return -self.x[0] + (o.index + 0.5) * self.x[2]
+        """Where the filter expects grid marking ``o.grid`` (m)."""
+        return -self.x[0] + (o.grid + 0.5) * self.x[2]
 
     def _measure(self, o: _Obs) -> None:
         """Correct with a marking: an ego marking measures offset and width, one further out
@@ -484,7 +485,7 @@ class LaneFilter:
         if o.ego:
             self._correct(o.fit.distance, o.row, o.variance)
             return
-        k = o.index + 0.5
+        k = o.grid + 0.5
         z = o.fit.distance - k * self.x[2]
         self._correct(z, o.row, o.variance + k * k * self.p[2][2])
 
@@ -516,10 +517,10 @@ class LaneFilter:
             other = kept.get(index)
             if other is None or nu < abs(self._innovation(other)):
                 kept[index] = cand
-        out = sorted(kept.values(), key=lambda o: -o.index)
+        out = sorted(kept.values(), key=lambda o: -o.grid)
         if len(out) == 2:
             lo, hi = LANE_WIDTH_RANGE_M
-            implied = (out[0].fit.distance - out[1].fit.distance) / (out[0].index - out[1].index)
+            implied = (out[0].fit.distance - out[1].fit.distance) / (out[0].grid - out[1].grid)
             if not lo <= implied <= hi:
                 out.sort(key=lambda o: abs(self._innovation(o)))
                 out = out[:1]
@@ -587,7 +588,7 @@ class LaneFilter:
             self.track_width,
             self.marking_width,
         )
-        measured = {o.index for o in kept}
+        measured = {o.grid for o in kept}
         return LaneState(
             offset=offset,
             lateral_velocity=rate,
