@@ -19,6 +19,7 @@ inside the lane). :mod:`ldw_demo.motion` adds the time filtering (rate of depart
 
 from __future__ import annotations
 
+import functools
 import math
 import sys
 from dataclasses import dataclass
@@ -82,13 +83,14 @@ class MarkingFit:
     rms: float
     seen: bool
 
-    @property
+    # Both read many times per frame by the filter: computed once.
+    @functools.cached_property
     def distance(self) -> float:
         """Perpendicular distance of the marking centre from the vehicle reference point,
         signed like y (m, positive left): ``c0 / sqrt(1 + c1^2)``."""
         return self.c0 / math.hypot(1.0, self.c1)
 
-    @property
+    @functools.cached_property
     def heading(self) -> float:
         """Heading of the marking relative to the vehicle's x axis at the axle (rad)."""
         return math.atan(self.c1)

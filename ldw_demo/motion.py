@@ -553,18 +553,28 @@ class LaneFilter:
             self._correct(v_meas, row, r)
 
     def _correct(self, z: float, h: tuple[float, float, float], r: float) -> None:
-        """Kalman update with the scalar measurement ``z = h x`` of variance ``r``."""
-        x, p = self.x, self.p
+        """Kalman update with the scalar measurement ``z = h x`` of variance ``r`` (written
+        out element by element: no loops, no temporaries)."""
+        x = self.x
+        (p00, p01, p02), (p10, p11, p12), (p20, p21, p22) = self.p
         h0, h1, h2 = h
-        hp = [h0 * p[0][j] + h1 * p[1][j] + h2 * p[2][j] for j in range(3)]  # h' P
-        ph = [row[0] * h0 + row[1] * h1 + row[2] * h2 for row in p]  # P h
-        s = hp[0] * h0 + hp[1] * h1 + hp[2] * h2 + r
-        k = [v / s for v in ph]
+        # h' P (a row) and P h (a column)
+        a0 = h0 * p00 + h1 * p10 + h2 * p20
+        a1 = h0 * p01 + h1 * p11 + h2 * p21
+        a2 = h0 * p02 + h1 * p12 + h2 * p22
+        s = a0 * h0 + a1 * h1 + a2 * h2 + r
+        k0 = (p00 * h0 + p01 * h1 + p02 * h2) / s
+        k1 = (p10 * h0 + p11 * h1 + p12 * h2) / s
+        k2 = (p20 * h0 + p21 * h1 + p22 * h2) / s
         nu = z - (h0 * x[0] + h1 * x[1] + h2 * x[2])
         lo, hi = LANE_WIDTH_RANGE_M
-        self.x = [x[0] + k[0] * nu, x[1] + k[1] * nu, min(max(x[2] + k[2] * nu, lo), hi)]
+        self.x = [x[0] + k0 * nu, x[1] + k1 * nu, min(max(x[2] + k2 * nu, lo), hi)]
         # P = (I - k h') P
-        self.p = [[p[i][j] - k[i] * hp[j] for j in range(3)] for i in range(3)]
+        self.p = [
+            [p00 - k0 * a0, p01 - k0 * a1, p02 - k0 * a2],
+            [p10 - k1 * a0, p11 - k1 * a1, p12 - k1 * a2],
+            [p20 - k2 * a0, p21 - k2 * a1, p22 - k2 * a2],
+        ]
 
     def _reindex(self) -> int:
         """Move into the neighbouring lane once the centre is past a marking (+1 left)."""
