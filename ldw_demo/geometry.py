@@ -132,6 +132,7 @@ class _GroundProjection:
 
 # The last camera's projection: a run uses one camera for thousands of frames.
 _projection: tuple[CameraModel, _GroundProjection] | None = None
+_EPS = float(np.finfo(np.float64).eps)
 
 
 def _projection_of(camera: CameraModel) -> _GroundProjection:
@@ -144,55 +145,30 @@ def _projection_of(camera: CameraModel) -> _GroundProjection:
     return proj
 
 
-def _solve3(m: list[list[float]], rhs: list[float]) -> list[float]:
-    """``m a = rhs`` for a symmetric positive definite 3x3 ``m`` (Gaussian elimination)."""
-    (a00, a01, a02), (_, a11, a12), (_, _, a22) = m
-    b0, b1, b2 = rhs
-    l1, l2 = a01 / a00, a02 / a00
-    a11, a12, b1 = a11 - l1 * a01, a12 - l1 * a02, b1 - l1 * b0
-    a22, b2 = a22 - l2 * a02, b2 - l2 * b0
-    l3 = a12 / a11
-    a22, b2 = a22 - l3 * a12, b2 - l3 * b1
-    x2 = b2 / a22
-    x1 = (b1 - a12 * x2) / a11
-    x0 = (b0 - a01 * x1 - a02 * x2) / a00
-    return [x0, x1, x2]
-
-
 def _weighted_polyfit(
     x: list[float], y: list[float], w: list[float], deg: int
 ) -> tuple[float, float, float]:
     """Coefficients (c0, c1, c2) of ``c0 + c1 x + c2 x^2`` (c2 = 0 for ``deg`` 1) minimising
-    ``sum((w (y - p(x)))^2)``, as ``numpy.polynomial.polynomial.polyfit(x, y, deg, w=w)``.
+    ``sum((w (y - p(x)))^2)``: ``numpy.polynomial.polynomial.polyfit(x, y, deg, w=w)`` to the
+    last bit, its own steps (column-scaled Vandermonde matrix, SVD least squares with rcond
+    ``len(x) * eps``) without its argument checks.
 
-    Solved on ``z = (x - centre) / half_span`` in [-1, 1], where the normal equations are well
-    conditioned, then expanded back to powers of x; agrees with numpy's SVD solution to about
-    1e-13 relative.
+    Not a closed form on purpose: a fitted heading on a CAN signal's rounding boundary (the
+    lane-output detector's quantised points give such slopes) must round as it always has.
     """
-    lo, hi = min(x), max(x)
-    centre, half = (lo + hi) / 2.0, (hi - lo) / 2.0
-    s0 = s1 = s2 = s3 = s4 = t0 = t1 = t2 = 0.0
-    for xi, yi, wi in zip(x, y, w, strict=True):
-        ww = wi * wi
-        z = (xi - centre) / half
-        wz = ww * z
-        wzz = wz * z
-        s0 += ww
-        s1 += wz
-        s2 += wzz
-        s3 += wzz * z
-        s4 += wzz * z * z
-        t0 += ww * yi
-        t1 += wz * yi
-        t2 += wzz * yi
-    if deg == 1:
-        det = s0 * s2 - s1 * s1
-        a0, a1, a2 = (t0 * s2 - s1 * t1) / det, (s0 * t1 - s1 * t0) / det, 0.0
-    else:
-        a0, a1, a2 = _solve3([[s0, s1, s2], [s1, s2, s3], [s2, s3, s4]], [t0, t1, t2])
-    # p(x) = a0 + a1 z + a2 z^2 with z = (x - centre) / half
-    k1, k2 = a1 / half, a2 / (half * half)
-    return a0 - k1 * centre + k2 * centre * centre, k1 - 2.0 * k2 * centre, k2
+    xa = np.array(x)
+    v = np.empty((deg + 1, xa.size))
+    v[0] = 1.0
+    v[1] = xa
+    if deg == 2:
+        v[2] = v[1] * xa
+    wa = np.array(w)
+    lhs = v * wa
+    rhs = np.array(y) * wa
+    scl = np.sqrt(np.square(lhs).sum(1))
+    scl[scl == 0] = 1
+    c = np.linalg.lstsq(lhs.T / scl, rhs, xa.size * _EPS)[0] / scl
+    return float(c[0]), float(c[1]), float(c[2]) if deg == 2 else 0.0
 
 
 def fit_marking(

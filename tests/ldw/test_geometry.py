@@ -84,9 +84,9 @@ def test_lane_position_rejects_swapped_markings() -> None:
         lane_position(-1.8, 1.8, 0.0, TRACK)
 
 
-# ---------------------------------------------------------------- the float fit against numpy
-# fit_marking back-projects and fits point by point in plain floats; the oracle is the
-# vectorised camera model and numpy's polyfit (SVD least squares) over the same points.
+# ---------------------------------------------------------------- the float geometry against numpy
+# fit_marking back-projects point by point in plain floats and fits with polyfit's own steps;
+# the oracle is the vectorised camera model and numpy's polyfit over the same points.
 
 
 def _numpy_fit(points: np.ndarray, cam: CameraModel, sigma: np.ndarray | None) -> tuple | None:
@@ -129,7 +129,7 @@ CAMERAS = (
         st.lists(st.one_of(st.floats(0.0, 4.0), st.just(float("nan"))), min_size=25, max_size=25),
     ),
 )
-def test_the_float_fit_is_numpys_polyfit(
+def test_the_fit_is_numpys_polyfit_to_the_last_bit(
     cam: CameraModel,
     c0: float,
     c1: float,
@@ -151,7 +151,5 @@ def test_the_float_fit_is_numpys_polyfit(
         return
     assert got is not None
     assert (got.n_points, got.x_min, got.x_max) == (want[3], want[4], want[5])
-    # both solve the same least squares; they agree far below a CAN signal's resolution
-    assert got.c0 == pytest.approx(want[0], rel=1e-9, abs=1e-9)
-    assert got.c1 == pytest.approx(want[1], rel=1e-9, abs=1e-10)
-    assert got.c2 == pytest.approx(want[2], rel=1e-9, abs=1e-11)
+    # to the last bit: a coefficient on a CAN signal's rounding boundary must round the same
+    assert (got.c0, got.c1, got.c2) == want[:3]
