@@ -1,4 +1,4 @@
-"""CAN frames of the LDW from ldw.dbc: every bit packed by cantools, every CRC by its E2E helpers.
+"""CAN frames of the LDW from ldw.dbc: packed with cantools' layout of it, CRCs cantools' Profile 2.
 
 :class:`LdwCodec` loads the DBC shipped with the package, keeps one E2E Profile 2 counter per
 message (+1 per frame built, as AUTOSAR's E2E_P02Protect does, whether or not the frame then
