@@ -78,12 +78,6 @@ roneld_status_t roneld_config_default(roneld_config_t *cfg, roneld_preset_t pres
     return RONELD_OK;
 }
 
-/* 1 if lo <= v <= hi (false for NaN). */
-static int config_in(float v, float lo, float hi)
-{
-    return v >= lo && v <= hi;
-}
-
 static int config_flag(uint8_t v)
 {
     return v <= 1U;
@@ -95,15 +89,15 @@ roneld_status_t roneld_config_check(const roneld_config_t *cfg)
         return RONELD_ERR_NULL;
     }
     int ok = 1;
-    ok &= config_in(cfg->alpha, FLT_MIN, 1.0f);
-    ok &= config_in(cfg->match_sigma, 0.0f, RONELD_MATCH_SIGMA_MAX);
-    ok &= config_in(cfg->match_width_ratio, FLT_MIN, 1.0f);
-    ok &= config_in(cfg->center_ratio, 0.0f, 1.0f);
-    ok &= config_in(cfg->lane_ratio, 0.0f, 1.0f) && cfg->lane_ratio < 1.0f;
-    ok &= config_in(cfg->weight_floor, FLT_MIN, 1.0f);
-    ok &= config_in(cfg->ego_psi, 1.0f, RONELD_EGO_PSI_MAX);
-    ok &= config_in(cfg->search_limit_ratio, FLT_MIN, 1.0f);
-    ok &= config_in(cfg->merge_gate, 0.0f, RONELD_MATCH_SIGMA_MAX);
+    ok &= roneld_in_range_f32(cfg->alpha, FLT_MIN, 1.0f);
+    ok &= roneld_in_range_f32(cfg->match_sigma, 0.0f, RONELD_MATCH_SIGMA_MAX);
+    ok &= roneld_in_range_f32(cfg->match_width_ratio, FLT_MIN, 1.0f);
+    ok &= roneld_in_range_f32(cfg->center_ratio, 0.0f, 1.0f);
+    ok &= roneld_in_range_f32(cfg->lane_ratio, 0.0f, 1.0f) && cfg->lane_ratio < 1.0f;
+    ok &= roneld_in_range_f32(cfg->weight_floor, FLT_MIN, 1.0f);
+    ok &= roneld_in_range_f32(cfg->ego_psi, 1.0f, RONELD_EGO_PSI_MAX);
+    ok &= roneld_in_range_f32(cfg->search_limit_ratio, FLT_MIN, 1.0f);
+    ok &= roneld_in_range_f32(cfg->merge_gate, 0.0f, RONELD_MATCH_SIGMA_MAX);
     ok &= cfg->weighting == (uint8_t)RONELD_WEIGHTING_EWMA ||
           cfg->weighting == (uint8_t)RONELD_WEIGHTING_LINEAR;
     ok &= config_flag(cfg->use_variance) && config_flag(cfg->use_subpixel);

@@ -128,6 +128,11 @@ float roneld_rms_f32(const float *v, uint32_t n);
  * of at most RONELD_MAX_POINTS values. */
 float roneld_median_f32(const float *v, uint32_t n);
 
+/* 1 if lo <= v <= hi, 0 otherwise and for NaN: the range check of the
+ * config's float fields and the lanes-in points (one function, not one inlined
+ * comparison pair per field: code size). */
+int roneld_in_range_f32(float v, float lo, float hi);
+
 /* What the pass over all maps (spec 2.1) found, for the extraction. */
 typedef struct roneld_scan_s {
     float threshold;       /* T normalised to [0, 1] */
@@ -261,5 +266,12 @@ void roneld_output_all_lanes(const roneld_tracker_t *tracker, float height, floa
 /* The state check of every entry point (initialised, config in range).
  * Returns RONELD_OK, RONELD_ERR_NULL or RONELD_ERR_STATE. */
 roneld_status_t roneld_tracker_check_state(const roneld_tracker_t *tracker);
+
+/* The rest of a frame of either entry, after its clip geometry, frame count
+ * and detections (tracker->dets) are set: 2.6 - 2.12 into `result`, and its
+ * counters (threshold, n_points[0 .. RONELD_MAX_MAPS-1], side_points as for
+ * roneld_output_lanes). */
+void roneld_tracker_finish(roneld_tracker_t *tracker, const uint8_t *side_points,
+                           const uint8_t *n_points, float threshold, roneld_result_t *result);
 
 #endif /* RONELD_INTERNAL_H */

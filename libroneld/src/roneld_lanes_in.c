@@ -29,7 +29,8 @@ static roneld_status_t lanes_in_check_lane(const roneld_lane_in_t *lane, float w
         float x = lane->xy[at];
         float y = lane->xy[at + 1U];
         /* the comparisons are false for NaN, so NaN fails them */
-        if (!(x >= 0.0f) || !(x <= width - 1.0f) || !(y >= 0.0f) || !(y <= height - 1.0f)) {
+        if (!roneld_in_range_f32(x, 0.0f, width - 1.0f) ||
+            !roneld_in_range_f32(y, 0.0f, height - 1.0f)) {
             return RONELD_ERR_ARG;
         }
         if (!(y > prev_y)) {
@@ -244,22 +245,7 @@ roneld_status_t roneld_process_lanes(roneld_tracker_t *tracker, const roneld_lan
     }
     uint8_t side_points[2] = {0U, 0U};
     lanes_in_ego_weights(t, lanes, det_lane, h, w, side_points);
-    roneld_match_detections(t, h, w); /* 2.6 */
-    roneld_cache_update(t);           /* 2.7 - 2.9 */
-    int left;
-    int right;
-    roneld_select_ego(t, h, w, &left, &right);                   /* 2.10, 2.11 */
-    roneld_output_lanes(t, h, left, right, side_points, result); /* 2.12 */
-    roneld_output_all_lanes(t, h, w, left, right, result);
-
-    result->frame = t->frame;
-    result->threshold = 0.0f; /* no maps, no threshold */
-    result->curve_mode = t->curve_mode;
-    result->n_detected = t->n_dets;
-    result->n_tracked = t->n_tracks;
-    result->reserved_ = 0U;
-    for (uint32_t k = 0U; k < RONELD_MAX_MAPS; ++k) {
-        result->n_points[k] = n_points[k];
-    }
+    /* 2.6 - 2.12 as for maps; no maps, no threshold */
+    roneld_tracker_finish(t, side_points, n_points, 0.0f, result);
     return RONELD_OK;
 }

@@ -11,6 +11,8 @@
  * reported lane (one marking, one lane); at most RONELD_MAX_OUTPUT_LANES,
  * the heaviest first.
  */
+#include <string.h>
+
 #include "roneld_internal.h"
 
 /* A reported lane before it is written: cache slot and bottom-row x. */
@@ -85,21 +87,20 @@ static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float 
                                  int right, const roneld_result_t *result, lanes_out_pick_t *picks)
 {
     uint32_t n = 0U;
-    if (left >= 0 && result->lanes[RONELD_SIDE_LEFT].present) {
-        picks[n].slot_index = left;
-        picks[n].side = -1;
-        picks[n].x_bottom = lanes_out_x_bottom(&t->tracks[left], height);
-        ++n;
+    const int ego[2] = {left, right}; /* [RONELD_SIDE_LEFT], [RONELD_SIDE_RIGHT] */
+    float lim[2];                     /* the ego lanes' bottom x, or the centre line */
+    for (uint32_t s = 0U; s < 2U; ++s) {
+        lim[s] = t->cfg.center_ratio * width;
+        if (ego[s] >= 0) {
+            lim[s] = lanes_out_x_bottom(&t->tracks[ego[s]], height);
+            if (result->lanes[s].present) {
+                picks[n].slot_index = ego[s];
+                picks[n].side = s == RONELD_SIDE_LEFT ? -1 : 1;
+                picks[n].x_bottom = lim[s];
+                ++n;
+            }
+        }
     }
-    if (right >= 0 && result->lanes[RONELD_SIDE_RIGHT].present) {
-        picks[n].slot_index = right;
-        picks[n].side = 1;
-        picks[n].x_bottom = lanes_out_x_bottom(&t->tracks[right], height);
-        ++n;
-    }
-    float centre = t->cfg.center_ratio * width;
-    float lim_left = left >= 0 ? lanes_out_x_bottom(&t->tracks[left], height) : centre;
-    float lim_right = right >= 0 ? lanes_out_x_bottom(&t->tracks[right], height) : centre;
     float min_weight = RONELD_REPORT_WEIGHT_SHARE * lanes_out_ref_weight(t, left, right);
     uint8_t taken[RONELD_MAX_TRACKS] = {0};
     while (n < RONELD_MAX_OUTPUT_LANES) {
@@ -109,7 +110,7 @@ static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float 
         }
         taken[best] = 1U;
         float xb = lanes_out_x_bottom(&t->tracks[best], height);
-        if (!(xb < lim_left) && !(xb > lim_right)) {
+        if (!(xb < lim[RONELD_SIDE_LEFT]) && !(xb > lim[RONELD_SIDE_RIGHT])) {
             continue; /* between the ego lanes (or an ego lane and the centre line) */
         }
         if (lanes_out_is_duplicate(t, picks, n, (uint32_t)best, height, width)) {
@@ -174,12 +175,7 @@ void roneld_output_all_lanes(const roneld_tracker_t *t, float height, float widt
         }
         lane->slot = slot[i];
     }
-    for (uint32_t i = n; i < RONELD_MAX_OUTPUT_LANES; ++i) {
-        unsigned char *raw = (unsigned char *)&result->all_lanes[i];
-        for (size_t k = 0U; k < sizeof(result->all_lanes[i]); ++k) {
-            raw[k] = 0U;
-        }
-    }
+    (void)memset(&result->all_lanes[n], 0, (RONELD_MAX_OUTPUT_LANES - n) * sizeof(roneld_lane_t));
     result->lanes[RONELD_SIDE_LEFT].slot = result->lanes[RONELD_SIDE_LEFT].present ? -1 : 0;
     result->lanes[RONELD_SIDE_RIGHT].slot = result->lanes[RONELD_SIDE_RIGHT].present ? 1 : 0;
     result->n_lanes = (uint8_t)n;

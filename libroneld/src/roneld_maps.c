@@ -35,7 +35,8 @@ roneld_status_t roneld_maps_chw(roneld_maps_t *maps, roneld_dtype_t dtype, const
 roneld_status_t roneld_maps_hwc(roneld_maps_t *maps, roneld_dtype_t dtype, const void *data,
                                 uint32_t count, uint32_t height, uint32_t width)
 {
-    roneld_status_t st = maps_fill(maps, dtype, data, count, height, width);
+    /* the CHW descriptor with the strides of HWC (one fill in the code) */
+    roneld_status_t st = roneld_maps_chw(maps, dtype, data, count, height, width);
     if (st == RONELD_OK) {
         maps->map_stride = 1U;
         maps->row_stride = (size_t)width * (size_t)count;

@@ -1,8 +1,8 @@
 /*
  * roneld_math.c - the library's small numerical helpers: sin and cos in
  * single precision (for the Hesse form, spec 2.4), the root mean square (lane
- * sigma and confidence, spec 2.5 and 2.7) and the median (the sigma floor of
- * the sigma-weighted fit, spec 2.5).
+ * sigma and confidence, spec 2.5 and 2.7), the median (the sigma floor of
+ * the sigma-weighted fit, spec 2.5) and the range check of float fields.
  */
 #include "roneld_internal.h"
 
@@ -94,4 +94,9 @@ float roneld_median_f32(const float *v, uint32_t n)
         return tmp[n / 2U];
     }
     return 0.5f * (tmp[n / 2U - 1U] + tmp[n / 2U]);
+}
+
+int roneld_in_range_f32(float v, float lo, float hi)
+{
+    return v >= lo && v <= hi;
 }

@@ -1,8 +1,8 @@
 /*
  * roneld_tracker.c - the tracker's entry points: init, reset, process (one
- * frame through spec 2.1 -> 2.12, in that order) and read access to the
- * lane cache. All checks that can fail happen before any state changes, so
- * an error leaves the tracker and the result as they were.
+ * frame through spec 2.1 -> 2.12, in that order; 2.6 -> 2.12 are shared with
+ * the lanes-in entry) and read access to the lane cache. All checks that can fail happen before any
+ * state changes, so an error leaves the tracker and the result as they were.
  */
 #include <string.h>
 
@@ -60,10 +60,19 @@ static void tracker_detect(roneld_tracker_t *t, const roneld_maps_t *maps,
     }
 }
 
-/* The frame's counters in `result` (its lanes are written by 2.12). */
-static void tracker_summary(const roneld_tracker_t *t, uint32_t count, float threshold,
-                            const uint8_t *n_points, roneld_result_t *result)
+void roneld_tracker_finish(roneld_tracker_t *t, const uint8_t *side_points, const uint8_t *n_points,
+                           float threshold, roneld_result_t *result)
 {
+    float h = (float)t->height;
+    float w = (float)t->width;
+    roneld_match_detections(t, h, w); /* 2.6 */
+    roneld_cache_update(t);           /* 2.7 - 2.9 */
+    int left;
+    int right;
+    roneld_select_ego(t, h, w, &left, &right);                   /* 2.10, 2.11 */
+    roneld_output_lanes(t, h, left, right, side_points, result); /* 2.12 */
+    roneld_output_all_lanes(t, h, w, left, right, result);
+    /* the frame's counters */
     result->frame = t->frame;
     result->threshold = threshold;
     result->curve_mode = t->curve_mode;
@@ -71,7 +80,7 @@ static void tracker_summary(const roneld_tracker_t *t, uint32_t count, float thr
     result->n_tracked = t->n_tracks;
     result->reserved_ = 0U;
     for (uint32_t k = 0U; k < RONELD_MAX_MAPS; ++k) {
-        result->n_points[k] = k < count ? n_points[k] : 0U;
+        result->n_points[k] = n_points[k];
     }
 }
 
@@ -128,23 +137,13 @@ roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *m
         return st;
     }
     /* nothing can fail from here on */
-    roneld_tracker_t *t = tracker;
-    t->width = (uint16_t)maps->width;
-    t->height = (uint16_t)maps->height;
-    t->frame += 1U;
-    float height = (float)maps->height;
-    float width = (float)maps->width;
+    tracker->width = (uint16_t)maps->width;
+    tracker->height = (uint16_t)maps->height;
+    tracker->frame += 1U;
     uint8_t n_points[RONELD_MAX_MAPS] = {0};
     uint8_t side_points[2] = {RONELD_SIDE_POINTS_UNKNOWN, RONELD_SIDE_POINTS_UNKNOWN};
-    tracker_detect(t, maps, &scan, n_points, side_points); /* 2.2 - 2.5 */
-    roneld_match_detections(t, height, width);             /* 2.6 */
-    roneld_cache_update(t);                                /* 2.7 - 2.9 */
-    int left;
-    int right;
-    roneld_select_ego(t, height, width, &left, &right);               /* 2.10, 2.11 */
-    roneld_output_lanes(t, height, left, right, side_points, result); /* 2.12 */
-    roneld_output_all_lanes(t, height, width, left, right, result);
-    tracker_summary(t, maps->count, scan.threshold, n_points, result);
+    tracker_detect(tracker, maps, &scan, n_points, side_points);                   /* 2.2 - 2.5 */
+    roneld_tracker_finish(tracker, side_points, n_points, scan.threshold, result); /* 2.6-2.12 */
     return RONELD_OK;
 }
 
