@@ -7,7 +7,8 @@
  * layout (CHW, HWC, padded custom strides, zero strides, a buffer one element
  * too short), the preset and config knobs, the float encoding (value / 255,
  * raw bit patterns, injected NaN / infinity / out-of-range values) and the
- * number of frames; the rest is map content, tiled over the buffer. The
+ * number of frames, and the map-to-image fields (identity, scaled, extreme, or
+ * invalid in the first frame); the rest is map content, tiled over the buffer. The
  * buffer is allocated with exactly `length` elements so that AddressSanitizer
  * sees any read outside it.
  *
@@ -190,6 +191,41 @@ static void fuzz_config(const uint8_t *h, roneld_config_t *cfg)
     }
 }
 
+/* The map-to-image fields of frame `f` from the top bits of header byte 8: mostly
+ * the identity (0, as roneld_maps_chw); choice 4 a bad field in the first frame,
+ * picked by header byte 7, which must give RONELD_ERR_ARG and leave everything
+ * unchanged, then the identity; 5..7 a downsampled, an anisotropic and an
+ * extreme transform (the seeds with byte 8 at 0xFF take the extreme one). */
+static void fuzz_map_to_image(const uint8_t *h, uint32_t f, roneld_maps_t *m)
+{
+    static const float good[3][4] = {
+        {2.0f, 2.0f, 0.5f, 0.5f},
+        {8.0f, 4.0f, 3.5f, -100.0f},
+        {RONELD_MAP_SCALE_MAX, RONELD_MAP_SCALE_MIN, -RONELD_MAP_OFFSET_MAX, RONELD_MAP_OFFSET_MAX},
+    };
+    /* a field index and its value: -0 is a valid scale (means 1), the others are not */
+    static const float bad[8] = {-1.0f,
+                                 NAN,
+                                 INFINITY,
+                                 2.0f * RONELD_MAP_SCALE_MAX,
+                                 0.5f * RONELD_MAP_SCALE_MIN,
+                                 -0.0f,
+                                 2.0f * RONELD_MAP_OFFSET_MAX,
+                                 -INFINITY};
+    const uint32_t choice = (uint32_t)h[8] >> 5;
+    float v[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    if (choice >= 5U) {
+        memcpy(v, good[choice - 5U], sizeof(v));
+    } else if (choice == 4U && f == 0U) {
+        const uint32_t b = (uint32_t)h[7] >> 5;
+        v[b < 5U ? (b & 1U) : 2U + (b & 1U)] = bad[b];
+    }
+    m->scale_x = v[0];
+    m->scale_y = v[1];
+    m->offset_x = v[2];
+    m->offset_y = v[3];
+}
+
 /* Fill the buffer for frame `f`: bytes, or floats by the encoding of header byte 15. */
 /* Copy `count` elements of `elem` bytes from the cyclic sequence `tile` (tile_len elements),
  * starting at element `start`, with memcpy: a loop per element would be instrumented by
@@ -239,8 +275,31 @@ static void fuzz_fill(const fuzz_input_t *in, void *buf, size_t length, roneld_d
     }
 }
 
+/* The rows of a lane's frame: its points lie on map rows [-0.5, H - 0.5] through
+ * the map-to-image fields (identity for map-pixel lanes), its bottom row is
+ * that of map row H - 1, and RONELD_POLYLINE_MAX takes scale_y * H + 1 rows
+ * (roneld.h: the 1 covers the rounding of an offset). */
+typedef struct fuzz_rows_s {
+    float y_lo;
+    float y_hi;
+    float y_bottom;
+    float rows;
+} fuzz_rows_t;
+
+static fuzz_rows_t fuzz_rows(uint32_t height, float scale_y, float offset_y)
+{
+    const float sy = (scale_y == 0.0f) ? 1.0f : scale_y;
+    const int image = scale_y != 0.0f || offset_y != 0.0f;
+    fuzz_rows_t r;
+    r.y_lo = sy * -0.5f + offset_y;
+    r.y_hi = sy * ((float)height - 0.5f) + offset_y;
+    r.y_bottom = sy * ((float)height - 1.0f) + offset_y;
+    r.rows = sy * (float)height + (image ? 1.0f : 0.0f);
+    return r;
+}
+
 /* `tracked`: the lane comes from the tracker (track id set), not from roneld_lane_build. */
-static void fuzz_check_lane(const roneld_lane_t *l, uint32_t k, uint32_t height, float step,
+static void fuzz_check_lane(const roneld_lane_t *l, uint32_t k, const fuzz_rows_t *rows, float step,
                             int tracked)
 {
     FUZZ_CHECK(l->present <= 1U);
@@ -265,11 +324,11 @@ static void fuzz_check_lane(const roneld_lane_t *l, uint32_t k, uint32_t height,
         const roneld_point_t *p = &l->points[i];
         FUZZ_CHECK(fuzz_finite(p->x) && fuzz_finite(p->y) && fuzz_finite(p->sigma));
         FUZZ_CHECK(p->confidence >= 0.0f && p->confidence <= 1.0f);
-        FUZZ_CHECK(p->y >= -0.5f && p->y <= (float)height - 0.5f);
+        FUZZ_CHECK(p->y >= rows->y_lo && p->y <= rows->y_hi);
     }
     /* the polyline fits in the documented capacity */
     float used_step = (step == 0.0f) ? RONELD_POLYLINE_ROW_STEP : step;
-    size_t cap = RONELD_POLYLINE_MAX(height, used_step);
+    size_t cap = RONELD_POLYLINE_MAX(rows->rows, used_step);
     float *xy = malloc(2U * cap * sizeof(float));
     FUZZ_CHECK(xy != NULL);
     size_t n = 0U;
@@ -290,7 +349,7 @@ static void fuzz_check_lane(const roneld_lane_t *l, uint32_t k, uint32_t height,
 
 /* all_lanes: checked lanes, left to right, slots ..., -2, -1, +1, +2, ...,
  * the ego lanes among them unchanged. */
-static void fuzz_check_all_lanes(const roneld_result_t *res, uint32_t k, uint32_t height,
+static void fuzz_check_all_lanes(const roneld_result_t *res, uint32_t k, const fuzz_rows_t *rows,
                                  float step)
 {
     FUZZ_CHECK(res->n_lanes <= RONELD_MAX_OUTPUT_LANES);
@@ -300,9 +359,12 @@ static void fuzz_check_all_lanes(const roneld_result_t *res, uint32_t k, uint32_
     for (uint32_t i = 0U; i < res->n_lanes; i++) {
         const roneld_lane_t *l = &res->all_lanes[i];
         FUZZ_CHECK(l->present == 1U);
-        fuzz_check_lane(l, k, height, step, 1);
-        float xb = l->a * ((float)height - 1.0f) + l->b;
-        FUZZ_CHECK(xb >= prev_x);
+        fuzz_check_lane(l, k, rows, step, 1);
+        /* left to right at the bottom row (ordered in map pixels: lanes moved to
+         * image pixels may swap by rounding where two cross that row at one x) */
+        float xb = l->a * rows->y_bottom + l->b;
+        float tol = 1e-5f * (fabsf(l->a * rows->y_bottom) + fabsf(l->b) + 1.0f);
+        FUZZ_CHECK(xb >= prev_x - tol);
         prev_x = xb;
         FUZZ_CHECK(l->slot != 0);
         FUZZ_CHECK(prev_slot == -1000 || l->slot == prev_slot + 1 ||
@@ -329,21 +391,23 @@ static void fuzz_check_all_lanes(const roneld_result_t *res, uint32_t k, uint32_
 }
 
 static void fuzz_check_result(const roneld_tracker_t *t, const roneld_result_t *res,
-                              const roneld_config_t *cfg, uint32_t k, uint32_t height, float step)
+                              const roneld_config_t *cfg, uint32_t k, const fuzz_rows_t *rows,
+                              uint32_t height, float step)
 {
     FUZZ_CHECK(res->curve_mode <= 1U);
     FUZZ_CHECK(res->n_detected <= k);
     FUZZ_CHECK(res->n_tracked <= cfg->cache_capacity);
     FUZZ_CHECK(fuzz_finite(res->threshold) && res->threshold >= 0.0f && res->threshold <= 1.0f);
-    fuzz_check_lane(&res->lanes[RONELD_SIDE_LEFT], k, height, step, 1);
-    fuzz_check_lane(&res->lanes[RONELD_SIDE_RIGHT], k, height, step, 1);
-    fuzz_check_all_lanes(res, k, height, step);
+    fuzz_check_lane(&res->lanes[RONELD_SIDE_LEFT], k, rows, step, 1);
+    fuzz_check_lane(&res->lanes[RONELD_SIDE_RIGHT], k, rows, step, 1);
+    fuzz_check_all_lanes(res, k, rows, step);
     uint32_t count = roneld_tracker_track_count(t);
     FUZZ_CHECK(count == res->n_tracked);
     roneld_lane_t lane;
+    const fuzz_rows_t map_rows = fuzz_rows(height, 0.0f, 0.0f); /* the cache: map pixels */
     for (uint32_t i = 0U; i < count; i++) {
         FUZZ_CHECK(roneld_tracker_track(t, i, &lane) == RONELD_OK);
-        fuzz_check_lane(&lane, k, height, step, 1);
+        fuzz_check_lane(&lane, k, &map_rows, step, 1);
     }
     FUZZ_CHECK(roneld_tracker_track(t, count, &lane) == RONELD_ERR_ARG);
 }
@@ -449,7 +513,8 @@ static void fuzz_lanes(const fuzz_input_t *in)
             ok_frames++;
             FUZZ_CHECK(res.frame == ok_frames);
             FUZZ_CHECK(res.n_detected <= n);
-            fuzz_check_result(&tracker, &res, &cfg, n > 0U ? n : 1U, height, step);
+            const fuzz_rows_t rows = fuzz_rows(height, 0.0f, 0.0f);
+            fuzz_check_result(&tracker, &res, &cfg, n > 0U ? n : 1U, &rows, height, step);
             for (uint32_t i = 0U; i < res.n_lanes; i++) {
                 FUZZ_CHECK(res.all_lanes[i].map_index < n);
             }
@@ -506,6 +571,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     uint32_t last_ok = 0U;
     for (uint32_t f = 0U; f < frames; f++) {
         fuzz_fill(&in, buf, maps.length, dtype, f);
+        fuzz_map_to_image(h, f, &maps);
         memcpy(&tracker_copy, &tracker, sizeof(tracker));
         memcpy(&res_copy, &res, sizeof(res));
         st = roneld_process(&tracker, &maps, &res);
@@ -522,13 +588,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         last_ok = f;
         FUZZ_CHECK(res.frame == ok_frames);
         FUZZ_CHECK(roneld_maps_check(&maps) == RONELD_OK);
-        fuzz_check_result(&tracker, &res, &cfg, k, height, step);
+        const fuzz_rows_t rows = fuzz_rows(height, maps.scale_y, maps.offset_y);
+        fuzz_check_result(&tracker, &res, &cfg, k, &rows, height, step);
     }
     /* a reset forgets the lanes, keeps the config; the next frame counts from 1 */
     FUZZ_CHECK(roneld_reset(&tracker) == RONELD_OK);
     FUZZ_CHECK(roneld_tracker_track_count(&tracker) == 0U);
     if (ok_frames > 0U) {
         fuzz_fill(&in, buf, maps.length, dtype, last_ok); /* a frame it accepted */
+        fuzz_map_to_image(h, last_ok, &maps);
         FUZZ_CHECK(roneld_process(&tracker, &maps, &res) == RONELD_OK);
         FUZZ_CHECK(res.frame == 1U);
         /* the stage functions accept what roneld_process accepted */
@@ -541,7 +609,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         roneld_lane_t lane;
         roneld_work_t work;
         FUZZ_CHECK(roneld_lane_build(&maps, k - 1U, thr_raw, &cfg, &work, &lane) == RONELD_OK);
-        fuzz_check_lane(&lane, k, height, step, 0);
+        const fuzz_rows_t map_rows = fuzz_rows(height, 0.0f, 0.0f); /* stages: map pixels */
+        fuzz_check_lane(&lane, k, &map_rows, step, 0);
     }
     free(buf);
     return 0;

@@ -23,14 +23,18 @@ cdef inline double _now() noexcept nogil:
     return ts.tv_sec + 1e-9 * ts.tv_nsec
 
 
-def time_core(_TrackerCore tracker, maps, str layout="chw", int repeats=1):
+def time_core(_TrackerCore tracker, maps, str layout="chw", int repeats=1, *, scale=None,
+              offset=None):
     """Benchmark helper: seconds per roneld_process call on `maps`, timed in C.
 
     Calls the C core `repeats` times on the same frame (the tracker keeps
     tracking it) and returns a float64 array of the wall time of each call,
-    without any Python in the timed region.
+    without any Python in the timed region. ``scale`` and ``offset`` as for
+    Tracker.update (the lanes moved to image pixels inside the timed call).
     """
     cdef _Maps mp = _make_maps(maps, layout)
+    if scale is not None or offset is not None:
+        _map_to_image(&mp.m, scale, offset)
     cdef roneld_result_t res
     cdef double[::1] out = np.empty(max(repeats, 0), dtype=np.float64)
     cdef int i

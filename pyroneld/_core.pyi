@@ -40,6 +40,9 @@ MAX_INPUT_POINTS: int
 MAX_OUTPUT_LANES: int
 MAX_FRAME_SIDE: int
 MAX_POINT_SIGMA: float
+MAP_SCALE_MIN: float
+MAP_SCALE_MAX: float
+MAP_OFFSET_MAX: float
 REPORT_WEIGHT_SHARE: float
 STATUS_CODES: dict[str, int]
 WEIGHT_EVENTS: dict[str, int]
@@ -125,7 +128,14 @@ class Result:
 class _TrackerCore:
     config: TrackerConfig
     def _init(self, config: TrackerConfig) -> None: ...
-    def update(self, maps: npt.ArrayLike, layout: Layout = "chw") -> Result: ...
+    def update(
+        self,
+        maps: npt.ArrayLike,
+        layout: Layout = "chw",
+        *,
+        scale: float | tuple[float, float] | None = None,
+        offset: float | tuple[float, float] | None = None,
+    ) -> Result: ...
     def update_raw(
         self,
         buffer: Any,
@@ -136,6 +146,9 @@ class _TrackerCore:
         map_stride: int,
         row_stride: int,
         col_stride: int,
+        *,
+        scale: float | tuple[float, float] | None = None,
+        offset: float | tuple[float, float] | None = None,
     ) -> Result: ...
     def _update_lanes(
         self,
@@ -189,7 +202,13 @@ def merge_zeta(
 ) -> float: ...
 def stream_max(maps: npt.ArrayLike, layout: Layout = "chw") -> float: ...
 def time_core(
-    tracker: _TrackerCore, maps: npt.ArrayLike, layout: Layout = "chw", repeats: int = 1
+    tracker: _TrackerCore,
+    maps: npt.ArrayLike,
+    layout: Layout = "chw",
+    repeats: int = 1,
+    *,
+    scale: float | tuple[float, float] | None = None,
+    offset: float | tuple[float, float] | None = None,
 ) -> npt.NDArray[np.float64]: ...
 def time_stream(
     maps: npt.ArrayLike, layout: Layout = "chw", repeats: int = 1

@@ -13,6 +13,7 @@ from libc.string cimport memset
 from pyroneld._roneld cimport *
 
 import enum
+import numbers
 
 import numpy as np
 
@@ -36,6 +37,10 @@ MAX_INPUT_POINTS = RONELD_MAX_INPUT_POINTS
 MAX_OUTPUT_LANES = RONELD_MAX_OUTPUT_LANES
 MAX_FRAME_SIDE = RONELD_MAX_FRAME_SIDE
 MAX_POINT_SIGMA = RONELD_MAX_POINT_SIGMA
+#: Range of Tracker.update()'s scale (image px per map px) and of |offset| (image px).
+MAP_SCALE_MIN = RONELD_MAP_SCALE_MIN
+MAP_SCALE_MAX = RONELD_MAP_SCALE_MAX
+MAP_OFFSET_MAX = RONELD_MAP_OFFSET_MAX
 #: Another lane than the ego pair is reported from this share of the ego lane's weight.
 REPORT_WEIGHT_SHARE = RONELD_REPORT_WEIGHT_SHARE
 
@@ -294,6 +299,39 @@ cdef str _maps_context(const roneld_maps_t *m, object arr, str layout, roneld_st
     return f"array shape {arr.shape}, dtype {arr.dtype}, layout {layout!r}"
 
 
+cdef tuple _xy_pair(object v, str name):
+    """A number or an (x, y) pair of numbers as two floats."""
+    seq = isinstance(v, (tuple, list)) or (isinstance(v, np.ndarray) and v.ndim == 1)
+    pair = tuple(v) if seq else (v, v)
+    if len(pair) != 2 or not all(isinstance(p, numbers.Real) for p in pair):
+        raise errors.ArgumentError(
+            f"{name} must be a number or an (x, y) pair of numbers; got {v!r}",
+            Status.ERR_ARG)
+    return float(pair[0]), float(pair[1])
+
+
+cdef int _map_to_image(roneld_maps_t *m, object scale, object offset) except -1:
+    """The maps' map-to-image fields from update()'s scale and offset (None: 1 and 0)."""
+    cdef double sx, sy, ox, oy
+    if scale is not None:
+        sx, sy = _xy_pair(scale, "scale")
+        if not (MAP_SCALE_MIN <= sx <= MAP_SCALE_MAX and MAP_SCALE_MIN <= sy <= MAP_SCALE_MAX):
+            raise errors.ArgumentError(
+                f"scale out of range: image px per map px, x and y each in "
+                f"[{MAP_SCALE_MIN:g}, {MAP_SCALE_MAX:g}] (maps downsampled f times: f); "
+                f"got {scale!r}", Status.ERR_ARG)
+        m.scale_x, m.scale_y = <float>sx, <float>sy
+    if offset is not None:
+        ox, oy = _xy_pair(offset, "offset")
+        if not (-MAP_OFFSET_MAX <= ox <= MAP_OFFSET_MAX and -MAP_OFFSET_MAX <= oy <= MAP_OFFSET_MAX):
+            raise errors.ArgumentError(
+                f"offset out of range: image px of map pixel (0, 0), x and y each in "
+                f"[{-MAP_OFFSET_MAX:g}, {MAP_OFFSET_MAX:g}] (maps downsampled f times by area "
+                f"averaging: (f - 1) / 2); got {offset!r}", Status.ERR_ARG)
+        m.offset_x, m.offset_y = <float>ox, <float>oy
+    return 0
+
+
 cdef _Maps _make_maps(object maps, str layout):
     cdef _Maps mp = _Maps.__new__(_Maps)
     mp.array = _as_maps_array(maps, layout)
@@ -310,7 +348,8 @@ cdef _Maps _make_maps(object maps, str layout):
 cdef class Lane:
     """One lane: its line, drawn extent, points and tracking state (a copy of roneld_lane_t).
 
-    Coordinates are map pixels: x = column, y = row (0 at the top).
+    Coordinates are map pixels: x = column, y = row (0 at the top); image pixels for
+    the lanes of ``Tracker.update(maps, scale=..., offset=...)``.
     """
     cdef roneld_lane_t _l
     cdef object _points
@@ -437,7 +476,7 @@ cdef class Lane:
         return self._l.a * np.asarray(y, dtype=np.float64) + self._l.b
 
     def polyline(self, float row_step=RONELD_POLYLINE_ROW_STEP):
-        """The drawn lane as an (N, 2) float32 array of (x, y) map pixels, bottom to top.
+        """The drawn lane as an (N, 2) float32 array of (x, y) pixels (the lane's), bottom to top.
 
         A straight lane is its line over [top_y, bottom_y]; in curve mode a lane
         with more than 9 points is the monotone cubic (PCHIP) curve through its
@@ -593,7 +632,7 @@ cdef class _TrackerCore:
             self._busy = False
         self.config = config
 
-    def update(self, maps, str layout="chw"):
+    def update(self, maps, str layout="chw", *, scale=None, offset=None):
         """Process one frame of K probability maps; return its Result.
 
         Parameters
@@ -603,8 +642,19 @@ cdef class _TrackerCore:
             uint8 (0..255) or float32 ([0, 1]); any strides (read in place;
             copied only for negative, misaligned or odd strides).
         layout : {"chw", "hwc"}
+        scale, offset : float or (float, float), optional
+            Where the maps lie in the camera image, for maps smaller than it:
+            x_img = scale_x * x + offset_x, y_img = scale_y * y + offset_y (pixel
+            centres). The lanes of the Result are then in image pixels (sigmas
+            times scale_x); the tracking runs in map pixels, and the clip's map
+            size is still what must not change. Maps downsampled f times by area
+            averaging: ``scale=f, offset=(f - 1) / 2``. Defaults 1 and 0 (image
+            = map); scale in [MAP_SCALE_MIN, MAP_SCALE_MAX], |offset| at most
+            MAP_OFFSET_MAX.
         """
         cdef _Maps mp = _make_maps(maps, layout)
+        if scale is not None or offset is not None:
+            _map_to_image(&mp.m, scale, offset)
         cdef Result res = Result.__new__(Result)
         cdef roneld_status_t st
         self._enter("update")
@@ -622,12 +672,14 @@ cdef class _TrackerCore:
         return res
 
     def update_raw(self, buffer, str dtype, uint32_t count, uint32_t height, uint32_t width,
-                   size_t map_stride, size_t row_stride, size_t col_stride):
+                   size_t map_stride, size_t row_stride, size_t col_stride, *, scale=None,
+                   offset=None):
         """Process one frame read in place from any buffer through explicit strides.
 
         Element (k, row, col) is buffer[k*map_stride + row*row_stride + col*col_stride]
         (strides in elements). ``dtype`` is "uint8" or "float32". The whole
-        addressed range must lie inside the buffer (else StrideError).
+        addressed range must lie inside the buffer (else StrideError). ``scale`` and
+        ``offset`` as for :meth:`update`.
         """
         cdef const uint8_t[::1] raw = memoryview(buffer).cast("B")
         cdef roneld_maps_t m
@@ -644,6 +696,8 @@ cdef class _TrackerCore:
         m.length = raw.shape[0] // item
         m.count, m.height, m.width = count, height, width
         m.map_stride, m.row_stride, m.col_stride = map_stride, row_stride, col_stride
+        if scale is not None or offset is not None:
+            _map_to_image(&m, scale, offset)
         cdef Result res = Result.__new__(Result)
         cdef roneld_status_t st
         self._enter("update_raw")

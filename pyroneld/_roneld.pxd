@@ -48,6 +48,14 @@ cdef extern from "roneld.h" nogil:
         size_t map_stride
         size_t row_stride
         size_t col_stride
+        float scale_x
+        float scale_y
+        float offset_x
+        float offset_y
+
+    float RONELD_MAP_SCALE_MIN
+    float RONELD_MAP_SCALE_MAX
+    float RONELD_MAP_OFFSET_MAX
 
     roneld_status_t roneld_maps_chw(roneld_maps_t *maps, roneld_dtype_t dtype, const void *data,
                                     uint32_t count, uint32_t height, uint32_t width)

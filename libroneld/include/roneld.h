@@ -22,7 +22,9 @@
  *     roneld_reset(&tracker);               // before the next clip
  *
  * Conventions: pixel coordinates with the origin at the centre of the top-left
- * map pixel, x to the right (columns), y downwards (rows). Confidences are
+ * map pixel, x to the right (columns), y downwards (rows); the lanes of
+ * roneld_process() in image pixels when the maps descriptor says how the
+ * maps lie in the image (its map-to-image fields). Confidences are
  * normalised to [0, 1] whatever the input type. Every function that can fail
  * returns a roneld_status_t, and its comment lists the codes; on an error
  * nothing that the caller passed in has been changed: not the output structs,
@@ -91,7 +93,21 @@ typedef enum roneld_dtype_e {
  * col_stride = K) are both used without a copy. `length` is the number of
  * elements readable from `data`; every element the strides can address must
  * lie inside it.
+ *
+ * Map to image: networks produce their maps at a fraction of the image size.
+ * The four map-to-image fields say where a map pixel lies in the image,
+ *     x_img = scale_x * x + offset_x,  y_img = scale_y * y + offset_y
+ * (pixel centres, as everywhere), and roneld_process() reports its lanes in
+ * image pixels; the tracking itself runs in map pixels (docs/ALGORITHM.md 1).
+ * A map of an image downsampled f times by area averaging (or by any resize
+ * that keeps pixel centres aligned) has scale f and offset (f - 1) / 2. A
+ * scale of 0 means 1, so a zero-initialised descriptor and roneld_maps_chw()
+ * / roneld_maps_hwc() (which set all four to 0) report map pixels.
  */
+#define RONELD_MAP_SCALE_MIN  (1.0f / 64.0f) /* smallest scale other than 0 */
+#define RONELD_MAP_SCALE_MAX  64.0f          /* largest scale: 64 image px per map px */
+#define RONELD_MAP_OFFSET_MAX 262144.0f      /* largest |offset|, px: 64 x 4096 */
+
 typedef struct roneld_maps_s {
     const void *data;     /* element (0, 0, 0); uint8_t or float, see dtype */
     size_t length;        /* elements readable from data */
@@ -102,11 +118,18 @@ typedef struct roneld_maps_s {
     size_t map_stride;    /* elements between maps */
     size_t row_stride;    /* elements between rows */
     size_t col_stride;    /* elements between columns */
+    float scale_x;        /* image px per map column: 0 (means 1) or RONELD_MAP_SCALE_MIN.. */
+                          /* RONELD_MAP_SCALE_MAX; 0 */
+    float scale_y;        /* image px per map row, as scale_x; 0 */
+    float offset_x;       /* image x of map column 0, px, in [-RONELD_MAP_OFFSET_MAX, */
+                          /* RONELD_MAP_OFFSET_MAX]; 0 */
+    float offset_y;       /* image y of map row 0, px, as offset_x; 0 */
 } roneld_maps_t;
 
 /*
  * Fill `maps` for a contiguous CHW (maps, rows, columns) or HWC (rows,
- * columns, maps) buffer of count*height*width elements. Only fills the
+ * columns, maps) buffer of count*height*width elements, map-to-image fields
+ * 0 (image = map; set them afterwards for smaller maps). Only fills the
  * struct; roneld_process() validates it.
  * Returns RONELD_OK or RONELD_ERR_NULL.
  */
@@ -117,9 +140,11 @@ roneld_status_t roneld_maps_hwc(roneld_maps_t *maps, roneld_dtype_t dtype, const
 
 /*
  * Check a map descriptor without reading the map values: K, H and W within
- * limits, a known dtype, strides that stay inside `length` without overflow.
+ * limits, a known dtype, strides that stay inside `length` without overflow,
+ * map-to-image scales and offsets in their ranges (finite).
  * Returns RONELD_OK, RONELD_ERR_NULL, RONELD_ERR_MAP_COUNT, RONELD_ERR_MAP_SIZE,
- * RONELD_ERR_DTYPE or RONELD_ERR_STRIDE.
+ * RONELD_ERR_DTYPE, RONELD_ERR_STRIDE or RONELD_ERR_ARG (a scale or offset
+ * out of range or not finite).
  */
 roneld_status_t roneld_maps_check(const roneld_maps_t *maps);
 
@@ -343,11 +368,16 @@ roneld_status_t roneld_reset(roneld_tracker_t *tracker);
 /*
  * Process one frame: detect lanes in `maps`, track them, select the ego lanes.
  * `result` receives the ego-left and ego-right lane (each present or not) and
- * the curve mode. Maps must keep one size within a clip.
+ * the curve mode. Maps must keep one size within a clip. Its lanes are in
+ * image pixels by the descriptor's map-to-image fields: points, extent, line
+ * (a, b and the Hesse form of the image line), and the sigmas (lane and
+ * points) times scale_x, as horizontal image px; the cache stays in map
+ * pixels (roneld_tracker_track()).
  * Returns RONELD_OK, RONELD_ERR_NULL, RONELD_ERR_STATE, RONELD_ERR_MAP_COUNT,
- * RONELD_ERR_MAP_SIZE, RONELD_ERR_DTYPE, RONELD_ERR_STRIDE,
- * RONELD_ERR_MAP_VALUE or RONELD_ERR_GEOMETRY. On an error the tracker state
- * and `result` are unchanged (its per-frame scratch may not be).
+ * RONELD_ERR_MAP_SIZE, RONELD_ERR_DTYPE, RONELD_ERR_STRIDE, RONELD_ERR_ARG
+ * (map-to-image field), RONELD_ERR_MAP_VALUE or RONELD_ERR_GEOMETRY. On an
+ * error the tracker state and `result` are unchanged (its per-frame scratch
+ * may not be).
  */
 roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *maps,
                                roneld_result_t *result);
@@ -357,7 +387,8 @@ uint32_t roneld_tracker_track_count(const roneld_tracker_t *tracker);
 
 /*
  * Copy cache entry `index` (0 = oldest) into `lane` (extent = the lane's own
- * points, drawn_as_curve = 0).
+ * points, drawn_as_curve = 0), in map pixels: the cache keeps no
+ * map-to-image transform.
  * Returns RONELD_OK, RONELD_ERR_NULL, RONELD_ERR_STATE or RONELD_ERR_ARG
  * (index >= roneld_tracker_track_count()).
  */
@@ -371,11 +402,13 @@ roneld_status_t roneld_tracker_track(const roneld_tracker_t *tracker, uint32_t i
 /* Default row step of roneld_lane_polyline(): RONELD sampled curves every 5 rows. */
 #define RONELD_POLYLINE_ROW_STEP 5.0f
 
-/* Points that a polyline of `height` rows at `row_step` can need (upper bound). */
+/* Points that a polyline of `height` rows at `row_step` can need (upper bound);
+ * for a lane in image pixels (maps with map-to-image fields) `height` is
+ * scale_y * H + 1 (the 1 covers the rounding of the offset). */
 #define RONELD_POLYLINE_MAX(height, row_step) ((size_t)((float)(height) / (row_step)) + 2U)
 
 /*
- * Sample the drawn lane into `xy` (x0, y0, x1, y1, ...; map pixels) from the
+ * Sample the drawn lane into `xy` (x0, y0, x1, y1, ...; the lane's pixels) from the
  * bottom of its extent upwards: a straight lane is its line over
  * [top_y, bottom_y]; a lane with drawn_as_curve is the monotone cubic
  * (PCHIP) curve through its points between its own top and bottom points.

@@ -129,8 +129,9 @@ float roneld_rms_f32(const float *v, uint32_t n);
 float roneld_median_f32(const float *v, uint32_t n);
 
 /* 1 if lo <= v <= hi, 0 otherwise and for NaN: the range check of the
- * config's float fields and the lanes-in points (one function, not one inlined
- * comparison pair per field: code size). */
+ * config's float fields, the lanes-in points and the maps' map-to-image
+ * offsets (one function, not one inlined comparison pair per field: code
+ * size). */
 int roneld_in_range_f32(float v, float lo, float hi);
 
 /* What the pass over all maps (spec 2.1) found, for the extraction. */
@@ -252,6 +253,10 @@ float roneld_output_horizon_unchecked(const roneld_config_t *cfg, float height);
  * frame, or RONELD_SIDE_POINTS_UNKNOWN, for the lane-absent decision. */
 void roneld_output_lanes(const roneld_tracker_t *tracker, float height, int left, int right,
                          const uint8_t *side_points, roneld_result_t *result);
+
+/* The lanes of `result` (lanes[] and all_lanes[]) from map to image pixels
+ * by the map-to-image fields of `maps` (checked); untouched for the identity. */
+void roneld_output_to_image(const roneld_maps_t *maps, roneld_result_t *result);
 
 /* ---- roneld_lanes_out.c: every tracked lane out ---- */
 

@@ -1,6 +1,7 @@
 /*
  * roneld_maps.c - the input descriptor: filling it for CHW/HWC tensors,
- * checking it (sizes, dtype, strides against the buffer length, overflow),
+ * checking it (sizes, dtype, strides against the buffer length, overflow,
+ * the map-to-image scales and offsets),
  * and bilinear sampling used by the variance walk (spec 2.5).
  */
 #include "roneld_internal.h"
@@ -17,6 +18,10 @@ static roneld_status_t maps_fill(roneld_maps_t *maps, roneld_dtype_t dtype, cons
     maps->height = height;
     maps->width = width;
     maps->length = (size_t)count * (size_t)height * (size_t)width;
+    maps->scale_x = 0.0f; /* image = map */
+    maps->scale_y = 0.0f;
+    maps->offset_x = 0.0f;
+    maps->offset_y = 0.0f;
     return RONELD_OK;
 }
 
@@ -59,6 +64,12 @@ static int maps_add_span(size_t *acc, uint32_t n, size_t stride)
     return 1;
 }
 
+/* 1 if a map-to-image scale is 0 (means 1) or in its range; 0 for NaN too. */
+static int maps_scale_ok(float s)
+{
+    return s == 0.0f || roneld_in_range_f32(s, RONELD_MAP_SCALE_MIN, RONELD_MAP_SCALE_MAX);
+}
+
 roneld_status_t roneld_maps_check(const roneld_maps_t *maps)
 {
     if (maps == NULL) {
@@ -94,6 +105,11 @@ roneld_status_t roneld_maps_check(const roneld_maps_t *maps)
     size_t elem = maps->dtype == RONELD_DTYPE_F32 ? sizeof(float) : 1U;
     if (maps->length > SIZE_MAX / elem) {
         return RONELD_ERR_STRIDE;
+    }
+    if (!maps_scale_ok(maps->scale_x) || !maps_scale_ok(maps->scale_y) ||
+        !roneld_in_range_f32(maps->offset_x, -RONELD_MAP_OFFSET_MAX, RONELD_MAP_OFFSET_MAX) ||
+        !roneld_in_range_f32(maps->offset_y, -RONELD_MAP_OFFSET_MAX, RONELD_MAP_OFFSET_MAX)) {
+        return RONELD_ERR_ARG;
     }
     return RONELD_OK;
 }

@@ -6,7 +6,9 @@
  * a coasting ego lane over an empty side is not drawn), and sampling a
  * lane's drawn polyline for the caller (a straight line, or the monotone
  * cubic PCHIP curve through its points, as scipy.interpolate.PchipInterpolator
- * defines it).
+ * defines it). Last, the reported lanes go from map to image pixels (the
+ * maps descriptor's scale and offset; PCHIP commutes with that transform, so
+ * the polyline of an image lane is the image of the map lane's).
  */
 #include <string.h>
 
@@ -63,6 +65,37 @@ void roneld_output_lanes(const roneld_tracker_t *t, float height, int left, int 
              * drawn past it) */
             lane->top_y = t->cfg.use_own_top ? own_top[s] : top;
             lane->bottom_y = height - 1.0f;
+        }
+    }
+}
+
+void roneld_output_to_image(const roneld_maps_t *maps, roneld_result_t *result)
+{
+    const float sx = maps->scale_x == 0.0f ? 1.0f : maps->scale_x;
+    const float sy = maps->scale_y == 0.0f ? 1.0f : maps->scale_y;
+    const float ox = maps->offset_x;
+    const float oy = maps->offset_y;
+    if (sx == 1.0f && sy == 1.0f && ox == 0.0f && oy == 0.0f) {
+        return; /* image = map: the lanes as the tracker drew them, bit for bit */
+    }
+    const float slope = sx / sy;
+    for (uint32_t i = 0U; i < 2U + RONELD_MAX_OUTPUT_LANES; ++i) {
+        roneld_lane_t *lane = i < 2U ? &result->lanes[i] : &result->all_lanes[i - 2U];
+        if (!lane->present) {
+            continue; /* absent lanes stay all 0 */
+        }
+        /* x = a*y + b in map px is x' = (a sx/sy) y' + sx b + ox - (a sx/sy) oy */
+        lane->a *= slope;
+        lane->b = sx * lane->b + ox - lane->a * oy;
+        roneld_line_to_hesse_f32(lane->a, lane->b, &lane->r, &lane->theta);
+        lane->top_y = sy * lane->top_y + oy;
+        lane->bottom_y = sy * lane->bottom_y + oy;
+        lane->sigma *= sx;
+        for (uint32_t j = 0U; j < lane->n_points; ++j) {
+            roneld_point_t *p = &lane->points[j];
+            p->x = sx * p->x + ox;
+            p->y = sy * p->y + oy;
+            p->sigma *= sx;
         }
     }
 }

@@ -144,6 +144,7 @@ roneld_status_t roneld_process(roneld_tracker_t *tracker, const roneld_maps_t *m
     uint8_t side_points[2] = {RONELD_SIDE_POINTS_UNKNOWN, RONELD_SIDE_POINTS_UNKNOWN};
     tracker_detect(tracker, maps, &scan, n_points, side_points);                   /* 2.2 - 2.5 */
     roneld_tracker_finish(tracker, side_points, n_points, scan.threshold, result); /* 2.6-2.12 */
+    roneld_output_to_image(maps, result); /* map to image pixels */
     return RONELD_OK;
 }
 
