@@ -88,6 +88,7 @@ static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float 
 {
     uint32_t n = 0U;
     const int ego[2] = {left, right}; /* [RONELD_SIDE_LEFT], [RONELD_SIDE_RIGHT] */
+    const int side[2] = {-1, 1};      /* their picks' side */
     float lim[2];                     /* the ego lanes' bottom x, or the centre line */
     for (uint32_t s = 0U; s < 2U; ++s) {
         lim[s] = t->cfg.center_ratio * width;
@@ -95,7 +96,7 @@ static uint32_t lanes_out_choose(const roneld_tracker_t *t, float height, float 
             lim[s] = lanes_out_x_bottom(&t->tracks[ego[s]], height);
             if (result->lanes[s].present) {
                 picks[n].slot_index = ego[s];
-                picks[n].side = s == RONELD_SIDE_LEFT ? -1 : 1;
+                picks[n].side = side[s];
                 picks[n].x_bottom = lim[s];
                 ++n;
             }
