@@ -4,8 +4,8 @@ Hypothesis draws random integer polylines (lane widths 16/30 px at 800 px scaled
 maps used, CULane's 30 px at 1640 x 590, end points on and off the image), random
 assignment matrices (many with ties) and random lanes; each is compared exactly with the
 installed OpenCV or SciPy (300 examples each here; the backends were first held to 5000
-random polylines, 20000 matrices and 1500 lanes, docs/EVALUATION.md). The first frames of the CULane sample are then scored with both
-backends.
+random polylines, 20000 matrices and 1500 lanes, docs/EVALUATION.md). The first frames of
+the CULane sample are then scored with both backends.
 """
 
 from __future__ import annotations
