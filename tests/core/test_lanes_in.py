@@ -290,6 +290,19 @@ def test_hints_and_position_may_disagree_the_hint_decides_the_weight() -> None:
     assert [ln.slot for ln in r.lanes] == [-1, 1]
 
 
+def test_a_hinted_ego_lane_keeps_the_ego_factor_whatever_the_order_of_the_lanes() -> None:
+    """Only the ego slots hinted (a detector that knows its ego pair): unhinted lanes on the
+    same side, one before the hinted lane and one after it nearer the centre line, do not
+    take the factor from it, in either order."""
+    far, ego, near = lane(150.0, -1.6), lane(400.0, -1.2), lane(600.0, -0.9)
+    for lanes, slots in (([far, ego, near], [None, 1, None]), ([near, ego, far], [None, 1, None])):
+        t = pyroneld.Tracker()
+        t.update_lanes(lanes, width=W, height=H, slots=slots)
+        w = {round(ln.x_at(H - 1)): ln.weight / ln.n_points for ln in t.tracks}
+        assert w[400] / w[600] == pytest.approx(math.e**2, rel=1e-5)
+        assert w[150] == pytest.approx(w[600], rel=1e-5)
+
+
 # ---------------------------------------------------------------- every lane out
 
 

@@ -488,8 +488,8 @@ C = [
     Mutant(
         "B10",
         "an ego lane not drawn is still listed among every lane",
-        "if (left >= 0 && result->lanes[RONELD_SIDE_LEFT].present) {",
-        "if (left >= 0) {",
+        "if (result->lanes[s].present) {",
+        "if (1) {",
         tests="robust",
     ),
     Mutant(
@@ -572,15 +572,15 @@ C = [
     Mutant(
         "N07",
         "lanes in: a lane hinted as a far lane competes for the centre-line psi",
-        "        if (slot != RONELD_SLOT_UNKNOWN) {\n            continue;\n        }\n",
-        "",
+        "if (slot != RONELD_SLOT_UNKNOWN || d == 0.0f) {",
+        "if (d == 0.0f) {",
         tests="lanes",
     ),
     Mutant(
         "N08",
-        "lanes in: the centre-line psi given even on a side with a hinted ego lane",
-        "if (!hinted_left && near_left >= 0) {",
-        "if (near_left >= 0) {",
+        "lanes in: the lane nearest the centre line takes psi from a hinted ego lane",
+        "if (!hinted[s] && (ego[s] < 0 || dist < near_d[s])) {",
+        "if (ego[s] < 0 || dist < near_d[s]) {",
         tests="lanes",
     ),
     Mutant(
@@ -630,8 +630,8 @@ C = [
     Mutant(
         "P04",
         "all lanes: lanes between the ego-left lane and the centre line reported",
-        "float lim_left = left >= 0 ? lanes_out_x_bottom(&t->tracks[left], height) : centre;",
-        "float lim_left = centre;",
+        "if (!(xb < lim[RONELD_SIDE_LEFT]) && !(xb > lim[RONELD_SIDE_RIGHT])) {",
+        "if (!(xb < t->cfg.center_ratio * width) && !(xb > lim[RONELD_SIDE_RIGHT])) {",
         tests="lanes",
     ),
     Mutant(
@@ -787,8 +787,8 @@ PY = [
     Mutant(
         "M04",
         "assignment minimises the summed IoU",
-        "linear_sum_assignment(matrix, maximize=True)",
-        "linear_sum_assignment(matrix)",
+        "rows, cols = assign(matrix, maximize=True)",
+        "rows, cols = assign(matrix, maximize=False)",
         file="pyroneld/metrics.py",
         tests="metrics",
     ),
