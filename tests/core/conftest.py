@@ -63,6 +63,26 @@ def ego_pair(h: int = 120, w: int = 320, dtype: type = np.uint8, shift: float = 
     return make_maps([left, right], h=h, w=w, dtype=dtype), left, right
 
 
+def curve_pair(h: int = 120, w: int = 320) -> npt.NDArray[np.uint8]:
+    """Two lanes leaning inwards and bending outwards at the top (both pass the curve test,
+    curve mode after a few frames), over the lower 75 rows of (4, h, w) uint8 maps: 11
+    points each at h = 120."""
+    yy, xx = np.mgrid[0:h, 0:w].astype(np.float64)
+    u = h - 1 - yy
+    maps = np.zeros((4, h, w))
+    for k, sign, x0 in ((1, 1, 120.0), (2, -1, 200.0)):
+        centre = x0 + sign * (0.9 * u - 0.008 * u**2)
+        img = 0.9 * np.exp(-0.5 * ((xx - centre) / 2.0) ** 2)
+        img[: h - 75] = 0.0
+        maps[k] = img
+    return np.round(maps * 255).astype(np.uint8)
+
+
+@pytest.fixture
+def curve_frame() -> Callable[..., npt.NDArray[np.uint8]]:
+    return curve_pair
+
+
 @pytest.fixture
 def maps_of() -> Callable[..., npt.NDArray[np.generic]]:
     return make_maps

@@ -27,19 +27,6 @@ def _frames(ego_frame, n: int = 6) -> list[np.ndarray]:
     return [ego_frame(h=H, w=W, shift=float(i))[0] for i in range(n)]
 
 
-def _curve_frame() -> np.ndarray:
-    """Two lanes bending outwards at the top (curve mode after a few frames)."""
-    yy, xx = np.mgrid[0:H, 0:W].astype(np.float64)
-    u = H - 1 - yy
-    maps = np.zeros((4, H, W))
-    for k, sign, x0 in ((1, 1, 120.0), (2, -1, 200.0)):
-        centre = x0 + sign * (0.9 * u - 0.008 * u**2)
-        img = 0.9 * np.exp(-0.5 * ((xx - centre) / 2.0) ** 2)
-        img[: H - 75] = 0.0
-        maps[k] = img
-    return np.round(maps * 255).astype(np.uint8)
-
-
 def _all_lanes(r: pyroneld.Result) -> list[pyroneld.Lane]:
     return [lane for lane in r.ego_lanes if lane is not None] + list(r.lanes)
 
@@ -107,12 +94,12 @@ def test_lanes_are_the_map_lanes_moved_to_the_image(ego_frame, scale, offset) ->
             _check_moved(m, i, sx, sy, ox, oy)
 
 
-def test_curves_and_polylines_move_with_the_lanes() -> None:
+def test_curves_and_polylines_move_with_the_lanes(curve_frame) -> None:
     # PCHIP commutes with a scale and offset per axis: the image lane's polyline at a
     # row step is the map lane's polyline at row_step / sy, moved
     sx, sy, ox, oy = 4.0, 2.0, 1.5, 0.5
     plain, moved = pyroneld.Tracker(), pyroneld.Tracker()
-    curve = _curve_frame()
+    curve = curve_frame(H, W)
     for _ in range(8):
         rm = plain.update(curve)
         ri = moved.update(curve, scale=(sx, sy), offset=(ox, oy))

@@ -52,28 +52,14 @@ def test_center_ratio_moves_the_dividing_line(maps_of, ridge) -> None:
     assert pyroneld.Tracker(center_ratio=0.4).update(maps).left is None  # 150 > 128
 
 
-def _curve_frame(maps_of, ridge) -> np.ndarray:
-    """Two lanes leaning inwards and bending outwards at the top (both pass the curve
-    test), over the lower 75 rows: 11 points each, fewer than the straight lanes' 17."""
-    yy, xx = np.mgrid[0:H, 0:W].astype(np.float64)
-    u = H - 1 - yy
-    maps = np.zeros((4, H, W))
-    for k, sign, x0 in ((1, 1, 120.0), (2, -1, 200.0)):
-        centre = x0 + sign * (0.9 * u - 0.008 * u**2)
-        img = 0.9 * np.exp(-0.5 * ((xx - centre) / 2.0) ** 2)
-        img[: H - 75] = 0.0
-        maps[k] = img
-    return np.round(maps * 255).astype(np.uint8)
-
-
 def _straight_frame(maps_of, ridge) -> np.ndarray:
     # a = +-1 through integer pixels: exactly collinear points, never a curve
     return maps_of([ridge(1, a=-1.0, b=259.0), ridge(2, a=1.0, b=61.0)], h=H, w=W)
 
 
-def test_curve_mode_turns_on_and_off_with_hysteresis(maps_of, ridge) -> None:
+def test_curve_mode_turns_on_and_off_with_hysteresis(maps_of, ridge, curve_frame) -> None:
     t = pyroneld.Tracker()
-    curve, straight = _curve_frame(maps_of, ridge), _straight_frame(maps_of, ridge)
+    curve, straight = curve_frame(H, W), _straight_frame(maps_of, ridge)
     modes = []
     for frame in range(1, 21):
         r = t.update(curve if frame <= 10 else straight)
@@ -86,9 +72,11 @@ def test_curve_mode_turns_on_and_off_with_hysteresis(maps_of, ridge) -> None:
     assert modes == expected
 
 
-def test_curve_mode_draws_lanes_of_more_than_nine_points_as_curves(maps_of, ridge) -> None:
+def test_curve_mode_draws_lanes_of_more_than_nine_points_as_curves(
+    maps_of, ridge, curve_frame
+) -> None:
     t = pyroneld.Tracker()
-    curve = _curve_frame(maps_of, ridge)
+    curve = curve_frame(H, W)
     for _ in range(8):
         r = t.update(curve)
     assert r.curve_mode
