@@ -355,17 +355,20 @@ static void fuzz_check_all_lanes(const roneld_result_t *res, uint32_t k, const f
     FUZZ_CHECK(res->n_lanes <= RONELD_MAX_OUTPUT_LANES);
     int found[2] = {0, 0};
     float prev_x = -INFINITY;
+    float prev_tol = 0.0f;
     int prev_slot = -1000;
     for (uint32_t i = 0U; i < res->n_lanes; i++) {
         const roneld_lane_t *l = &res->all_lanes[i];
         FUZZ_CHECK(l->present == 1U);
         fuzz_check_lane(l, k, rows, step, 1);
         /* left to right at the bottom row (ordered in map pixels: lanes moved to
-         * image pixels may swap by rounding where two cross that row at one x) */
+         * image pixels may swap by rounding where two cross that row at one x); each
+         * lane's a y + b carries its own rounding, so both lanes' bounds are allowed */
         float xb = l->a * rows->y_bottom + l->b;
         float tol = 1e-5f * (fabsf(l->a * rows->y_bottom) + fabsf(l->b) + 1.0f);
-        FUZZ_CHECK(xb >= prev_x - tol);
+        FUZZ_CHECK(xb >= prev_x - (tol + prev_tol));
         prev_x = xb;
+        prev_tol = tol;
         FUZZ_CHECK(l->slot != 0);
         FUZZ_CHECK(prev_slot == -1000 || l->slot == prev_slot + 1 ||
                    (prev_slot == -1 && l->slot == 1));
