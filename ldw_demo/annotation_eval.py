@@ -129,70 +129,17 @@ def evaluate_annotations(
     if not any(r.annotated for r in records):
         return None
     rates = {side: _true_rates(records, side) for side in ("left", "right")}
-    errors: dict[str, list[float]] = {q: [] for q in QUANTITIES}
-    for k, r in enumerate(records):
-        truth = {
-            "offset": r.truth_offset,
-            "lane_width": r.truth_lane_width,
-            "dlc_left": r.truth_dlc_left,
-            "dlc_right": r.truth_dlc_right,
-            "rate_left": rates["left"][k],
-        }
-        est = {
-            "offset": r.offset,
-            "lane_width": r.lane_width,
-            "dlc_left": r.dlc_left,
-            "dlc_right": r.dlc_right,
-            "rate_left": r.rate_left,
-        }
-        for q in QUANTITIES:
-            e, t = est[q], truth[q]
-            if e is not None and t is not None and _valid(r, q):
-                errors[q].append(e - t)
-    judged = []
-    for w in warnings:
-        k = _cycle_at(records, w.t)
-        r = records[k]
-        dlc_true = getattr(r, f"truth_dlc_{w.side}")
-        verdict, reason = judge_warning(w.side, dlc_true, rates[w.side][k], r.annotated)
-        judged.append(
-            {
-                "side": w.side,
-                "t": w.t,
-                "frame": r.index,
-                "reason": w.reason,
-                "dlc": w.dlc,
-                "rate": w.rate,
-                "tlc": w.tlc,
-                "truth_dlc": dlc_true,
-                "truth_rate": rates[w.side][k],
-                "verdict": verdict,
-                "why": reason,
-            }
-        )
-    empty = [r for r in records if r.annotated and not r.annotated_marking]
-    no_marking = [
-        {
-            "frame": r.index,
-            "t": r.t,
-            "state": r.state,
-            "status_left": r.status_left,
-            "status_right": r.status_right,
-            "quality_left": r.quality_left,
-            "quality_right": r.quality_right,
-            "warning": r.warning_left or r.warning_right,
-            "valid_values_sent": r.quality_left > 0 or r.quality_right > 0,
-        }
-        for r in empty
-    ]
+    judged = [_judge(records, w, rates) for w in warnings]
+    no_marking = _frames_without_marking(records)
     states: dict[str, int] = {}
     for item in no_marking:
         states[str(item["state"])] = states.get(str(item["state"]), 0) + 1
     annotated = [r for r in records if r.annotated]
+    errors = _errors(records, rates["left"])
     return {
         "frames": len(records),
         "frames_annotated": len(annotated),
-        "frames_with_marking": len(annotated) - len(empty),
+        "frames_with_marking": len(annotated) - len(no_marking),
         "errors_m": {q: _stats(errors[q]) for q in QUANTITIES},
         "warnings": judged,
         "verdicts": {
@@ -207,6 +154,77 @@ def evaluate_annotations(
             "frames": no_marking,
         },
     }
+
+
+def _errors(
+    records: Sequence[FrameRecord], rates_left: Sequence[float | None]
+) -> dict[str, list[float]]:
+    """Per quantity, the errors (estimate - truth) of the frames where both are valid."""
+    errors: dict[str, list[float]] = {q: [] for q in QUANTITIES}
+    for k, r in enumerate(records):
+        truth = {
+            "offset": r.truth_offset,
+            "lane_width": r.truth_lane_width,
+            "dlc_left": r.truth_dlc_left,
+            "dlc_right": r.truth_dlc_right,
+            "rate_left": rates_left[k],
+        }
+        est = {
+            "offset": r.offset,
+            "lane_width": r.lane_width,
+            "dlc_left": r.dlc_left,
+            "dlc_right": r.dlc_right,
+            "rate_left": r.rate_left,
+        }
+        for q in QUANTITIES:
+            e, t = est[q], truth[q]
+            if e is not None and t is not None and _valid(r, q):
+                errors[q].append(e - t)
+    return errors
+
+
+def _judge(
+    records: Sequence[FrameRecord],
+    w: WarningRecord,
+    rates: dict[str, list[float | None]],
+) -> dict[str, Any]:
+    """One warning with the truth at its onset cycle and the verdict of :func:`judge_warning`."""
+    k = _cycle_at(records, w.t)
+    r = records[k]
+    dlc_true = getattr(r, f"truth_dlc_{w.side}")
+    verdict, reason = judge_warning(w.side, dlc_true, rates[w.side][k], r.annotated)
+    return {
+        "side": w.side,
+        "t": w.t,
+        "frame": r.index,
+        "reason": w.reason,
+        "dlc": w.dlc,
+        "rate": w.rate,
+        "tlc": w.tlc,
+        "truth_dlc": dlc_true,
+        "truth_rate": rates[w.side][k],
+        "verdict": verdict,
+        "why": reason,
+    }
+
+
+def _frames_without_marking(records: Sequence[FrameRecord]) -> list[dict[str, Any]]:
+    """The annotated frames whose truth has no marking: what the system did on each."""
+    return [
+        {
+            "frame": r.index,
+            "t": r.t,
+            "state": r.state,
+            "status_left": r.status_left,
+            "status_right": r.status_right,
+            "quality_left": r.quality_left,
+            "quality_right": r.quality_right,
+            "warning": r.warning_left or r.warning_right,
+            "valid_values_sent": r.quality_left > 0 or r.quality_right > 0,
+        }
+        for r in records
+        if r.annotated and not r.annotated_marking
+    ]
 
 
 def _cycle_at(records: Sequence[FrameRecord], t: float) -> int:

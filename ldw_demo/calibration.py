@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 
 from ldw_demo.geometry import DEFAULT_MARKING_WIDTH_M, fit_lane
 from ldw_demo.lane_input import LaneInput
-from pyroneld import Tracker, atomic
+from pyroneld import Lane, Tracker, atomic
 from pyroneld.camera import CULANE_FOCAL_PX, CULANE_IMAGE_WIDTH, CameraModel
 from pyroneld.config import Preset
 from pyroneld.vehicle import DEFAULT_TRACK_WIDTH_M
@@ -204,6 +204,36 @@ _MAX_INT = 10**15
 
 def parse_calibration(data: dict[str, Any], path: Path = Path("<calibration>")) -> Calibration:
     """A :class:`Calibration` from the file's parsed content (see the module docstring)."""
+    _check_keys(data, path)
+    camera = _parse_camera(data.get("camera", {}), path)
+    vehicle, road = data.get("vehicle", {}), data.get("road", {})
+    assumptions: list[str] = []
+    if "track_width_m" in vehicle:
+        track = _number(path, "vehicle", "track_width_m", vehicle["track_width_m"])
+    else:
+        track = DEFAULT_TRACK_WIDTH_M
+        assumptions.append(f"track width {track:g} m")
+    marking = _number(
+        path, "road", "marking_width_m", road.get("marking_width_m", DEFAULT_MARKING_WIDTH_M)
+    )
+    lo, hi = TRACK_WIDTH_RANGE_M
+    if not lo <= track <= hi:
+        raise CalibrationError(
+            f"{path}: [vehicle] track_width_m must be {lo:g}-{hi:g} m, got {track}"
+        )
+    lo, hi = MARKING_WIDTH_RANGE_M
+    if not lo <= marking <= hi:
+        raise CalibrationError(
+            f"{path}: [road] marking_width_m must be {lo:g}-{hi:g} m, got {marking}"
+        )
+    return Calibration(
+        camera, track, marking, source=f"file {path}", assumptions=tuple(assumptions)
+    )
+
+
+def _check_keys(data: dict[str, Any], path: Path) -> None:
+    """CalibrationError for an unknown section or key, a section that is not a table, or a
+    [camera] without its required keys."""
     unknown_sections = sorted(set(data) - set(_SECTIONS))
     if unknown_sections:
         raise CalibrationError(
@@ -224,6 +254,10 @@ def parse_calibration(data: dict[str, Any], path: Path = Path("<calibration>")) 
         missing.append("focal_length_px (or fx_px and fy_px)")
     if missing:
         raise CalibrationError(f"{path}: [camera] is missing {', '.join(missing)}")
+
+
+def _parse_camera(cam: dict[str, Any], path: Path) -> CameraModel:
+    """The [camera] table (its keys checked by :func:`_check_keys`) as a CameraModel."""
     pp = cam["principal_point_px"]
     if not isinstance(pp, list) or len(pp) != 2:
         raise CalibrationError(f"{path}: [camera] principal_point_px must be [cx, cy], got {pp!r}")
@@ -252,7 +286,7 @@ def parse_calibration(data: dict[str, Any], path: Path = Path("<calibration>")) 
             f"got {num('mount_height_m')}"
         )
     try:
-        camera = CameraModel(
+        return CameraModel(
             width=int(width),
             height=int(height),
             fx=fx,
@@ -267,29 +301,6 @@ def parse_calibration(data: dict[str, Any], path: Path = Path("<calibration>")) 
         )
     except ValueError as error:
         raise CalibrationError(f"{path}: {error}") from None
-    vehicle, road = data.get("vehicle", {}), data.get("road", {})
-    assumptions: list[str] = []
-    if "track_width_m" in vehicle:
-        track = _number(path, "vehicle", "track_width_m", vehicle["track_width_m"])
-    else:
-        track = DEFAULT_TRACK_WIDTH_M
-        assumptions.append(f"track width {track:g} m")
-    marking = _number(
-        path, "road", "marking_width_m", road.get("marking_width_m", DEFAULT_MARKING_WIDTH_M)
-    )
-    lo, hi = TRACK_WIDTH_RANGE_M
-    if not lo <= track <= hi:
-        raise CalibrationError(
-            f"{path}: [vehicle] track_width_m must be {lo:g}-{hi:g} m, got {track}"
-        )
-    lo, hi = MARKING_WIDTH_RANGE_M
-    if not lo <= marking <= hi:
-        raise CalibrationError(
-            f"{path}: [road] marking_width_m must be {lo:g}-{hi:g} m, got {marking}"
-        )
-    return Calibration(
-        camera, track, marking, source=f"file {path}", assumptions=tuple(assumptions)
-    )
 
 
 def load_calibration(path: str | Path) -> Calibration:
@@ -366,9 +377,49 @@ def auto_calibrate(
     if not lane_width > 0.0:
         raise CalibrationError(f"assumed lane width must be positive, got {lane_width}")
     width, height = image_size
+    vps, pairs, (map_w, map_h) = _seen_ego_pairs(maps, preset)
+    if len(vps) < MIN_CALIBRATION_FRAMES:
+        raise CalibrationError(
+            f"auto-calibration needs at least {MIN_CALIBRATION_FRAMES} frames with both ego "
+            f"lanes detected, found {len(vps)}; give a calibration file with --camera"
+        )
+    sx, sy = width / map_w, height / map_h
+    vp = np.median(np.asarray(vps), axis=0)
+    u_vp, v_vp = float(vp[0] * sx), float(vp[1] * sy)
+    focal = assumed_focal_px(width) if focal_px is None else float(focal_px)
+    assumptions = [f"lane width {lane_width:g} m", "principal point at the image centre"]
+    if focal_px is None:
+        assumptions.append(f"focal length {focal:.0f} px")
+    if track_width == DEFAULT_TRACK_WIDTH_M:
+        assumptions.append(f"track width {track_width:g} m")
+    mount_height = UNIT_HEIGHT_M
+    for _ in range(HEIGHT_ITERATIONS):
+        cam = camera_from_vanishing_point(u_vp, v_vp, width, height, focal, mount_height)
+        mount_height *= lane_width / _median_lane_width(cam.scaled_to(map_w, map_h), pairs)
+    cam = camera_from_vanishing_point(u_vp, v_vp, width, height, focal, mount_height)
+    return Calibration(
+        cam,
+        track_width,
+        marking_width,
+        source="auto",
+        assumptions=tuple(assumptions),
+        details={
+            "vanishing_point_u_px": u_vp,
+            "vanishing_point_v_px": v_vp,
+            "frames_used": float(len(vps)),
+            "assumed_lane_width_m": lane_width,
+        },
+    )
+
+
+def _seen_ego_pairs(
+    maps: Iterable[NDArray[np.generic] | LaneInput], preset: Preset
+) -> tuple[list[tuple[float, float]], list[tuple[Lane, Lane]], tuple[int, int]]:
+    """Track ``maps``; for every frame whose two ego lanes were both seen and meet: their
+    vanishing point (map pixels) and the pair, with the maps' (width, height)."""
     tracker = Tracker(preset=preset)
     vps: list[tuple[float, float]] = []
-    pairs = []
+    pairs: list[tuple[Lane, Lane]] = []
     map_w = map_h = 0
     for frame_maps in maps:
         if isinstance(frame_maps, LaneInput):
@@ -385,49 +436,22 @@ def auto_calibrate(
         except CalibrationError:
             continue
         pairs.append((left, right))
-    if len(vps) < MIN_CALIBRATION_FRAMES:
+    return vps, pairs, (map_w, map_h)
+
+
+def _median_lane_width(map_cam: CameraModel, pairs: Sequence[tuple[Lane, Lane]]) -> float:
+    """The median distance (m) between the two markings of ``pairs`` on the road seen by
+    ``map_cam``; CalibrationError when no pair gives both or the median is not positive."""
+    widths = []
+    for left, right in pairs:
+        fl, fr = fit_lane(left, map_cam), fit_lane(right, map_cam)
+        if fl is not None and fr is not None:
+            widths.append(fl.distance - fr.distance)
+    if not widths:
+        raise CalibrationError("auto-calibration: no frame gave both markings on the road")
+    measured = float(np.median(widths))
+    if not measured > 0.0:
         raise CalibrationError(
-            f"auto-calibration needs at least {MIN_CALIBRATION_FRAMES} frames with both ego "
-            f"lanes detected, found {len(vps)}; give a calibration file with --camera"
+            f"auto-calibration: the lanes cross below the horizon (width {measured:.3f} m)"
         )
-    sx, sy = width / map_w, height / map_h
-    vp = np.median(np.asarray(vps), axis=0)
-    u_vp, v_vp = float(vp[0] * sx), float(vp[1] * sy)
-    focal = assumed_focal_px(width) if focal_px is None else float(focal_px)
-    assumptions = [f"lane width {lane_width:g} m", "principal point at the image centre"]
-    if focal_px is None:
-        assumptions.append(f"focal length {focal:.0f} px")
-    if track_width == DEFAULT_TRACK_WIDTH_M:
-        assumptions.append(f"track width {track_width:g} m")
-    mount_height = UNIT_HEIGHT_M
-    measured = float("nan")
-    for _ in range(HEIGHT_ITERATIONS):
-        cam = camera_from_vanishing_point(u_vp, v_vp, width, height, focal, mount_height)
-        map_cam = cam.scaled_to(map_w, map_h)
-        widths = []
-        for left, right in pairs:
-            fl, fr = fit_lane(left, map_cam), fit_lane(right, map_cam)
-            if fl is not None and fr is not None:
-                widths.append(fl.distance - fr.distance)
-        if not widths:
-            raise CalibrationError("auto-calibration: no frame gave both markings on the road")
-        measured = float(np.median(widths))
-        if not measured > 0.0:
-            raise CalibrationError(
-                f"auto-calibration: the lanes cross below the horizon (width {measured:.3f} m)"
-            )
-        mount_height *= lane_width / measured
-    cam = camera_from_vanishing_point(u_vp, v_vp, width, height, focal, mount_height)
-    return Calibration(
-        cam,
-        track_width,
-        marking_width,
-        source="auto",
-        assumptions=tuple(assumptions),
-        details={
-            "vanishing_point_u_px": u_vp,
-            "vanishing_point_v_px": v_vp,
-            "frames_used": float(len(vps)),
-            "assumed_lane_width_m": lane_width,
-        },
-    )
+    return measured
