@@ -20,8 +20,10 @@ from ldw_demo.codec import LdwCodec
 from ldw_demo.runner import RunResult
 
 FRAMES_PER_CYCLE = 3
-# Stamps are sums of float seconds on the Unix epoch (~1.8e9 s): good to a microsecond.
-STAMP_TOLERANCE_S = 1e-6
+# The candump log writes stamps with six decimals (python-can's CanutilsLogWriter): each is
+# rounded to half a microsecond, so a difference of two is good to a microsecond, and read back
+# as float64 on the Unix epoch (~1.8e9 s) each carries half a spacing (2.4e-7 s) more.
+LOG_RESOLUTION_S = 1e-6
 
 
 class FakeClock:
@@ -57,8 +59,9 @@ def test_log_replays_at_the_dbc_cycle_time(
     assert len(frames) == FRAMES_PER_CYCLE * len(result.records)
     # In the log: the frames of one cycle share a stamp, consecutive cycles one cycle apart.
     stamps = np.array([f.timestamp for f in frames]).reshape(-1, FRAMES_PER_CYCLE)
-    assert np.ptp(stamps, axis=1).max() <= STAMP_TOLERANCE_S
-    np.testing.assert_allclose(np.diff(stamps[:, 0]), cycle_s, atol=STAMP_TOLERANCE_S)
+    tolerance = LOG_RESOLUTION_S + 2.0 * float(np.spacing(stamps.max()))
+    assert np.ptp(stamps, axis=1).max() <= tolerance
+    np.testing.assert_allclose(np.diff(stamps[:, 0]), cycle_s, atol=tolerance)
     # In a replay: MessageSync releases the cycles one cycle time apart.
     fake = FakeClock()
     monkeypatch.setattr(
