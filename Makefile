@@ -64,7 +64,7 @@ check-heap: lib
 
 # ---------------------------------------------------------------- Python
 # .venv holds an editable install of the package with every extra ([test]): the extension is
-# built in place (pyroneld/_core*.so), so `import pyroneld` works from the repository root as
+# built in place (pyroneld/_*.so, one per .pyx), so `import pyroneld` works from the repository root as
 # well as from anywhere else. It is rebuilt only when a file the build reads changes (the
 # stamp); `make dist-check` proves what `pip install` builds from the source release.
 VENV_STAMP := $(VENV)/.roneld-installed
@@ -176,14 +176,16 @@ lint:
 	$(MAKE) --no-print-directory py-checks
 
 # The Python layers' dependency rule (import-linter, pyproject.toml), mypy, and stubtest so that
-# pyroneld/_core.pyi cannot drift from the built extension (docs/ARCHITECTURE.md). The stubtest
-# script (not `python -m`, which would put the source tree first) imports the installed extension.
+# the stubs (pyroneld/_*.pyi) cannot drift from the built extension modules, one per .pyx
+# (docs/ARCHITECTURE.md). The stubtest script (not `python -m`, which would put the source tree
+# first) imports the installed extensions.
+EXT_MODULES := $(sort $(patsubst pyroneld/%.pyx,pyroneld.%,$(PYX_SRCS)))
 py-checks:
 	$(VENV)/bin/lint-imports
 	$(VENV)/bin/mypy pyroneld ldw_demo
-	$(VENV)/bin/stubtest pyroneld._core --allowlist tools/stubtest_allowlist.txt
+	$(VENV)/bin/stubtest $(EXT_MODULES) --allowlist tools/stubtest_allowlist.txt
 
 clean:
-	rm -rf build out pyroneld/_core.c pyroneld/*.so *.egg-info $(VENV_STAMP)
+	rm -rf build out $(PYX_SRCS:.pyx=.c) pyroneld/*.so *.egg-info $(VENV_STAMP)
 
 -include mk/*.mk

@@ -1,8 +1,11 @@
-"""Build of the pyroneld._core extension (metadata lives in pyproject.toml).
+"""Build of pyroneld's extension modules (metadata lives in pyproject.toml).
 
-libroneld's C sources are compiled into a static helper library with the
-library's own C99 flags (setuptools build_clib) and linked into the Cython
-extension, so the Python package runs exactly the code the firmware runs.
+libroneld's C sources are compiled once into a static helper library with the
+library's own C99 flags (setuptools build_clib) and linked into each Cython
+extension, so the Python package runs exactly the code the firmware runs. Each
+module takes from the archive only the objects it calls; libroneld has no static
+mutable data, so the copies in two modules cannot disagree (a tracker struct made
+by _core is processed by _bench's copy of roneld_process).
 """
 
 import platform
@@ -21,12 +24,25 @@ LIB_CFLAGS = ["-std=c99", "-O3", "-fno-math-errno"]
 # (libroneld/src/roneld_internal.h, RONELD_KERNEL): the wheel still runs anywhere.
 LIB_MACROS = [("RONELD_X86_DISPATCH", "1")] if platform.machine() in ("x86_64", "AMD64") else []
 
-extension = Extension(
-    "pyroneld._core",
-    sources=["pyroneld/_core.pyx", "pyroneld/_floor.c"],
-    include_dirs=INCLUDE + ["pyroneld"],
-    extra_compile_args=["-O3"],
-)
+# One extension per module, each a .pyx of pyroneld/ (plus C sources of its own):
+# _header (the header's values), _core (the structs and the tracker), _stages (the pipeline
+# stages), _bench (the timers and the floor pass) and _testhooks (the test suite's hook).
+MODULES = {
+    "_header": [],
+    "_core": [],
+    "_stages": [],
+    "_bench": ["pyroneld/_floor.c"],
+    "_testhooks": [],
+}
+extensions = [
+    Extension(
+        f"pyroneld.{name}",
+        sources=[f"pyroneld/{name}.pyx", *extra],
+        include_dirs=INCLUDE + ["pyroneld"],
+        extra_compile_args=["-O3"],
+    )
+    for name, extra in MODULES.items()
+]
 
 setup(
     libraries=[
@@ -41,7 +57,7 @@ setup(
         )
     ],
     ext_modules=cythonize(
-        [extension],
+        extensions,
         language_level=3,
         compiler_directives={"boundscheck": False, "wraparound": False, "embedsignature": True},
     ),

@@ -1,55 +1,40 @@
-"""Type stubs of the compiled extension pyroneld._core (see _core.pyx)."""
+"""Type stubs of the compiled extension pyroneld._core (see _core.pyx); the header's values
+it re-exports are typed in _header.pyi."""
 
-import enum
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 from typing_extensions import disjoint_base
 
-from pyroneld.config import DType, Layout, TrackerConfig, WeightEvent
-
-MAX_MAPS: int
-MAX_WIDTH: int
-MAX_HEIGHT: int
-MAX_POINTS: int
-MAX_TRACKS: int
-TRACKER_SIZE: int
-PRESET_RONELDV2: int
-PRESET_RONELD: int
-PRESET_ROBUST: int
-POLYLINE_ROW_STEP: float
-POLYLINE_MAX_POINTS: int
-
-class Status(enum.IntEnum):
-    OK = 0
-    ERR_NULL = -1
-    ERR_CONFIG = -2
-    ERR_MAP_COUNT = -3
-    ERR_MAP_SIZE = -4
-    ERR_STRIDE = -5
-    ERR_DTYPE = -6
-    ERR_MAP_VALUE = -7
-    ERR_GEOMETRY = -8
-    ERR_STATE = -9
-    ERR_BUFFER = -10
-    ERR_ARG = -11
-
-MAX_INPUT_LANES: int
-MAX_INPUT_POINTS: int
-MAX_OUTPUT_LANES: int
-MAX_FRAME_SIDE: int
-MAX_POINT_SIGMA: float
-MAP_SCALE_MIN: float
-MAP_SCALE_MAX: float
-MAP_OFFSET_MAX: float
-REPORT_WEIGHT_SHARE: float
-STATUS_CODES: dict[str, int]
-WEIGHT_EVENTS: dict[str, int]
+from pyroneld._header import MAP_OFFSET_MAX as MAP_OFFSET_MAX
+from pyroneld._header import MAP_SCALE_MAX as MAP_SCALE_MAX
+from pyroneld._header import MAP_SCALE_MIN as MAP_SCALE_MIN
+from pyroneld._header import MAX_FRAME_SIDE as MAX_FRAME_SIDE
+from pyroneld._header import MAX_HEIGHT as MAX_HEIGHT
+from pyroneld._header import MAX_INPUT_LANES as MAX_INPUT_LANES
+from pyroneld._header import MAX_INPUT_POINTS as MAX_INPUT_POINTS
+from pyroneld._header import MAX_MAPS as MAX_MAPS
+from pyroneld._header import MAX_OUTPUT_LANES as MAX_OUTPUT_LANES
+from pyroneld._header import MAX_POINT_SIGMA as MAX_POINT_SIGMA
+from pyroneld._header import MAX_POINTS as MAX_POINTS
+from pyroneld._header import MAX_TRACKS as MAX_TRACKS
+from pyroneld._header import MAX_WIDTH as MAX_WIDTH
+from pyroneld._header import POLYLINE_MAX_POINTS as POLYLINE_MAX_POINTS
+from pyroneld._header import POLYLINE_ROW_STEP as POLYLINE_ROW_STEP
+from pyroneld._header import PRESET_ROBUST as PRESET_ROBUST
+from pyroneld._header import PRESET_RONELD as PRESET_RONELD
+from pyroneld._header import PRESET_RONELDV2 as PRESET_RONELDV2
+from pyroneld._header import REPORT_WEIGHT_SHARE as REPORT_WEIGHT_SHARE
+from pyroneld._header import STATUS_CODES as STATUS_CODES
+from pyroneld._header import TRACKER_SIZE as TRACKER_SIZE
+from pyroneld._header import WEIGHT_EVENTS as WEIGHT_EVENTS
+from pyroneld._header import Status as Status
+from pyroneld._header import status_str as status_str
+from pyroneld.config import DType, Layout, TrackerConfig
 
 _F32Array = npt.NDArray[np.float32]
 
-def status_str(status: int) -> str: ...
 def default_config(preset: int) -> dict[str, Any]: ...
 def config_field_errors(settings: dict[str, Any]) -> list[str]: ...
 
@@ -164,53 +149,3 @@ class _TrackerCore:
     def frame(self) -> int: ...
     @property
     def tracks(self) -> list[Lane]: ...
-
-def threshold(maps: npt.ArrayLike, layout: Layout = "chw") -> tuple[float, float]: ...
-def extract_points(
-    maps: npt.ArrayLike, map: int, threshold_raw: float, layout: Layout = "chw", capacity: int = ...
-) -> _F32Array: ...
-def fit_line(x: npt.ArrayLike, y: npt.ArrayLike, w: npt.ArrayLike) -> tuple[float, float]: ...
-def r2(x: npt.ArrayLike, y: npt.ArrayLike) -> float: ...
-def line_to_hesse(a: float, b: float) -> tuple[float, float]: ...
-def hesse_to_line(r: float, theta: float) -> tuple[float, float]: ...
-def point_sigma(
-    maps: npt.ArrayLike,
-    map: int,
-    x: float,
-    y: float,
-    nx: float,
-    ny: float,
-    limit: float,
-    move: bool = True,
-    subpixel: bool = True,
-    rows: bool = False,
-    layout: Layout = "chw",
-) -> tuple[float, float, float, float]: ...
-def lane_build(
-    maps: npt.ArrayLike,
-    map: int,
-    threshold_raw: float,
-    config: TrackerConfig,
-    layout: Layout = "chw",
-) -> Lane | None: ...
-def lane_distance(a1: float, b1: float, a2: float, b2: float, height: float) -> float: ...
-def weight_next(
-    config: TrackerConfig, event: WeightEvent, prev: float, frame_weight: float
-) -> float: ...
-def merge_zeta(
-    frame_weight: float, sigma: float, prev_weight: float, prev_sigma: float
-) -> float: ...
-def stream_max(maps: npt.ArrayLike, layout: Layout = "chw") -> float: ...
-def time_core(
-    tracker: _TrackerCore,
-    maps: npt.ArrayLike,
-    layout: Layout = "chw",
-    repeats: int = 1,
-    *,
-    scale: float | tuple[float, float] | None = None,
-    offset: float | tuple[float, float] | None = None,
-) -> npt.NDArray[np.float64]: ...
-def time_stream(
-    maps: npt.ArrayLike, layout: Layout = "chw", repeats: int = 1
-) -> npt.NDArray[np.float64]: ...
-def _null_pointer_statuses() -> dict[str, int]: ...

@@ -1,90 +1,55 @@
-# _core.pyx - the Cython kernel of pyroneld: a Tracker that owns libroneld's
-# C tracker struct by value, result and lane objects that own copies of the C
-# result structs, the pipeline stages of roneld_stages.h, and the conversion of
-# numpy maps into a strided roneld_maps_t without copying. Validation that
-# needs Python objects lives here only as far as speed requires; messages and
-# exception classes come from pyroneld.errors.
+# _core.pyx - the Cython kernel of pyroneld: a Tracker core that owns libroneld's C tracker
+# struct by value, result and lane objects that own copies of the C result structs, the
+# tracker configuration as a roneld_config_t, and numpy maps as a strided roneld_maps_t
+# read in place. It calls the C functions and nothing else: what a maps argument must be
+# is pyroneld.maps_input's, the words of every error pyroneld.messages', the exception
+# classes pyroneld.errors'. The pipeline stages (_stages), the benchmark timers (_bench)
+# and the test hook (_testhooks) are extension modules of their own that cimport this
+# one's classes and helpers (_core.pxd).
 # cython: language_level=3
 
 from libc.stdint cimport uint8_t, uint32_t
-from libc.float cimport FLT_MAX
 from libc.string cimport memset
 
 from pyroneld._roneld cimport *
 
-import enum
-import numbers
-
 import numpy as np
 
-from pyroneld import errors
-
-MAX_MAPS = RONELD_MAX_MAPS
-MAX_WIDTH = RONELD_MAX_WIDTH
-MAX_HEIGHT = RONELD_MAX_HEIGHT
-MAX_POINTS = RONELD_MAX_POINTS
-MAX_TRACKS = RONELD_MAX_TRACKS
-TRACKER_SIZE = sizeof(roneld_tracker_t)
-PRESET_RONELDV2 = RONELD_PRESET_RONELDV2
-PRESET_RONELD = RONELD_PRESET_RONELD
-PRESET_ROBUST = RONELD_PRESET_ROBUST
-POLYLINE_ROW_STEP = RONELD_POLYLINE_ROW_STEP
-#: Most points Lane.polyline() returns (a row every 1/64 px of the tallest map).
-POLYLINE_MAX_POINTS = 64 * RONELD_MAX_HEIGHT + 3
-
-MAX_INPUT_LANES = RONELD_MAX_INPUT_LANES
-MAX_INPUT_POINTS = RONELD_MAX_INPUT_POINTS
-MAX_OUTPUT_LANES = RONELD_MAX_OUTPUT_LANES
-MAX_FRAME_SIDE = RONELD_MAX_FRAME_SIDE
-MAX_POINT_SIGMA = RONELD_MAX_POINT_SIGMA
-#: Range of Tracker.update()'s scale (image px per map px) and of |offset| (image px).
-MAP_SCALE_MIN = RONELD_MAP_SCALE_MIN
-MAP_SCALE_MAX = RONELD_MAP_SCALE_MAX
-MAP_OFFSET_MAX = RONELD_MAP_OFFSET_MAX
-#: Another lane than the ego pair is reported from this share of the ego lane's weight.
-REPORT_WEIGHT_SHARE = RONELD_REPORT_WEIGHT_SHARE
-
-class Status(enum.IntEnum):
-    """roneld_status_t of libroneld/include/roneld.h: 0 for success, negative for errors.
-
-    The values are the header's own constants, so the two cannot drift.
-    """
-
-    OK = RONELD_OK
-    ERR_NULL = RONELD_ERR_NULL
-    ERR_CONFIG = RONELD_ERR_CONFIG
-    ERR_MAP_COUNT = RONELD_ERR_MAP_COUNT
-    ERR_MAP_SIZE = RONELD_ERR_MAP_SIZE
-    ERR_STRIDE = RONELD_ERR_STRIDE
-    ERR_DTYPE = RONELD_ERR_DTYPE
-    ERR_MAP_VALUE = RONELD_ERR_MAP_VALUE
-    ERR_GEOMETRY = RONELD_ERR_GEOMETRY
-    ERR_STATE = RONELD_ERR_STATE
-    ERR_BUFFER = RONELD_ERR_BUFFER
-    ERR_ARG = RONELD_ERR_ARG
+from pyroneld import maps_input, messages
+# libroneld's header as Python values, re-exported: pyroneld and its tests name them here.
+from pyroneld._header import (
+    MAP_OFFSET_MAX,
+    MAP_SCALE_MAX,
+    MAP_SCALE_MIN,
+    MAX_FRAME_SIDE,
+    MAX_HEIGHT,
+    MAX_INPUT_LANES,
+    MAX_INPUT_POINTS,
+    MAX_MAPS,
+    MAX_OUTPUT_LANES,
+    MAX_POINT_SIGMA,
+    MAX_POINTS,
+    MAX_TRACKS,
+    MAX_WIDTH,
+    POLYLINE_MAX_POINTS,
+    POLYLINE_ROW_STEP,
+    PRESET_RONELD,
+    PRESET_RONELDV2,
+    PRESET_ROBUST,
+    REPORT_WEIGHT_SHARE,
+    STATUS_CODES,
+    TRACKER_SIZE,
+    WEIGHT_EVENTS,
+    Status,
+    status_str,
+)
 
 
-#: {name: value} of :class:`Status` (for code that wants plain ints).
-STATUS_CODES = {member.name: int(member) for member in Status}
-
-WEIGHT_EVENTS = {"new": RONELD_WEIGHT_NEW, "matched": RONELD_WEIGHT_MATCHED,
-                 "unseen": RONELD_WEIGHT_UNSEEN}
-
-_U8 = np.dtype(np.uint8)
-_F32 = np.dtype(np.float32)
-
-
-def status_str(int status):
-    """libroneld's description of a status code."""
-    return roneld_status_str(<roneld_status_t>status).decode("ascii")
-
-
-cdef int _check(roneld_status_t st, str context) except -1:
+cdef int _check(roneld_status_t st, str what, tuple numbers=()) except -1:
     """Raise the exception of a non-OK status, with context for the user."""
     if st == RONELD_OK:
         return 0
-    msg = roneld_status_str(st).decode("ascii")
-    raise errors.error_for(Status(<int>st), f"{msg}: {context}" if context else msg)
+    raise messages.status_error(<int>st, what, numbers)
 
 
 # ---------------------------------------------------------------- configuration
@@ -148,8 +113,7 @@ cdef int _config_from_dict(dict d, roneld_config_t *c) except -1:
     c.use_bias_correction = _u8_field(d["use_bias_correction"])
     ego = tuple(d["ego_maps"])
     if len(ego) != 2:
-        raise errors.ConfigError(f"ego_maps must be a pair (left, right); got {ego!r}",
-                                 Status.ERR_CONFIG)
+        raise messages.error("ego_maps", (ego,))
     c.ego_left_map = _u8_field(ego[0])
     c.ego_right_map = _u8_field(ego[1])
     cap = int(d["cache_capacity"])
@@ -163,14 +127,14 @@ cdef int _u8_count(dict d, str name, str unit) except -1:
     """A count field of 0..255 (its unit named in the error)."""
     v = int(d[name])
     if not 0 <= v <= 255:
-        raise errors.ConfigError(f"{name} must be 0..255 {unit}; got {v}", Status.ERR_CONFIG)
+        raise messages.error("config_count", (name, unit, v))
     return v
 
 
 def default_config(int preset):
     """The C library's defaults of a preset, as a dict of TrackerConfig fields."""
     cdef roneld_config_t c
-    _check(roneld_config_default(&c, <roneld_preset_t>preset), f"preset {preset}")
+    _check(roneld_config_default(&c, <roneld_preset_t>preset), "preset", (preset,))
     return _config_to_dict(&c)
 
 
@@ -200,7 +164,7 @@ def config_field_errors(dict settings):
 
 cdef int _config_from(object config, roneld_config_t *c) except -1:
     _config_from_dict(config.as_dict(), c)
-    _check(roneld_config_check(c), "tracker configuration")
+    _check(roneld_config_check(c), "config")
     return 0
 
 
@@ -208,43 +172,14 @@ cdef int _config_from(object config, roneld_config_t *c) except -1:
 
 cdef class _Maps:
     """A roneld_maps_t over a numpy array, holding a reference to the array."""
-    cdef roneld_maps_t m
-    cdef object array
-    cdef str layout
-
-
-cdef object _as_maps_array(object maps, str layout):
-    """Validate a numpy maps array; return it, or a copy whose strides libroneld can use."""
-    cdef object arr = maps if isinstance(maps, np.ndarray) else np.asarray(maps)
-    if layout != "chw" and layout != "hwc":
-        raise errors.ArgumentError(f"layout must be 'chw' (K, H, W) or 'hwc' (H, W, K); got {layout!r}",
-                                   Status.ERR_ARG)
-    if arr.ndim != 3:
-        raise errors.MapShapeError(
-            f"maps must be a 3-D array, (K, H, W) for layout 'chw' or (H, W, K) for 'hwc'; "
-            f"got a {arr.ndim}-D array of shape {arr.shape}", Status.ERR_MAP_COUNT)
-    dt = arr.dtype
-    if dt != _U8 and dt != _F32:
-        raise errors.MapDtypeError(
-            f"maps must be uint8 (0..255) or float32 (probabilities in [0, 1]); got {dt}. "
-            f"Convert with maps.astype(np.float32) for probabilities", Status.ERR_DTYPE)
-    cdef Py_ssize_t item = dt.itemsize
-    cdef bint usable = arr.flags.aligned
-    for s in arr.strides:
-        if s < 0 or s % item != 0:
-            usable = False
-    if not usable:
-        # the only case where the maps are copied; np.ascontiguousarray would hand
-        # back a misaligned but C-contiguous array as it is, so copy explicitly
-        arr = np.array(arr, dtype=dt, order="C", copy=True)
-    return arr
 
 
 cdef int _fill_maps(roneld_maps_t *m, object arr, str layout) except -1:
-    cdef const uint8_t[:, :, ::1] c8
+    """The descriptor over an array of maps_input.as_maps_array (3-D, uint8 or float32,
+    strides non-negative multiples of the element size)."""
     cdef const uint8_t[:, :, :] v8
     cdef const float[:, :, :] vf
-    cdef Py_ssize_t item = arr.dtype.itemsize
+    cdef Py_ssize_t item = arr.dtype.itemsize  # 1: uint8, 4: float32
     shape = arr.shape
     strides = arr.strides
     cdef Py_ssize_t s0 = strides[0] // item, s1 = strides[1] // item, s2 = strides[2] // item
@@ -256,21 +191,18 @@ cdef int _fill_maps(roneld_maps_t *m, object arr, str layout) except -1:
     else:
         m.height, m.width, m.count = _dim(d0), _dim(d1), _dim(d2)
         m.row_stride, m.col_stride, m.map_stride = s0, s1, s2
-    if arr.size == 0:
+    m.dtype = RONELD_DTYPE_U8 if item == 1 else RONELD_DTYPE_F32
+    if d0 == 0 or d1 == 0 or d2 == 0:
         m.data = NULL
         m.length = 0
     else:
         m.length = 1 + (d0 - 1) * s0 + (d1 - 1) * s1 + (d2 - 1) * s2
-        if arr.dtype == _U8:
-            m.dtype = RONELD_DTYPE_U8
+        if item == 1:
             v8 = arr
             m.data = <const void *>&v8[0, 0, 0]
         else:
-            m.dtype = RONELD_DTYPE_F32
             vf = arr
             m.data = <const void *>&vf[0, 0, 0]
-    if arr.dtype == _F32:
-        m.dtype = RONELD_DTYPE_F32
     return 0
 
 
@@ -279,67 +211,29 @@ cdef inline uint32_t _dim(Py_ssize_t d):
     return <uint32_t>d if d <= 0xFFFFFFF else 0xFFFFFFF
 
 
-cdef str _maps_context(const roneld_maps_t *m, object arr, str layout, roneld_status_t st):
-    """What to tell the user about maps the C library rejected."""
-    if st == RONELD_ERR_MAP_COUNT:
-        return (f"got K={m.count} maps (array shape {arr.shape}, layout {layout!r}); this build "
-                f"handles 1..{RONELD_MAX_MAPS} (RONELD_MAX_MAPS)")
-    if st == RONELD_ERR_MAP_SIZE:
-        return (f"maps of {m.height} rows x {m.width} columns (array shape {arr.shape}, layout "
-                f"{layout!r}); this build handles 1..{RONELD_MAX_HEIGHT} rows (RONELD_MAX_HEIGHT) "
-                f"and 1..{RONELD_MAX_WIDTH} columns (RONELD_MAX_WIDTH)")
-    if st == RONELD_ERR_MAP_VALUE:
-        a = np.asarray(arr)
-        bad = np.argwhere(~((a >= 0) & (a <= 1)))
-        where = ""
-        if len(bad):
-            idx = tuple(int(i) for i in bad[0])
-            where = f"; first at index {idx} (value {a[idx]!r})"
-        return f"{len(bad)} bad value(s) in float32 maps, which must hold probabilities in [0, 1]{where}"
-    return f"array shape {arr.shape}, dtype {arr.dtype}, layout {layout!r}"
-
-
-cdef tuple _xy_pair(object v, str name):
-    """A number or an (x, y) pair of numbers as two floats."""
-    seq = isinstance(v, (tuple, list)) or (isinstance(v, np.ndarray) and v.ndim == 1)
-    pair = tuple(v) if seq else (v, v)
-    if len(pair) != 2 or not all(isinstance(p, numbers.Real) for p in pair):
-        raise errors.ArgumentError(
-            f"{name} must be a number or an (x, y) pair of numbers; got {v!r}",
-            Status.ERR_ARG)
-    return float(pair[0]), float(pair[1])
+cdef int _check_maps(roneld_status_t st, _Maps mp) except -1:
+    if st == RONELD_OK:
+        return 0
+    raise maps_input.rejected_maps_error(<int>st, mp.array, mp.layout, mp.m.count,
+                                         mp.m.height, mp.m.width)
 
 
 cdef int _map_to_image(roneld_maps_t *m, object scale, object offset) except -1:
-    """The maps' map-to-image fields from update()'s scale and offset (None: 1 and 0)."""
-    cdef double sx, sy, ox, oy
     if scale is not None:
-        sx, sy = _xy_pair(scale, "scale")
-        if not (MAP_SCALE_MIN <= sx <= MAP_SCALE_MAX and MAP_SCALE_MIN <= sy <= MAP_SCALE_MAX):
-            raise errors.ArgumentError(
-                f"scale out of range: image px per map px, x and y each in "
-                f"[{MAP_SCALE_MIN:g}, {MAP_SCALE_MAX:g}] (maps downsampled f times: f); "
-                f"got {scale!r}", Status.ERR_ARG)
+        sx, sy = maps_input.scale_pair(scale)
         m.scale_x, m.scale_y = <float>sx, <float>sy
     if offset is not None:
-        ox, oy = _xy_pair(offset, "offset")
-        if not (-MAP_OFFSET_MAX <= ox <= MAP_OFFSET_MAX and -MAP_OFFSET_MAX <= oy <= MAP_OFFSET_MAX):
-            raise errors.ArgumentError(
-                f"offset out of range: image px of map pixel (0, 0), x and y each in "
-                f"[{-MAP_OFFSET_MAX:g}, {MAP_OFFSET_MAX:g}] (maps downsampled f times by area "
-                f"averaging: (f - 1) / 2); got {offset!r}", Status.ERR_ARG)
+        ox, oy = maps_input.offset_pair(offset)
         m.offset_x, m.offset_y = <float>ox, <float>oy
     return 0
 
 
 cdef _Maps _make_maps(object maps, str layout):
     cdef _Maps mp = _Maps.__new__(_Maps)
-    mp.array = _as_maps_array(maps, layout)
+    mp.array = maps_input.as_maps_array(maps, layout)
     mp.layout = layout
     _fill_maps(&mp.m, mp.array, layout)
-    cdef roneld_status_t st = roneld_maps_check(&mp.m)
-    if st != RONELD_OK:
-        _check(st, _maps_context(&mp.m, mp.array, layout, st))
+    _check_maps(roneld_maps_check(&mp.m), mp)
     return mp
 
 
@@ -351,11 +245,8 @@ cdef class Lane:
     Coordinates are map pixels: x = column, y = row (0 at the top); image pixels for
     the lanes of ``Tracker.update(maps, scale=..., offset=...)``.
     """
-    cdef roneld_lane_t _l
-    cdef object _points
-
     def __init__(self):
-        raise TypeError("Lane objects come from Tracker.update() and friends")
+        raise messages.error("lane_by_hand")
 
     @property
     def r(self):
@@ -486,15 +377,12 @@ cdef class Lane:
         points. Rows are sampled every ``row_step`` rows, both ends included.
         """
         if not (0 < row_step < float("inf")):
-            raise errors.ArgumentError(f"row_step out of range: must be a positive, finite number "
-                                       f"of rows; got {row_step}", Status.ERR_ARG)
+            raise messages.error("row_step", (row_step,))
         cdef double span = <double>self._l.bottom_y - <double>self._l.top_y
         cdef double need = span / <double>row_step + 3.0
         if not (need <= POLYLINE_MAX_POINTS):
-            raise errors.ArgumentError(
-                f"row_step={row_step} out of range: over rows {self._l.top_y:g}..{self._l.bottom_y:g} needs "
-                f"{need:.3g} points; at most {POLYLINE_MAX_POINTS} (use a larger row_step)",
-                Status.ERR_ARG)
+            raise messages.error("row_step_points", (row_step, self._l.top_y, self._l.bottom_y,
+                                                     need, POLYLINE_MAX_POINTS))
         cdef float[:, ::1] buf
         cdef size_t count = 0
         cdef size_t cap = <size_t>need
@@ -503,7 +391,7 @@ cdef class Lane:
         cdef roneld_status_t st
         with nogil:
             st = roneld_lane_polyline(&self._l, row_step, &buf[0, 0], cap, &count)
-        _check(st, f"polyline with row_step={row_step}")
+        _check(st, "polyline", (row_step,))
         return out[:count]
 
     def as_dict(self):
@@ -532,13 +420,8 @@ cdef Lane _lane_from(const roneld_lane_t *l):
 
 cdef class Result:
     """Output of one frame: every lane drawn, the ego-left and ego-right lanes, the curve mode."""
-    cdef roneld_result_t _r
-    cdef object _left
-    cdef object _right
-    cdef object _all
-
     def __init__(self):
-        raise TypeError("Result objects come from Tracker.update()")
+        raise messages.error("result_by_hand")
 
     @property
     def left(self):
@@ -606,11 +489,6 @@ cdef class Result:
 
 cdef class _TrackerCore:
     """Owns a roneld_tracker_t by value (no allocation); see pyroneld.Tracker."""
-    cdef roneld_tracker_t _t
-    cdef readonly object config
-    # set while a call works on _t without the GIL; tested and set with the GIL
-    # held, so a second thread's call sees it and raises instead of racing
-    cdef bint _busy
 
     def __cinit__(self):
         memset(&self._t, 0, sizeof(roneld_tracker_t))
@@ -618,10 +496,7 @@ cdef class _TrackerCore:
 
     cdef int _enter(self, str what) except -1:
         if self._busy:
-            raise errors.ConcurrentUseError(
-                f"Tracker.{what}() called while another thread's call on the same tracker "
-                f"is running; a Tracker is one clip's state: give each thread its own",
-                Status.ERR_STATE)
+            raise messages.error("busy", (what,))
         self._busy = True
         return 0
 
@@ -667,11 +542,9 @@ cdef class _TrackerCore:
         finally:
             self._busy = False
         if st != RONELD_OK:
-            if st == RONELD_ERR_GEOMETRY:
-                _check(st, f"maps of {mp.m.height}x{mp.m.width} (rows x columns) but this clip's "
-                           f"are {self._t.height}x{self._t.width}; call reset() to start a new "
-                           f"clip")
-            _check(st, _maps_context(&mp.m, mp.array, layout, st))
+            raise maps_input.rejected_maps_error(<int>st, mp.array, layout, mp.m.count,
+                                                 mp.m.height, mp.m.width,
+                                                 (self._t.height, self._t.width))
         return res
 
     def update_raw(self, buffer, str dtype, uint32_t count, uint32_t height, uint32_t width,
@@ -709,9 +582,8 @@ cdef class _TrackerCore:
                 st = roneld_process(&self._t, &m, &res._r)
         finally:
             self._busy = False
-        _check(st, f"buffer of {m.length} {dtype!r} elements, K={count} H={height} W={width}, "
-                   f"strides ({map_stride}, {row_stride}, {col_stride}); dtype must be 'uint8' "
-                   f"or 'float32'")
+        _check(st, "update_raw", (m.length, dtype, count, height, width, map_stride, row_stride,
+                                  col_stride))
         return res
 
     def _update_lanes(self, list xys, list confidences, list sigmas, list slots,
@@ -726,10 +598,9 @@ cdef class _TrackerCore:
         cdef const float[:, ::1] xy
         cdef const float[::1] v
         if count > RONELD_MAX_INPUT_LANES:
-            _check(RONELD_ERR_ARG, f"{count} lanes, at most {RONELD_MAX_INPUT_LANES}")
+            _check(RONELD_ERR_ARG, "lanes_count", (count, RONELD_MAX_INPUT_LANES))
         if not (len(confidences) == len(sigmas) == len(slots) == count):
-            raise errors.ArgumentError("one confidence, sigma and slot entry per lane",
-                                       Status.ERR_ARG)
+            raise messages.error("lanes_entries")
         memset(lanes, 0, sizeof(lanes))
         for i in range(count):
             xy = xys[i]
@@ -750,7 +621,7 @@ cdef class _TrackerCore:
                 st = roneld_process_lanes(&self._t, lanes, count, width, height, &res._r)
         finally:
             self._busy = False
-        _check(st, f"{count} lanes of a {width}x{height} frame")
+        _check(st, "lanes_frame", (count, width, height))
         return res
 
     def reset(self):
@@ -780,8 +651,3 @@ cdef class _TrackerCore:
         finally:
             self._busy = False
         return out
-
-
-include "_stages.pxi"
-include "_bench.pxi"
-include "_hooks.pxi"

@@ -4,7 +4,7 @@ For every frame of a clip, warm cache (each measurement repeated ``repeats`` tim
 same frame, the per-frame figure is the median of the repeats), for uint8 maps and for
 float32 maps (``maps.astype(np.float32) / 255``):
 
-- **C core**: ``roneld_process`` alone, timed in C (:func:`pyroneld._core.time_core`);
+- **C core**: ``roneld_process`` alone, timed in C (:func:`pyroneld._bench.time_core`);
 - **Python call**: ``Tracker.update`` timed with :func:`time.perf_counter`, and its excess
   over the C core (what the wrapper adds), measured paired: each repeat times the core and
   then the call on the same frame, and the excess is the median of the repeats'
@@ -12,7 +12,7 @@ float32 maps (``maps.astype(np.float32) / 255``):
   below zero is timing noise; the report then says the call adds no measurable time;
 - **floor**: one streaming pass over the same maps, the least any method that looks at
   every pixel can cost, measured two ways: a C pass compiled like the core
-  (:func:`pyroneld._core.time_stream`) and numpy's ``maps.max()``; the faster is "the floor";
+  (:func:`pyroneld._bench.time_stream`) and numpy's ``maps.max()``; the faster is "the floor";
 - **PNG decoding**: :func:`pyroneld.culane.load_maps` (the same for both inputs).
 
 The report gives the median and 95th percentile over frames of the per-frame figures and
@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld import _core, atomic, culane
+from pyroneld import _bench, atomic, culane
 from pyroneld.clip import ClipReader
 from pyroneld.config import Preset
 from pyroneld.optional import require
@@ -170,7 +170,7 @@ def _paired_seconds(
     core = np.empty(repeats, dtype=np.float64)
     call = np.empty(repeats, dtype=np.float64)
     for i in range(repeats):
-        core[i] = float(_core.time_core(tracker, maps, repeats=1)[0])
+        core[i] = float(_bench.time_core(tracker, maps, repeats=1)[0])
         start = time.perf_counter()
         tracker.update(maps)
         call[i] = time.perf_counter() - start
@@ -269,7 +269,7 @@ def _time_frame(
     out[CORE].append(core)
     out[PYTHON].append(call)
     out[OVERHEAD].append(overhead)
-    out[STREAM].append(float(np.median(_core.time_stream(maps, repeats=repeats))))
+    out[STREAM].append(float(np.median(_bench.time_stream(maps, repeats=repeats))))
     out[NUMPY].append(_median_seconds(maps.max, repeats))
 
 

@@ -6,7 +6,8 @@ as ``Tracker.update`` does (``layout="chw"`` or ``"hwc"``, uint8 or float32).
 Section numbers refer to docs/ALGORITHM.md.
 """
 
-from pyroneld._core import (
+from pyroneld._bench import stream_max
+from pyroneld._stages import (
     extract_points,
     fit_line,
     hesse_to_line,
@@ -16,7 +17,6 @@ from pyroneld._core import (
     merge_zeta,
     point_sigma,
     r2,
-    stream_max,
     threshold,
     weight_next,
 )

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import pyroneld
-from pyroneld import _core, errors, stages
+from pyroneld import _core, _testhooks, errors, stages
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -27,7 +27,7 @@ def test_the_status_enum_is_the_c_enum() -> None:
 
 
 def test_every_entry_point_rejects_null_pointers() -> None:
-    statuses = _core._null_pointer_statuses()
+    statuses = _testhooks._null_pointer_statuses()
     assert statuses and set(statuses.values()) == {pyroneld.Status.ERR_NULL}, statuses
 
 

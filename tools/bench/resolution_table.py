@@ -12,7 +12,7 @@ sy = H / h: OpenCV's resize keeps pixel centres aligned), so the lanes come out 
 of the full-size maps and are scored exactly as at f = 1: the papers' active-lane accuracy and
 precision at IoU 0.3 / 0.4 / 0.5 (``pyroneld.metrics``, drawn at the full map size) and the
 ego pair's CULane F1 in camera pixels (``pyroneld.culane_f1``), RONELDv2 defaults. Time: the
-C core per frame (``pyroneld._core.time_core``, ``roneld_process`` timed in C), each frame
+C core per frame (``pyroneld._bench.time_core``, ``roneld_process`` timed in C), each frame
 ``--repeats`` times on a tracker running through the clip, the frame's median, then the
 median over the frames; uint8 and float32 (probabilities = uint8 / 255). Bytes: the map
 elements the one threshold pass reads per frame (K h w, times 4 for float32). The CULane
@@ -31,7 +31,7 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from pyroneld import Result, Tracker, TrackerConfig, _core
+from pyroneld import Result, Tracker, TrackerConfig, _bench
 from pyroneld.clip import ClipReader
 from pyroneld.culane_f1 import CulaneF1
 from pyroneld.image_lanes import map_to_image
@@ -96,7 +96,7 @@ def run_factor(clip: Path, factor: int, repeats: int) -> Row:
         f1.add_frame(map_to_image(ego, map_size=item.map_size, image_size=cam), item.frame.lanes)
         if repeats > 0:
             for name, maps in (("uint8", d.maps), ("float32", d.maps.astype(np.float32) / 255)):
-                t = _core.time_core(
+                t = _bench.time_core(
                     timed[name], maps, repeats=repeats, scale=d.scale, offset=d.offset
                 )
                 times[name].append(float(np.median(t)))

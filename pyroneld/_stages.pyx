@@ -1,6 +1,21 @@
-# _stages.pxi - the pipeline stages of roneld_stages.h, one function each (included by
-# _core.pyx, which owns the maps conversion and the status check they use; the public
-# names are re-exported by pyroneld.stages).
+# _stages.pyx - the pipeline stages of roneld_stages.h, one function each (re-exported by
+# pyroneld.stages). The maps conversion, the configuration struct, the Lane class and the
+# status check come from _core (cimported through _core.pxd); the words of the errors from
+# pyroneld.messages.
+# cython: language_level=3
+
+from libc.stdint cimport uint8_t, uint32_t
+from libc.float cimport FLT_MAX
+
+from pyroneld._roneld cimport *
+from pyroneld._core cimport _Maps, _make_maps, _check, _check_maps, _config_from, _lane_from
+
+import numpy as np
+
+from pyroneld import messages
+from pyroneld._header import WEIGHT_EVENTS as _WEIGHT_EVENTS
+
+
 
 def threshold(maps, str layout="chw"):
     """Spec 2.1: (threshold in [0, 1], threshold in the maps' own units)."""
@@ -9,7 +24,7 @@ def threshold(maps, str layout="chw"):
     cdef roneld_status_t st
     with nogil:
         st = roneld_threshold(&mp.m, &t, &raw)
-    _check(st, _maps_context(&mp.m, mp.array, layout, st))
+    _check_maps(st, mp)
     return t, raw
 
 
@@ -28,7 +43,7 @@ def extract_points(maps, uint32_t map, float threshold_raw, str layout="chw",
         capacity = RONELD_MAX_POINTS
     with nogil:
         st = roneld_extract_points(&mp.m, map, threshold_raw, pts, capacity, &n)
-    _check(st, f"map {map}, threshold {threshold_raw}, capacity {capacity}")
+    _check(st, "extract_points", (map, threshold_raw, capacity))
     out = np.empty((n, 3), dtype=np.float32)
     for i in range(n):
         out[i, 0] = pts[i].x
@@ -43,12 +58,12 @@ def fit_line(x, y, w):
     cdef const float[::1] yv = np.ascontiguousarray(y, dtype=np.float32)
     cdef const float[::1] wv = np.ascontiguousarray(w, dtype=np.float32)
     if not (xv.shape[0] == yv.shape[0] == wv.shape[0]):
-        raise errors.ArgumentError("x, y and w must have the same length", Status.ERR_ARG)
+        raise messages.error("fit_lengths")
     cdef float a = 0, b = 0
     cdef uint32_t n = xv.shape[0]
     if n == 0:
-        _check(RONELD_ERR_ARG, "fit of 0 points")
-    _check(roneld_fit_line_f32(&xv[0], &yv[0], &wv[0], n, &a, &b), f"fit of {n} points")
+        _check(RONELD_ERR_ARG, "fit_empty")
+    _check(roneld_fit_line_f32(&xv[0], &yv[0], &wv[0], n, &a, &b), "fit", (n,))
     return a, b
 
 
@@ -57,10 +72,10 @@ def r2(x, y):
     cdef const float[::1] xv = np.ascontiguousarray(x, dtype=np.float32)
     cdef const float[::1] yv = np.ascontiguousarray(y, dtype=np.float32)
     if xv.shape[0] != yv.shape[0]:
-        raise errors.ArgumentError("x and y must have the same length", Status.ERR_ARG)
+        raise messages.error("r2_lengths")
     cdef float out = 0
     if xv.shape[0] == 0:
-        _check(RONELD_ERR_ARG, "r2 of 0 points")
+        _check(RONELD_ERR_ARG, "r2_empty")
     _check(roneld_r2_f32(&xv[0], &yv[0], xv.shape[0], &out), "r2")
     return out
 
@@ -97,7 +112,7 @@ def point_sigma(maps, uint32_t map, float x, float y, float nx, float ny, float 
                           | (RONELD_WALK_ROWS if rows else 0))
     with nogil:
         st = roneld_point_sigma(&mp.m, map, nx, ny, limit, flags, &p)
-    _check(st, f"point ({x}, {y}), normal ({nx}, {ny}), limit {limit}")
+    _check(st, "point_sigma", (x, y, nx, ny, limit))
     return p.x, p.y, p.confidence, p.sigma
 
 
@@ -111,7 +126,7 @@ def lane_build(maps, uint32_t map, float threshold_raw, config, str layout="chw"
     cdef roneld_status_t st
     with nogil:
         st = roneld_lane_build(&mp.m, map, threshold_raw, &c, &work, &l)
-    _check(st, f"map {map}, threshold {threshold_raw}")
+    _check(st, "lane_build", (map, threshold_raw))
     return _lane_from(&l) if l.present else None
 
 
@@ -119,11 +134,9 @@ def lane_distance(float a1, float b1, float a2, float b2, float height):
     """Spec 2.6: RMS horizontal distance of two lines over rows [0, height]."""
     for name, v in (("a1", a1), ("b1", b1), ("a2", a2), ("b2", b2), ("height", height)):
         if not (-FLT_MAX <= v <= FLT_MAX):
-            raise errors.ArgumentError(f"lane_distance: {name} must be a finite number; got {v}",
-                                       Status.ERR_ARG)
+            raise messages.error("distance_finite", (name, v))
     if not (height >= 0):
-        raise errors.ArgumentError(f"lane_distance: height must be >= 0 rows; got {height}",
-                                   Status.ERR_ARG)
+        raise messages.error("distance_height", (height,))
     return roneld_lane_distance_f32(a1, b1, a2, b2, height)
 
 
@@ -131,12 +144,11 @@ def weight_next(config, str event, float prev, float frame_weight):
     """Spec 2.7: next weight of a lane; event is "new", "matched" or "unseen"."""
     cdef roneld_config_t c
     _config_from(config, &c)
-    if event not in WEIGHT_EVENTS:
-        raise errors.ArgumentError(f"event must be one of {sorted(WEIGHT_EVENTS)}; got {event!r}",
-                                   Status.ERR_ARG)
+    if event not in _WEIGHT_EVENTS:
+        raise messages.error("event", (sorted(_WEIGHT_EVENTS), event))
     cdef float out = 0
-    _check(roneld_weight_next_f32(&c, <roneld_weight_event_t>WEIGHT_EVENTS[event], prev,
-                                  frame_weight, &out), f"weight_next({event}, {prev}, {frame_weight})")
+    _check(roneld_weight_next_f32(&c, <roneld_weight_event_t>_WEIGHT_EVENTS[event], prev,
+                                  frame_weight, &out), "weight_next", (event, prev, frame_weight))
     return out
 
 

@@ -1,8 +1,15 @@
-# _bench.pxi - benchmark timers: roneld_process and one streaming pass over the maps,
-# each timed in C without Python in the timed region (included by _core.pyx; used by
-# pyroneld.bench).
+# _bench.pyx - benchmark timers: roneld_process and one streaming pass over the maps
+# (_floor.c), each timed in C without Python in the timed region (used by pyroneld.bench).
+# The maps conversion, the tracker core and the status check come from _core (cimported
+# through _core.pxd).
+# cython: language_level=3
 
 from posix.time cimport clock_gettime, timespec, CLOCK_MONOTONIC
+
+from pyroneld._roneld cimport *
+from pyroneld._core cimport _Maps, _TrackerCore, _check, _make_maps, _map_to_image
+
+import numpy as np
 
 cdef extern from "_floor.h" nogil:
     float pyroneld_floor_pass(const roneld_maps_t *maps)

@@ -1,5 +1,12 @@
-# _hooks.pxi - test hooks that reach C paths Python input never can (included by
-# _core.pyx).
+# _testhooks.pyx - test hooks that reach C paths Python input never can (used by the test
+# suite only; nothing in pyroneld imports it).
+# cython: language_level=3
+
+from libc.stdint cimport uint32_t
+
+from pyroneld._roneld cimport *
+
+
 
 def _null_pointer_statuses():
     """Test hook: the status of every public entry point called with NULL pointers.

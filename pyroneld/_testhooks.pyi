@@ -1,0 +1,3 @@
+"""Type stubs of the compiled extension pyroneld._testhooks (see _testhooks.pyx)."""
+
+def _null_pointer_statuses() -> dict[str, int]: ...
