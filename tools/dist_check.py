@@ -7,9 +7,9 @@ check-manifest from the ``test`` extra):
 2. ``check-manifest``: every file git tracks is in the sdist or deliberately left out
    (``[tool.check-manifest]`` in pyproject.toml);
 3. the contents: the sdist has every source the extension is built from (each
-   ``libroneld/src/*.c``, the headers, the .pyx/.pxd/.pyi, ``ldw.dbc``) and not the generated
-   ``_core.c``; the wheel has the compiled extension, the stubs and ``ldw.dbc``, and no C or
-   Cython source;
+   ``libroneld/src/*.c``, the headers, the .pyx/.pxd/.pyi, ``ldw.dbc``) and none of the C
+   files Cython generates from each .pyx; the wheel has every compiled extension module (one
+   per .pyx) with its stub, ``ldw.dbc``, and no C or Cython source;
 4. a fresh venv in a temporary directory outside the repository: the sdist is installed as
    ``pip install`` does it, in two visible steps (``pip wheel`` of the sdist, the wheel that
    step 3 checks, then ``pip install`` of that wheel; timed; only numpy is pulled in), so
@@ -36,6 +36,11 @@ from pathlib import Path
 import tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
+
+#: The extension modules, one per .pyx of pyroneld/ (setup.py builds each).
+EXTENSIONS = sorted(p.stem for p in (ROOT / "pyroneld").glob("*.pyx"))
+#: What Cython writes next to each .pyx at build time: never in a release.
+GENERATED = {f"pyroneld/{name}.c" for name in EXTENSIONS}
 
 #: Run in the fresh venv from a directory outside the repository.
 SMOKE = r"""
@@ -132,13 +137,17 @@ def check_sdist(sdist: Path) -> None:
         "libroneld/cmake/*",
     ):
         need |= {str(p.relative_to(ROOT)) for p in ROOT.glob(pattern)}
-    need -= {"pyroneld/_core.c"}
+    need -= GENERATED
     missing = sorted(need - names)
     if missing:
         raise CheckError(f"the sdist lacks {missing}")
-    if "pyroneld/_core.c" in names:
-        raise CheckError("the sdist carries the generated pyroneld/_core.c")
-    say(f"sdist: {len(names)} files, every build source present, no generated _core.c")
+    generated = sorted(GENERATED & names)
+    if generated:
+        raise CheckError(f"the sdist carries the generated {generated}")
+    say(
+        f"sdist: {len(names)} files, every build source present, none of the "
+        f"{len(GENERATED)} generated .c files"
+    )
 
 
 def check_wheel(wheel: Path) -> None:
@@ -147,10 +156,13 @@ def check_wheel(wheel: Path) -> None:
     sources = sorted(n for n in names if n.endswith((".c", ".h", ".pyx")))
     if sources:
         raise CheckError(f"the wheel carries sources it does not need: {sources}")
-    if not any(n.startswith("pyroneld/_core.") and n.endswith((".so", ".pyd")) for n in names):
-        raise CheckError("the wheel has no compiled pyroneld._core")
+    for name in EXTENSIONS:
+        if not any(
+            n.startswith(f"pyroneld/{name}.") and n.endswith((".so", ".pyd")) for n in names
+        ):
+            raise CheckError(f"the wheel has no compiled pyroneld.{name}")
     for need in (
-        "pyroneld/_core.pyi",
+        *(f"pyroneld/{name}.pyi" for name in EXTENSIONS),
         "pyroneld/py.typed",
         "ldw_demo/ldw.dbc",
         "ldw_demo/py.typed",
@@ -167,7 +179,8 @@ def check_wheel(wheel: Path) -> None:
     if "License-Expression: MIT" not in text:
         raise CheckError("the wheel's metadata has no License-Expression")
     say(
-        f"wheel: {len(names)} files, compiled extension and stubs, no C/Cython source; "
+        f"wheel: {len(names)} files, {len(EXTENSIONS)} compiled extension modules and their "
+        f"stubs, no C/Cython source; "
         f"core requirement: {core[0].split(':', 1)[1].strip()}"
     )
 
