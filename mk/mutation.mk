@@ -9,6 +9,7 @@
 mutation: venv
 	$(VPY) tools/mutation/run.py
 
-# Needs the package build's pyroneld/_core.c, which `make test` has just made via `venv`.
+# Needs the venv's cython (or the package build's C files, pyroneld/_*.c), which `make test`
+# has just made via `venv`.
 mutation-ci: $(VPY)
 	$(VPY) tools/mutation/run.py --ci

@@ -6,10 +6,11 @@ Usage (from the repository root, after `make venv`)::
     .venv/bin/python tools/mutation/run.py --ci         # the bounded subset (make test)
     .venv/bin/python tools/mutation/run.py --only K01 W01 --keep-going
 
-How it stays fast: the Cython extension's C file (pyroneld/_core.c, written by the package
-build) and every libroneld object are compiled once into build/mutation/; a C mutant
-recompiles only the one mutated file and relinks the extension into a staging copy of the
-packages (build/mutation/stage, put first on PYTHONPATH), which the tests then import. A
+How it stays fast: the C file of each Cython extension module (pyroneld/_core.c and the
+others, one per .pyx) and every libroneld object are compiled once into build/mutation/; a C
+mutant recompiles only the one mutated file and relinks every extension module (each links
+libroneld, as setup.py builds them) into a staging copy of the packages
+(build/mutation/stage, put first on PYTHONPATH), which the tests then import. A
 Python mutant edits the staging copy of its file. The staging copy is made from this
 worktree, so the mutants run against the current sources, not a stale install.
 
@@ -55,6 +56,12 @@ LIB_FLAGS = [
 ]
 if os.uname().machine in ("x86_64", "AMD64"):
     LIB_FLAGS.append("-DRONELD_X86_DISPATCH=1")
+# The extension modules: each pyroneld/<name>.pyx with the C sources of its own (setup.py's
+# MODULES).
+EXTENSIONS: dict[str, list[str]] = {
+    p.stem: (["_floor.c"] if p.stem == "_bench" else [])
+    for p in sorted((ROOT / "pyroneld").glob("*.pyx"))
+}
 EXT_FLAGS = [
     "-O1",
     "-fwrapv",
@@ -127,12 +134,13 @@ def link(objs: list[Path], out: Path) -> None:
         raise SetupError(f"linking {out} failed:\n{res.stderr}")
 
 
-def prepare() -> tuple[dict[str, Path], list[Path]]:
-    """Compile everything once; stage the packages; return the library objects and the rest."""
-    core_c = ROOT / "pyroneld" / "_core.c"
+def extension_c(name: str) -> Path:
+    """The C file of extension module ``name``: cythonized into build/mutation/, or the package
+    build's pyroneld/<name>.c when this venv has no cython."""
+    pyx = ROOT / "pyroneld" / f"{name}.pyx"
     cython = Path(sys.executable).with_name("cython")
-    BUILD.mkdir(parents=True, exist_ok=True)  # cython writes into it (a fresh clone has none)
     if cython.exists():
+        out = BUILD / f"{name}.c"
         res = run(
             [
                 str(cython),
@@ -145,21 +153,45 @@ def prepare() -> tuple[dict[str, Path], list[Path]]:
                 "embedsignature=True",
                 "-I",
                 "pyroneld",
-                "pyroneld/_core.pyx",
+                str(pyx.relative_to(ROOT)),
                 "-o",
-                str(BUILD / "_core.c"),
+                str(out),
             ]
         )
         if res.returncode != 0:
-            raise SetupError(f"cython failed:\n{res.stderr}")
-        core_c = BUILD / "_core.c"
-    elif not core_c.exists():
-        raise SetupError("neither cython nor pyroneld/_core.c: run `make venv` first")
-    elif core_c.stat().st_mtime < (ROOT / "pyroneld" / "_core.pyx").stat().st_mtime:
-        raise SetupError("pyroneld/_core.c is older than _core.pyx: run `make venv` first")
-    ext_objs = [BUILD / "obj" / "_core.o", BUILD / "obj" / "_floor.o"]
-    compile_c(core_c, ext_objs[0], EXT_FLAGS)
-    compile_c(ROOT / "pyroneld" / "_floor.c", ext_objs[1], EXT_FLAGS)
+            raise SetupError(f"cython failed on {pyx.name}:\n{res.stderr}")
+        return out
+    built = pyx.with_suffix(".c")
+    if not built.exists():
+        raise SetupError(f"neither cython nor pyroneld/{built.name}: run `make venv` first")
+    if built.stat().st_mtime < pyx.stat().st_mtime:
+        raise SetupError(f"pyroneld/{built.name} is older than {pyx.name}: run `make venv` first")
+    return built
+
+
+def staged_so(name: str) -> Path:
+    return STAGE / "pyroneld" / f"{name}{ext_suffix()}"
+
+
+def link_extensions(ext_objs: dict[str, list[Path]], lib_objs: list[Path]) -> None:
+    """Link every extension module into the staging copy, each with ``lib_objs``."""
+    for name, objs in ext_objs.items():
+        link(objs + lib_objs, staged_so(name))
+
+
+def prepare() -> tuple[dict[str, Path], dict[str, list[Path]]]:
+    """Compile everything once; stage the packages; return the library objects and each
+    extension module's own objects."""
+    BUILD.mkdir(parents=True, exist_ok=True)  # cython writes into it (a fresh clone has none)
+    ext_objs: dict[str, list[Path]] = {}
+    for name, extra in EXTENSIONS.items():
+        objs = [BUILD / "obj" / f"{name}.o"]
+        compile_c(extension_c(name), objs[0], EXT_FLAGS)
+        for src in extra:
+            obj = BUILD / "obj" / f"{Path(src).stem}.o"
+            compile_c(ROOT / "pyroneld" / src, obj, EXT_FLAGS)
+            objs.append(obj)
+        ext_objs[name] = objs
     lib_objs = {}
     for src in sorted(SRC_DIR.glob("*.c")):
         obj = BUILD / "obj" / f"{src.stem}.o"
@@ -170,8 +202,10 @@ def prepare() -> tuple[dict[str, Path], list[Path]]:
     ignore = shutil.ignore_patterns("*.so", "__pycache__", "*.c", "*.pyx")
     for pkg in ("pyroneld", "ldw_demo"):
         shutil.copytree(ROOT / pkg, STAGE / pkg, ignore=ignore)
-    link(ext_objs + list(lib_objs.values()), STAGE / "pyroneld" / f"_core{ext_suffix()}")
-    shutil.copy2(STAGE / "pyroneld" / f"_core{ext_suffix()}", BUILD / "baseline.so")
+    link_extensions(ext_objs, list(lib_objs.values()))
+    (BUILD / "baseline").mkdir(exist_ok=True)
+    for name in ext_objs:
+        shutil.copy2(staged_so(name), BUILD / "baseline" / f"{name}.so")
     return lib_objs, ext_objs
 
 
@@ -266,7 +300,10 @@ def check_stage() -> None:
         [
             sys.executable,
             "-c",
-            "import pyroneld, ldw_demo; print(pyroneld._core.__file__); print(ldw_demo.__file__)",
+            "import importlib, pyroneld, ldw_demo\n"
+            f"for name in {sorted(EXTENSIONS)!r}:\n"
+            "    print(importlib.import_module('pyroneld.' + name).__file__)\n"
+            "print(ldw_demo.__file__)",
         ],
         cwd=BUILD,
         env=env,
@@ -345,11 +382,10 @@ def build_mutant(
     path: Path,
     mutated: str,
     lib_objs: dict[str, Path],
-    ext_objs: list[Path],
-    so: Path,
+    ext_objs: dict[str, list[Path]],
 ) -> None:
     """Put mutant ``m`` (``mutated``, the text of ``path``) into the staging copy: a C
-    mutant recompiled and the extension relinked, a Python mutant's file edited.
+    mutant recompiled and every extension module relinked, a Python mutant's file edited.
     SetupError when it does not build."""
     if m.file is None:
         src = BUILD / "mut" / path.name
@@ -358,16 +394,17 @@ def build_mutant(
         obj = BUILD / "mut" / f"{path.stem}.o"
         compile_c(src, obj, LIB_FLAGS)
         objs = [obj if name == path.name else o for name, o in lib_objs.items()]
-        link(ext_objs + objs, so)
+        link_extensions(ext_objs, objs)
     else:
         staged = STAGE / m.file
         staged.write_text(mutated)
 
 
-def restore(m: mutant_list.Mutant, so: Path) -> None:
+def restore(m: mutant_list.Mutant) -> None:
     """Undo :func:`build_mutant`."""
     if m.file is None:
-        shutil.copy2(BUILD / "baseline.so", so)
+        for name in EXTENSIONS:
+            shutil.copy2(BUILD / "baseline" / f"{name}.so", staged_so(name))
     else:
         shutil.copy2(ROOT / m.file, STAGE / m.file)
 
@@ -410,21 +447,20 @@ def main(argv: list[str] | None = None) -> int:
         return 2
 
     results = []
-    so = STAGE / "pyroneld" / f"_core{ext_suffix()}"
     for m in chosen:
         path = locate(m)
         text = path.read_text()
         mutated = text.replace(m.find, m.replace, 1)
         t0 = time.monotonic()
         try:
-            build_mutant(m, path, mutated, lib_objs, ext_objs, so)
+            build_mutant(m, path, mutated, lib_objs, ext_objs)
         except SetupError as err:
             print(f"mutation: mutant {m.id} does not build: {err}", file=sys.stderr)
             return 2
         build_dt = time.monotonic() - t0
         timeout = max(60.0, 5.0 * base_times[m.tests])
         status, dt, stage = run_group(m.tests, args.suite == "old", timeout)
-        restore(m, so)
+        restore(m)
         killed = status != "passed"
         results.append((m, killed))
         by = " ".join(stages(m.tests, args.suite == "old")[stage]) if killed else "-"
