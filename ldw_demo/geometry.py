@@ -22,10 +22,12 @@ from __future__ import annotations
 import functools
 import math
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
+from numpy.linalg import _umath_linalg
 from numpy.typing import NDArray
 
 from pyroneld.camera import CameraModel
@@ -145,45 +147,85 @@ def _projection_of(camera: CameraModel) -> _GroundProjection:
     return proj
 
 
-def _weighted_polyfit(
-    x: list[float], y: list[float], w: list[float], deg: int
-) -> tuple[float, float, float]:
-    """Coefficients (c0, c1, c2) of ``c0 + c1 x + c2 x^2`` (c2 = 0 for ``deg`` 1) minimising
-    ``sum((w (y - p(x)))^2)``: ``numpy.polynomial.polynomial.polyfit(x, y, deg, w=w)`` to the
-    last bit, its own steps (column-scaled Vandermonde matrix, SVD least squares with rcond
-    ``len(x) * eps``) without its argument checks.
+# numpy's least-squares kernel (the gufunc behind ``numpy.linalg.lstsq``, numpy 2): the same
+# LAPACK call on the same matrix, without lstsq's argument handling, which costs about as much
+# as the SVD of a ten-point fit. numpy 1 names it differently; lstsq itself is used there.
+_LSTSQ_KERNEL: np.ufunc | None = getattr(_umath_linalg, "lstsq", None)
+
+
+def _lstsq(a: FloatArray, b: FloatArray, rcond: float) -> list[list[float]]:
+    """``numpy.linalg.lstsq(a[k], b[k], rcond)[0]`` of each matrix of the stack ``a`` (numpy's
+    own kernel where it has one, which takes the stack in one call)."""
+    if _LSTSQ_KERNEL is not None:
+        x = _LSTSQ_KERNEL(a, b[..., np.newaxis], rcond, signature="ddd->ddid")[0]
+        out: list[list[float]] = x[..., 0].tolist()
+        if all(math.isfinite(v) for row in out for v in row):
+            return out
+        # The SVD did not converge (the kernel then gives NaN): lstsq raises for it.
+    return [np.linalg.lstsq(ak, bk, rcond)[0].tolist() for ak, bk in zip(a, b, strict=True)]
+
+
+class _Samples(NamedTuple):
+    """A marking's points on the road: distances ahead ``x`` and lateral positions ``y`` (m),
+    and their weights in the fit (1 / lateral sigma, 1/m)."""
+
+    x: list[float]
+    y: list[float]
+    w: list[float]
+
+    @property
+    def degree(self) -> int | None:
+        """Degree of the fitted polynomial: 2 over a long enough span, else 1; None when the
+        points give no fit (too few, or all at one distance)."""
+        n = len(self.x)
+        if n < MIN_FIT_POINTS:
+            return None
+        span = max(self.x) - min(self.x)
+        if n >= CURVE_FIT_MIN_POINTS and span >= CURVE_FIT_MIN_SPAN_M:
+            return 2
+        return 1 if span > 0.0 else None
+
+
+def _weighted_polyfits(
+    samples: Sequence[_Samples], degree: int
+) -> list[tuple[float, float, float]]:
+    """Coefficients (c0, c1, c2) of ``c0 + c1 x + c2 x^2`` (c2 = 0 for ``degree`` 1)
+    minimising ``sum((w (y - p(x)))^2)`` for each of ``samples`` (all of one length):
+    ``numpy.polynomial.polynomial.polyfit(x, y, degree, w=w)`` to the last bit, its own steps
+    (column-scaled Vandermonde matrix, SVD least squares with rcond ``len(x) * eps``) without
+    its argument checks; the weighted columns are made in plain floats (elementwise products,
+    as numpy's), the column norms and the least squares by numpy, for all the fits at once.
 
     Not a closed form on purpose: a fitted heading on a CAN signal's rounding boundary (the
     lane-output detector's quantised points give such slopes) must round as it always has.
     """
-    xa = np.array(x)
-    v = np.empty((deg + 1, xa.size))
-    v[0] = 1.0
-    v[1] = xa
-    if deg == 2:
-        v[2] = v[1] * xa
-    wa = np.array(w)
-    lhs = v * wa
-    rhs = np.array(y) * wa
-    scl = np.sqrt(np.square(lhs).sum(1))
-    scl[scl == 0] = 1
-    c = np.linalg.lstsq(lhs.T / scl, rhs, xa.size * _EPS)[0] / scl
-    return float(c[0]), float(c[1]), float(c[2]) if deg == 2 else 0.0
+    # the weighted Vandermonde matrices, column by column: 1 * w, x * w, (x * x) * w
+    cols = []
+    for x, _, w in samples:
+        cols.append([w, [xi * wi for xi, wi in zip(x, w, strict=True)]])
+        if degree == 2:
+            cols[-1].append([(xi * xi) * wi for xi, wi in zip(x, w, strict=True)])
+    lhs = np.array(cols)
+    rhs = np.array([[yi * wi for yi, wi in zip(y, w, strict=True)] for _, y, w in samples])
+    scl = np.sqrt(np.square(lhs).sum(2))
+    if not scl.all():
+        scl[scl == 0] = 1
+    coefs = _lstsq(lhs.transpose(0, 2, 1) / scl[:, np.newaxis, :], rhs, len(samples[0].x) * _EPS)
+    out = []
+    for coef, norms in zip(coefs, scl.tolist(), strict=True):
+        c = [ci / s for ci, s in zip(coef, norms, strict=True)]
+        out.append((c[0], c[1], c[2] if degree == 2 else 0.0))
+    return out
 
 
-def fit_marking(
+def _ground_samples(
     points_px: NDArray[np.floating],
     camera: CameraModel,
-    sigma_px: NDArray[np.floating] | None = None,
-    *,
-    seen: bool = True,
-    max_range_m: float = MAX_FIT_RANGE_M,
-) -> MarkingFit | None:
-    """Back-project (x, y) map pixels to the road and fit the marking; None if too few points.
-
-    ``camera`` must be the camera at the maps' resolution (``CameraModel.scaled_to``).
-    ``sigma_px``: per-point ridge sigma (px) for the weights, or None for equal pixel noise.
-    """
+    sigma_px: NDArray[np.floating] | None,
+    max_range_m: float,
+) -> _Samples:
+    """(x, y) map pixels back-projected to the road, with their weights; points off the road
+    or out of the fit range are left out."""
     proj = _projection_of(camera)
     cx, cy, fx, fy = proj.cx, proj.cy, proj.fx, proj.fy
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = proj.rot
@@ -193,9 +235,8 @@ def fit_marking(
     sig = [1.0] * len(pts) if sigma_px is None else np.asarray(sigma_px).reshape(-1).tolist()
     isfinite = math.isfinite
     big = sys.float_info.max
-    xs: list[float] = []
-    ys: list[float] = []
-    ws: list[float] = []
+    out = _Samples([], [], [])
+    xs, ys, ws = out
     for (u, v), s in zip(pts, sig, strict=True):
         # CameraModel.image_to_ground, one point
         a = (u - cx) / fx
@@ -215,28 +256,81 @@ def fit_marking(
             s = MIN_POINT_SIGMA_PX
         elif s > big:
             s = big
+        # the pixel's footprint grows with the distance from the camera, from its height on
+        depth = gx - forward
+        if depth < height:
+            depth = height
         xs.append(gx)
         ys.append(gy)
-        ws.append(1.0 / (s * max(gx - forward, height) / fx))
-    n = len(xs)
-    if n < MIN_FIT_POINTS:
-        return None
-    x_min, x_max = min(xs), max(xs)
-    span = x_max - x_min
-    if n >= CURVE_FIT_MIN_POINTS and span >= CURVE_FIT_MIN_SPAN_M:
-        c0, c1, coef2 = _weighted_polyfit(xs, ys, ws, 2)
-        c2 = 2.0 * coef2
-    elif span > 0.0:
-        c0, c1, _ = _weighted_polyfit(xs, ys, ws, 1)
-        c2 = 0.0
-    else:
-        return None
+        ws.append(1.0 / (s * depth / fx))
+    return out
+
+
+def _marking(samples: _Samples, coef: tuple[float, float, float], seen: bool) -> MarkingFit:
+    """The fit of ``samples`` with polynomial coefficients ``coef`` (of x^0, x^1, x^2)."""
+    c0, c1, c2 = coef[0], coef[1], 2.0 * coef[2]
+    xs, ys = samples.x, samples.y
     half_c2 = 0.5 * c2
     sq = 0.0
     for xi, yi in zip(xs, ys, strict=True):
         r = yi - (c0 + c1 * xi + half_c2 * xi * xi)
         sq += r * r
-    return MarkingFit(c0, c1, c2, x_min, x_max, n, math.sqrt(sq / n), seen)
+    n = len(xs)
+    return MarkingFit(c0, c1, c2, min(xs), max(xs), n, math.sqrt(sq / n), seen)
+
+
+def _fit_all(markings: Sequence[tuple[_Samples, int, bool] | None]) -> list[MarkingFit | None]:
+    """Each (samples, degree, seen) fitted, or None for None; the fits of one length and degree
+    in one least-squares call."""
+    out: list[MarkingFit | None] = [None] * len(markings)
+    groups: dict[tuple[int, int], list[tuple[int, _Samples, bool]]] = {}
+    for k, job in enumerate(markings):
+        if job is not None:
+            samples, degree, seen = job
+            groups.setdefault((len(samples.x), degree), []).append((k, samples, seen))
+    for (_, degree), members in groups.items():
+        coefs = _weighted_polyfits([samples for _, samples, _ in members], degree)
+        for (k, samples, seen), coef in zip(members, coefs, strict=True):
+            out[k] = _marking(samples, coef, seen)
+    return out
+
+
+def fit_marking(
+    points_px: NDArray[np.floating],
+    camera: CameraModel,
+    sigma_px: NDArray[np.floating] | None = None,
+    *,
+    seen: bool = True,
+    max_range_m: float = MAX_FIT_RANGE_M,
+) -> MarkingFit | None:
+    """Back-project (x, y) map pixels to the road and fit the marking; None if too few points.
+
+    ``camera`` must be the camera at the maps' resolution (``CameraModel.scaled_to``).
+    ``sigma_px``: per-point ridge sigma (px) for the weights, or None for equal pixel noise.
+    """
+    samples = _ground_samples(points_px, camera, sigma_px, max_range_m)
+    degree = samples.degree
+    return None if degree is None else _fit_all([(samples, degree, seen)])[0]
+
+
+def _lane_samples(lane: LaneLike, camera: CameraModel) -> tuple[_Samples, int, bool] | None:
+    """What :func:`fit_lane` fits: (samples, degree, seen), or None when there is no fit."""
+    points = lane.points if lane.seen else None
+    if points is not None and len(points) >= MIN_FIT_POINTS:
+        samples = _ground_samples(points, camera, lane.point_sigma, MAX_FIT_RANGE_M)
+        degree = samples.degree
+        if degree is not None:
+            return samples, degree, True
+    samples = _ground_samples(lane.polyline(), camera, None, MAX_FIT_RANGE_M)
+    degree = samples.degree
+    return None if degree is None else (samples, degree, False)
+
+
+def fit_lanes(lanes: Sequence[LaneLike | None], camera: CameraModel) -> list[MarkingFit | None]:
+    """:func:`fit_lane` of each lane, their least squares in one numpy call where they have
+    as many points and the same degree (the two ego lanes of a frame, mostly): the same fits,
+    for half the calls."""
+    return _fit_all([None if lane is None else _lane_samples(lane, camera) for lane in lanes])
 
 
 def fit_lane(lane: LaneLike | None, camera: CameraModel) -> MarkingFit | None:
@@ -246,13 +340,7 @@ def fit_lane(lane: LaneLike | None, camera: CameraModel) -> MarkingFit | None:
     sigmas): they carry no tracking lag. A lane the tracker carries over from earlier frames
     (``seen`` false) is fitted from its drawn polyline.
     """
-    if lane is None:
-        return None
-    if lane.seen and len(lane.points) >= MIN_FIT_POINTS:
-        fit = fit_marking(lane.points, camera, lane.point_sigma, seen=True)
-        if fit is not None:
-            return fit
-    return fit_marking(lane.polyline(), camera, None, seen=False)
+    return fit_lanes([lane], camera)[0]
 
 
 @dataclass(frozen=True)

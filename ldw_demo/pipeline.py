@@ -20,7 +20,7 @@ import can
 from ldw_demo.calibration import Calibration
 from ldw_demo.codec import LaneValues, LdwCodec, StatusValues
 from ldw_demo.gating import MeasurementGate
-from ldw_demo.geometry import MarkingFit, fit_lane
+from ldw_demo.geometry import MarkingFit, fit_lanes
 from ldw_demo.motion import LaneFilter, LaneState
 from ldw_demo.rules import SIDES, RuleConfig, RuleOutput, SideInput, WarningRules
 from ldw_demo.sources import FrameInput
@@ -114,7 +114,8 @@ class LdwPipeline:
             w, h = frame.size
             cam = self.map_camera(w, h)
             lanes = (res.left, res.right)
-            fits = (fit_lane(res.left, cam), fit_lane(res.right, cam))
+            fit_left, fit_right = fit_lanes((res.left, res.right), cam)
+            fits = (fit_left, fit_right)
             measured = self.gate.select(lanes, fits, frame.exist)
             lane = self.filter.update(frame.t, measured[0], measured[1], frame.speed)
         except (RoneldError, ValueError) as error:

@@ -6,12 +6,14 @@ with the camera model and must come back; DLC and offset are worked out by hand.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ldw_demo.geometry import dlc, fit_marking, lane_position
+from ldw_demo.geometry import dlc, fit_lane, fit_lanes, fit_marking, lane_position
 from pyroneld.camera import CameraModel
 
 TRACK = 1.755
@@ -153,3 +155,50 @@ def test_the_fit_is_numpys_polyfit_to_the_last_bit(
     assert (got.n_points, got.x_min, got.x_max) == (want[3], want[4], want[5])
     # to the last bit: a coefficient on a CAN signal's rounding boundary must round the same
     assert (got.c0, got.c1, got.c2) == want[:3]
+
+
+@dataclass
+class _FakeLane:
+    """A tracked lane as fit_lane reads it (pyroneld.Lane's fields)."""
+
+    points: np.ndarray
+    point_sigma: np.ndarray
+    seen: bool = True
+
+    def polyline(self, row_step: float = 1.0) -> np.ndarray:
+        return self.points[::-1]
+
+
+def _lane(cam: CameraModel, c0: float, c1: float, c2: float, n: int, seed: int) -> _FakeLane:
+    rng = np.random.default_rng(seed)
+    x = np.sort(rng.uniform(2.0, 45.0, n))
+    y = c0 + c1 * x + 0.5 * c2 * x * x + rng.normal(0.0, 0.05, n)
+    u, v = cam.ground_to_image(x, y)
+    sigma = rng.uniform(0.0, 3.0, n).astype(np.float32)
+    return _FakeLane(np.column_stack([u, v]).astype(np.float32), sigma, seen=bool(seed % 5))
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    cam=st.sampled_from(CAMERAS),
+    n=st.tuples(st.integers(1, 30), st.integers(1, 30)),
+    same_n=st.booleans(),
+    seeds=st.tuples(st.integers(0, 2**32 - 1), st.integers(0, 2**32 - 1)),
+    c2=st.floats(-1.0 / 250.0, 1.0 / 250.0),
+)
+def test_lanes_fitted_together_fit_as_each_alone(
+    cam: CameraModel, n: tuple[int, int], same_n: bool, seeds: tuple[int, int], c2: float
+) -> None:
+    """fit_lanes takes the least squares of lanes of one length and degree in one numpy call
+    (a stack of matrices): each fit must be bit for bit the one numpy's polyfit gives it alone."""
+    left = _lane(cam, 1.8, 0.01, c2, n[0], seeds[0])
+    right = _lane(cam, -1.8, 0.01, c2, n[0] if same_n else n[1], seeds[1])
+    together = fit_lanes([left, None, right], cam)
+    assert together[1] is None
+    for lane, got in ((left, together[0]), (right, together[2])):
+        alone = fit_lane(lane, cam)
+        assert got == alone
+        if lane.seen and got is not None and got.seen:
+            want = _numpy_fit(lane.points, cam, lane.point_sigma)
+            assert want is not None
+            assert (got.c0, got.c1, got.c2) == want[:3]

@@ -19,7 +19,7 @@ cProfile and prints its N costliest functions by internal time.
 
 Stages: ``tracker`` the C call (``Tracker.update``: maps check, ``roneld_process``, the
 Result); ``result`` the Lane objects and their point tables; ``geometry`` the markings on the
-road (``fit_lane``); ``gate``; ``filter`` (``LaneFilter.update``); ``rules``
+road (``fit_lanes``); ``gate``; ``filter`` (``LaneFilter.update``); ``rules``
 (``WarningRules.step``); ``codec`` the three messages' signal values; ``dbc encode`` the DBC
 packing (cantools' ``Message.encode``, or ``codec.MessagePacker``); ``e2e`` the Profile 2
 CRC; ``can_output`` stamping the frame; ``bus.send`` python-can's virtual bus; ``log`` the
@@ -54,6 +54,7 @@ STAGES: tuple[tuple[str, str, str], ...] = (
     ("tracker", "pyroneld.tracker", "Tracker.update"),
     ("tracker", "pyroneld.tracker", "Tracker.update_lanes"),
     ("geometry", "ldw_demo.pipeline", "fit_lane"),
+    ("geometry", "ldw_demo.pipeline", "fit_lanes"),
     ("gate", "ldw_demo.gating", "MeasurementGate.select"),
     ("filter", "ldw_demo.motion", "LaneFilter.update"),
     ("rules", "ldw_demo.rules", "WarningRules.step"),
