@@ -18,7 +18,8 @@ values are saturated and checked against the DBC's ranges and value tables here,
 raw numbers by each signal's own cantools conversion and packed with the bit layout cantools
 compiles for the message (``create_encode_decode_formats``), the bytes ``Message.encode`` gives
 (``tests/ldw/test_dbc_e2e.py`` holds the two equal), without ``encode``'s per-call checks,
-name look-ups and dictionaries, which cost several times the packing at 20 frames/s.
+name look-ups and dictionaries, which cost several times the packing at 20 frames/s. The
+E2E protection of each message (:class:`ldw_demo.e2e.Protector`) is also made once.
 """
 
 from __future__ import annotations
@@ -108,6 +109,7 @@ class _SignalPlan:
     choices: dict[str, int]  # value-table names -> raw values
     lo: float  # the range with -inf / +inf where the DBC gives no bound
     hi: float
+    identity: bool  # raw = physical for integers (scale 1, offset 0, not a float signal)
 
 
 class MessagePacker:
@@ -134,8 +136,11 @@ class MessagePacker:
             choices = {str(text): int(raw) for raw, text in (sig.choices or {}).items()}
             lo = -math.inf if sig.minimum is None else float(sig.minimum)
             hi = math.inf if sig.maximum is None else float(sig.maximum)
+            # unscaled: cantools' conversion of an integer is the integer (its round())
+            conv = sig.conversion
+            identity = conv.scale == 1 and conv.offset == 0 and not sig.is_float
             self._plans[short] = _SignalPlan(
-                sig.name, sig.conversion, sig.minimum, sig.maximum, choices, lo, hi
+                sig.name, sig.conversion, sig.minimum, sig.maximum, choices, lo, hi, identity
             )
 
     def _raw(self, plan: _SignalPlan, value: float | int | str | None) -> int | float:
@@ -163,11 +168,14 @@ class MessagePacker:
         if len(values) != len(plans):
             missing = sorted(set(plans) - set(values))
             raise EncodeError(f"{self.msg.name}: signals missing: {missing}")
-        raw = {}
+        raw: dict[str, int | float] = {}
         for short, value in values.items():
             plan = plans[short]
-            if type(value) is float and plan.lo <= value <= plan.hi:  # the common case, inline
+            # the common cases inline: a float in range, an integer of an unscaled signal
+            if type(value) is float and plan.lo <= value <= plan.hi:
                 raw[plan.name] = plan.conversion.numeric_scaled_to_raw(value)
+            elif type(value) is int and plan.identity and plan.lo <= value <= plan.hi:
+                raw[plan.name] = value
             else:
                 raw[plan.name] = self._raw(plan, value)
         big, little = self._formats.big_endian, self._formats.little_endian
@@ -191,6 +199,9 @@ class LdwCodec:
         self.lanes = {side: self.db.get_message_by_name(n) for side, n in LANE_MESSAGES.items()}
         self._counters: dict[int, int] = {m.frame_id: 0 for m in self.db.messages}
         self._packers = {m.frame_id: MessagePacker(m) for m in (self.status, *self.lanes.values())}
+        self._protectors = {
+            m.frame_id: e2e.Protector(m) for m in (self.status, *self.lanes.values())
+        }
         self._crc_counter = {
             m.frame_id: (
                 e2e.crc_signal(m)[len(m.name) + 1 :],
@@ -220,7 +231,7 @@ class LdwCodec:
         crc_name, counter_name = self._crc_counter[frame_id]
         values[crc_name] = 0
         values[counter_name] = counter
-        payload = e2e.protect(msg, self._packers[frame_id].encode(values))
+        payload = self._protectors[frame_id](self._packers[frame_id].encode(values))
         return can.Message(arbitration_id=frame_id, data=payload, is_extended_id=False)
 
     def _tlc(self, short: str, tlc: float | None) -> float | str:

@@ -156,16 +156,29 @@ def configure(db: cantools.database.can.Database) -> None:
         msg.autosar = specifics
 
 
+class Protector:
+    """The sender's Profile 2 protection of one configured message (its data IDs and payload
+    length read once): ``protector(payload)`` is :func:`protect` of that message."""
+
+    def __init__(self, msg: Message) -> None:
+        props = msg.autosar.e2e if msg.autosar is not None else None
+        if props is None or props.data_ids is None or len(props.data_ids) != COUNTER_MODULO:
+            raise E2EError(f"{msg.name} is not configured for E2E Profile 2 (call configure())")
+        self.name = msg.name
+        self.data_ids = tuple(props.data_ids)
+        self.payload_length = props.payload_length
+
+    def __call__(self, payload: bytes) -> bytes:
+        if len(payload) < 2:
+            raise E2EError(f"{self.name}: a Profile 2 payload has at least 2 bytes")
+        crc = profile2_crc(payload[1 : self.payload_length], self.data_ids[payload[1] & 0x0F])
+        return bytes((crc,)) + payload[1:]
+
+
 def protect(msg: Message, payload: bytes) -> bytes:
     """The payload with its Profile 2 CRC in byte 0 (the counter must be encoded already), as
     cantools' ``apply_profile2_crc(payload, msg)`` gives it."""
-    props = msg.autosar.e2e if msg.autosar is not None else None
-    if props is None or props.data_ids is None or len(props.data_ids) != COUNTER_MODULO:
-        raise E2EError(f"{msg.name} is not configured for E2E Profile 2 (call configure())")
-    if len(payload) < 2:
-        raise E2EError(f"{msg.name}: a Profile 2 payload has at least 2 bytes")
-    crc = profile2_crc(payload[1 : props.payload_length], props.data_ids[payload[1] & 0x0F])
-    return bytes((crc,)) + bytes(payload[1:])
+    return Protector(msg)(payload)
 
 
 @dataclass

@@ -366,3 +366,41 @@ def test_the_packer_refuses_what_a_strict_encode_refuses() -> None:
         packer.encode({k: v for k, v in good.items() if k != "LaneWidth"})
     with pytest.raises(KeyError, match="NotAvailable"):
         packer.encode({**good, "SystemState": None})
+
+
+# A message ldw.dbc does not have: Motorola (big-endian) and IEEE float signals.
+MIXED_DBC = """VERSION ""
+
+BO_ 100 Mixed: 8 LDW
+ SG_ Mixed_Motorola : 7|12@0- (0.5,-3) [-1000|1000] "" CLUSTER
+ SG_ Mixed_Intel : 16|9@1+ (0.25,1) [1|128] "" CLUSTER
+ SG_ Mixed_Float : 32|32@1- (1,0) [-1e6|1e6] "" CLUSTER
+
+SIG_VALTYPE_ 100 Mixed_Float : 1;
+"""
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    motorola=st.floats(-1000.0, 1000.0),
+    intel=st.floats(1.0, 128.0),
+    value=st.floats(-1e6, 1e6, width=32),
+)
+def test_the_packer_gives_cantools_bytes_for_other_layouts(
+    motorola: float, intel: float, value: float
+) -> None:
+    db = cantools.database.load_string(MIXED_DBC, database_format="dbc")
+    assert isinstance(db, cantools.database.can.Database)
+    msg = db.get_message_by_name("Mixed")
+    values = {"Motorola": motorola, "Intel": intel, "Float": value}
+    assert MessagePacker(msg).encode(values) == msg.encode(
+        {f"Mixed_{k}": v for k, v in values.items()}, strict=True
+    )
+
+
+def test_a_protector_is_protect_of_its_message() -> None:
+    for msg in LdwCodec().db.messages:
+        protector = e2e.Protector(msg)
+        for counter in range(16):
+            payload = bytes([0, counter, 1, 2, 3, 4, 5, 6])
+            assert protector(payload) == bytes(apply_profile2_crc(payload, msg))

@@ -62,6 +62,7 @@ STAGES: tuple[tuple[str, str, str], ...] = (
     ("dbc encode", "cantools.database.can.message", "Message.encode"),
     ("dbc encode", "ldw_demo.codec", "MessagePacker.encode"),
     ("e2e", "ldw_demo.e2e", "protect"),
+    ("e2e", "ldw_demo.e2e", "Protector.__call__"),
     ("can_output", "ldw_demo.can_output", "CanOutput.send"),
     ("bus.send", "can.interfaces.virtual", "VirtualBus.send"),
     ("log", "can.io.canutils", "CanutilsLogWriter.on_message_received"),
