@@ -188,8 +188,12 @@ class CanOutput:
             return can.Bus(interface=FALLBACK_INTERFACE, channel=self.channel)
 
     # ------------------------------------------------------------------ sending
-    def send(self, msg: can.Message) -> bool:
-        """Send one frame; True when it went out (and was logged), False when the send failed."""
+    def send(self, msg: can.Message, *, log: bool = True) -> bool:
+        """Send one frame; True when it went out (and was logged), False when the send failed.
+
+        ``log=False``: not logged yet; :meth:`log` it once the cycle's frames are all out, so
+        that writing the log never delays a frame.
+        """
         if self._bus is None:
             raise RuntimeError("CanOutput.send() outside its `with` block")
         msg.timestamp = self._clock()
@@ -205,6 +209,11 @@ class CanOutput:
             self.counts.last_error = text
             return False
         self.counts.sent += 1
+        if log:
+            self.log(msg)
+        return True
+
+    def log(self, msg: can.Message) -> None:
+        """Write a sent frame to the candump log (if there is one)."""
         if self._logger is not None:
             self._logger(msg)
-        return True

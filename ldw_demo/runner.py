@@ -5,8 +5,9 @@
 :class:`~ldw_demo.can_output.CanOutput` (which logs them to ldw_can.log), optionally paces the
 cycles in real time, and writes the video, the report plot and summary.json into the output
 folder. The latency of a cycle is measured from the maps going into the tracker to the last of
-its frames leaving ``bus.send``; producing the maps (the synthetic renderer or reading PNGs) and
-drawing the video are outside it.
+its frames leaving ``bus.send``; producing the maps (the synthetic renderer or reading PNGs),
+drawing the video and writing the candump log (once the cycle's frames are all out, so it never
+delays one) are outside it.
 """
 
 from __future__ import annotations
@@ -211,13 +212,13 @@ def _drive(
                     time.sleep(delay)
             t0 = time.perf_counter()
             cycle = pipeline.step(fr)
-            sent = failed = 0
-            for msg in cycle.messages:
-                if outputs.can_out.send(msg):
-                    sent += 1
-                else:
-                    failed += 1
+            sent_frames = [m for m in cycle.messages if outputs.can_out.send(m, log=False)]
             latency_ms = (time.perf_counter() - t0) * 1000.0
+            # logged once the cycle's last frame is out: the log never delays the bus
+            for msg in sent_frames:
+                outputs.can_out.log(msg)
+            sent = len(sent_frames)
+            failed = len(cycle.messages) - sent
             collected.latencies.append(latency_ms)
             collected.records.append(
                 record_cycle(cycle, k, t_offset + fr.t, sent, failed, latency_ms)

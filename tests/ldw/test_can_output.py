@@ -93,6 +93,19 @@ def test_send_outside_the_context_is_an_error() -> None:
         CanOutput().send(can.Message(arbitration_id=1, data=b""))
 
 
+def test_a_frame_sent_unlogged_is_logged_when_asked(tmp_path: Path) -> None:
+    """The run sends a cycle's frames first and logs them after its last one is out."""
+    frames = [can.Message(arbitration_id=k, data=bytes([k])) for k in (1, 2, 3)]
+    log = tmp_path / "x.log"
+    with CanOutput("virtual", "ldw-unlogged", log) as out:
+        assert all(out.send(m, log=False) for m in frames)
+        out.log(frames[0])
+        out.send(frames[1])
+    logged = [(m.arbitration_id, bytes(m.data)) for m in can.LogReader(str(log))]
+    assert logged == [(1, b"\x01"), (2, b"\x02")]
+    assert out.counts.sent == 4
+
+
 def test_failed_sends_are_counted_and_cost_no_tracking(
     tmp_path: Path, scenario_run: Callable[[str], RunResult]
 ) -> None:

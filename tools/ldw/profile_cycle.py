@@ -23,7 +23,8 @@ road (``fit_lanes``); ``gate``; ``filter`` (``LaneFilter.update``); ``rules``
 (``WarningRules.step``); ``codec`` the three messages' signal values; ``dbc encode`` the DBC
 packing (cantools' ``Message.encode``, or ``codec.MessagePacker``); ``e2e`` the Profile 2
 CRC; ``can_output`` stamping the frame; ``bus.send`` python-can's virtual bus; ``log`` the
-candump line (``can.Logger``).
+candump line (``can.Logger``), written once the cycle's last frame is out: it is shown, but
+not counted in ``cycle``, as ``latency_ms`` does not count it.
 """
 
 from __future__ import annotations
@@ -65,8 +66,11 @@ STAGES: tuple[tuple[str, str, str], ...] = (
     ("e2e", "ldw_demo.e2e", "Protector.__call__"),
     ("can_output", "ldw_demo.can_output", "CanOutput.send"),
     ("bus.send", "can.interfaces.virtual", "VirtualBus.send"),
+    ("log", "ldw_demo.can_output", "CanOutput.log"),
     ("log", "can.io.canutils", "CanutilsLogWriter.on_message_received"),
 )
+# Stages the frame loop runs after the cycle's last frame is out (not in latency_ms).
+AFTER_CYCLE = frozenset({"log"})
 # Printed in this order; "other" is what no stage covers.
 STAGE_ORDER = (
     "tracker",
@@ -253,7 +257,8 @@ def stage_table(clock: StageClock) -> dict[str, dict[str, float]]:
         values = [c.get(stage, 0.0) for c in clock.cycles]
         if any(values):
             out[stage] = _stats_us(values)
-    out["cycle"] = _stats_us(clock.totals)
+    after = [sum(c.get(stage, 0.0) for stage in AFTER_CYCLE) for c in clock.cycles]
+    out["cycle"] = _stats_us([t - a for t, a in zip(clock.totals, after, strict=True)])
     return out
 
 
@@ -263,6 +268,8 @@ def print_table(table: dict[str, dict[str, float]]) -> None:
     print("| --- | ---: | ---: | ---: | ---: |")
     for stage, s in table.items():
         share = "100 %" if stage == "cycle" else f"{100.0 * s['mean_us'] / mean_cycle:.0f} %"
+        if stage in AFTER_CYCLE:
+            share = "after the cycle"
         print(
             f"| {stage} | {s['median_us']:.1f} | {s['p95_us']:.1f} | {s['mean_us']:.1f} | {share} |"
         )
