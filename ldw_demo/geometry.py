@@ -19,11 +19,10 @@ inside the lane). :mod:`ldw_demo.motion` adds the time filtering (rate of depart
 
 from __future__ import annotations
 
-import functools
 import math
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -74,6 +73,11 @@ class MarkingFit:
     ``x_min``/``x_max``: distances ahead covered by the fitted points (m); ``n_points``: points
     used; ``rms``: RMS lateral residual of the fit (m); ``seen``: fitted from this frame's
     detection (False: from the tracker's carried lane).
+
+    Derived, as the filter reads them many times per frame: ``distance``, the perpendicular
+    distance of the marking centre from the vehicle reference point, signed like y (m,
+    positive left): ``c0 / sqrt(1 + c1^2)``; ``heading``, the heading of the marking relative to
+    the vehicle's x axis at the axle (rad): ``atan(c1)``.
     """
 
     c0: float
@@ -84,18 +88,13 @@ class MarkingFit:
     n_points: int
     rms: float
     seen: bool
+    distance: float = field(init=False, repr=False, compare=False)
+    heading: float = field(init=False, repr=False, compare=False)
 
-    # Both read many times per frame by the filter: computed once.
-    @functools.cached_property
-    def distance(self) -> float:
-        """Perpendicular distance of the marking centre from the vehicle reference point,
-        signed like y (m, positive left): ``c0 / sqrt(1 + c1^2)``."""
-        return self.c0 / math.hypot(1.0, self.c1)
-
-    @functools.cached_property
-    def heading(self) -> float:
-        """Heading of the marking relative to the vehicle's x axis at the axle (rad)."""
-        return math.atan(self.c1)
+    def __post_init__(self) -> None:
+        # computed once, when made (functools.cached_property costs several times as much)
+        object.__setattr__(self, "distance", self.c0 / math.hypot(1.0, self.c1))
+        object.__setattr__(self, "heading", math.atan(self.c1))
 
     def lateral(self, x: FloatArray | float) -> FloatArray:
         """``y(x)`` of the fitted marking (m)."""
