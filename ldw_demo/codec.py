@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from importlib import resources
-from typing import Any
+from typing import Any, NamedTuple
 
 import can
 import cantools
@@ -64,8 +64,7 @@ def load_database() -> cantools.database.can.Database:
     return db
 
 
-@dataclass(frozen=True)
-class StatusValues:
+class StatusValues(NamedTuple):
     """Everything LDW_Status carries (m, s; None where there is no estimate)."""
 
     state: SystemState
@@ -81,8 +80,7 @@ class StatusValues:
     lane_width: float | None
 
 
-@dataclass(frozen=True)
-class LaneValues:
+class LaneValues(NamedTuple):
     """One marking for LDW_LaneLeft / LDW_LaneRight (m, rad, 1/m); None: no marking."""
 
     c0: float | None

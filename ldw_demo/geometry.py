@@ -342,8 +342,7 @@ def fit_lane(lane: LaneLike | None, camera: CameraModel) -> MarkingFit | None:
     return fit_lanes([lane], camera)[0]
 
 
-@dataclass(frozen=True)
-class MeasuredPosition:
+class MeasuredPosition(NamedTuple):
     """Where the vehicle is between two markings (m, rad), normal to the lane, as measured from
     the tracked lanes (the simulator's truth of it is :class:`pyroneld.synth.truth.LanePosition`).
 

@@ -146,8 +146,7 @@ MIN_TLC_RATE_MPS = 0.02
 EGO_LEFT, EGO_RIGHT = 0, -1
 
 
-@dataclass(frozen=True)
-class SideState:
+class SideState(NamedTuple):
     """One side of the lane after a frame: DLC (m, positive inside), rate of departure (m/s,
     positive towards the marking), TLC (s; None when not departing), whether the tracker's lane
     of that side was detected in this frame and whether this side's marking was measured."""
@@ -159,8 +158,7 @@ class SideState:
     accepted: bool
 
 
-@dataclass(frozen=True)
-class LaneState:
+class LaneState(NamedTuple):
     """The filtered lane position after a frame.
 
     ``lane_shift``: lanes changed since the start (+1 per change to the left);

@@ -13,7 +13,7 @@ tracker rejects (bad maps) is not silent: the cycle reports FAULT and still send
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import can
 
@@ -36,8 +36,7 @@ HIGH_QUALITY_CONFIDENCE = 0.8
 HIGH_QUALITY_POINTS = 5
 
 
-@dataclass(frozen=True)
-class Cycle:
+class Cycle(NamedTuple):
     """Everything one cycle computed (see the module docstring)."""
 
     frame: FrameInput

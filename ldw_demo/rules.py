@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
 from enum import Enum, IntEnum
+from typing import NamedTuple
 
 from ldw_demo.timing import FrameClock, frames_for
 
@@ -131,8 +132,7 @@ class RuleConfig:
         return {f.name: float(getattr(self, f.name)) for f in fields(self)}
 
 
-@dataclass(frozen=True)
-class SideInput:
+class SideInput(NamedTuple):
     """One side for one cycle: DLC (m), rate of departure (m/s), TLC (s or None) and whether
     the marking was seen (detected and accepted) in this frame."""
 
@@ -154,8 +154,7 @@ class Onset:
     reason: str  # "tlc" or "line"
 
 
-@dataclass(frozen=True)
-class RuleOutput:
+class RuleOutput(NamedTuple):
     """The decision of one cycle."""
 
     state: SystemState
