@@ -234,6 +234,9 @@ def _ground_samples(
     sig = [1.0] * len(pts) if sigma_px is None else np.asarray(sigma_px).reshape(-1).tolist()
     isfinite = math.isfinite
     big = sys.float_info.max
+    # A distance inside [x_lo, x_hi] is finite: the range check keeps no inf and no NaN.
+    x_lo, x_hi = MIN_FIT_RANGE_M, min(max_range_m, big)
+    sigma_floor = MIN_POINT_SIGMA_PX
     out = _Samples([], [], [])
     xs, ys, ws = out
     for (u, v), s in zip(pts, sig, strict=True):
@@ -247,12 +250,12 @@ def _ground_samples(
         gx = forward + t * (r00 * a + r10 * b + r20)
         gy = lateral + t * (r01 * a + r11 * b + r21)
         # Distance ahead of the front axle: the camera's own x is relative to the axle already.
-        if not (MIN_FIT_RANGE_M <= gx <= max_range_m and isfinite(gx) and isfinite(gy)):
+        if not (x_lo <= gx <= x_hi and isfinite(gy)):
             continue
         # The sigma floor, which NaN and -inf fall to; +inf is the largest float (as numpy's
         # nan_to_num makes it).
-        if not s >= MIN_POINT_SIGMA_PX:
-            s = MIN_POINT_SIGMA_PX
+        if not s >= sigma_floor:
+            s = sigma_floor
         elif s > big:
             s = big
         # the pixel's footprint grows with the distance from the camera, from its height on

@@ -287,9 +287,9 @@ class LaneFilter:
         obs = _observations(left, right)
         detected = {o.side for o in obs}
         self._clock.tick(t)
-        one_sided_after = self._frames(ONE_SIDED_START_S, ONE_SIDED_MIN_FRAMES)
         if not self.started:
             self.t_last = t
+            one_sided_after = self._frames(ONE_SIDED_START_S, ONE_SIDED_MIN_FRAMES)
             if not self._try_start(obs, one_sided=self._waiting >= one_sided_after, speed=speed):
                 self._waiting += 1
                 return None
@@ -336,8 +336,9 @@ class LaneFilter:
         step = RATE_STEP_MARGIN * MAX_LATERAL_ACCEL_MPS2 * dt
         self.x[1] = min(max(self.x[1], rate_predicted - step), rate_predicted + step)
         changed = self._reindex()
-        shifted = [_Obs(o.side, o.fit, o.grid - changed) for o in kept]
-        return self._state(detected, shifted, changed)
+        if changed:
+            kept = [_Obs(o.side, o.fit, o.grid - changed) for o in kept]
+        return self._state(detected, kept, changed)
 
     # ------------------------------------------------------------------ pieces
     def _try_start(self, obs: list[_Obs], *, one_sided: bool, speed: float | None = None) -> bool:

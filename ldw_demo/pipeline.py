@@ -126,16 +126,12 @@ class LdwPipeline:
                 for name, st in (("left", lane.left), ("right", lane.right))
             }
         out = self.rules.step(frame.t, frame.speed, frame.turn_signal, sides, fault is not None)
-        quality = tuple(
-            side_quality(
-                out.available[name],
-                lanes[k],
-                fits[k],
-                lane is not None and (lane.left if k == 0 else lane.right).accepted,
-            )
-            for k, name in enumerate(SIDES)
+        left_accepted = lane is not None and lane.left.accepted
+        right_accepted = lane is not None and lane.right.accepted
+        q = (
+            side_quality(out.available["left"], lanes[0], fits[0], left_accepted),
+            side_quality(out.available["right"], lanes[1], fits[1], right_accepted),
         )
-        q = (quality[0], quality[1])
         messages = self._messages(out, lane, fits, q)
         return Cycle(frame, lanes, fits, lane, out, q, messages, fault)
 

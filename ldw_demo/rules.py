@@ -71,6 +71,7 @@ DEFAULT_WARNING_MIN_S = 1.0
 DEFAULT_WARNING_MAX_S = 2.5
 
 SIDES = ("left", "right")
+TURN_SIGNALS = ("off", *SIDES)
 
 
 class SystemState(IntEnum):
@@ -199,7 +200,7 @@ class WarningRules:
     ) -> RuleOutput:
         """One cycle at time ``t`` (s); ``sides`` None when there is no lane estimate yet;
         ``speed_mps`` None without a speed signal (standby)."""
-        if turn_signal not in ("off", *SIDES):
+        if turn_signal not in TURN_SIGNALS:
             raise ValueError(f"turn_signal must be 'off', 'left' or 'right', got {turn_signal!r}")
         cfg = self.config
         self._clock.tick(t)
