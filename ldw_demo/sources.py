@@ -99,7 +99,7 @@ class FrameInput:
             return self.lanes.width, self.lanes.height
         if self.maps is None:
             raise ValueError(f"frame {self.index} has neither maps nor lanes")
-        h, w = np.shape(self.maps)[-2:]
+        h, w = self.maps.shape[-2:]
         return int(w), int(h)
 
 
