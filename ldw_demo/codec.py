@@ -211,6 +211,22 @@ class LdwCodec:
         self._tlc_limits = {short: status.tlc_limit(short) for short in ("TLCLeft", "TLCRight")}
 
     @property
+    def lane_steps(self) -> tuple[float, float, float]:
+        """The steps (scale) C0, C1 and C2 are sent in (m, rad, 1/m), the same for both lane
+        messages."""
+        steps = {
+            tuple(
+                float(msg.get_signal_by_name(signal_name(msg.name, short)).scale)
+                for short in ("C0", "C1", "C2")
+            )
+            for msg in self.lanes.values()
+        }
+        if len(steps) != 1:
+            raise ValueError(f"{DBC_NAME}: the lane messages scale C0, C1, C2 differently")
+        c0, c1, c2 = steps.pop()
+        return c0, c1, c2
+
+    @property
     def cycle_time_s(self) -> float:
         """GenMsgCycleTime of LDW_Status (s)."""
         if self.status.cycle_time is None:

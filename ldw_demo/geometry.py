@@ -146,6 +146,16 @@ def _projection_of(camera: CameraModel) -> _GroundProjection:
     return proj
 
 
+# A closed-form fit (fit_lanes with ``rounding``) is within about 1e-11 (relative) of polyfit's;
+# a fit with a coefficient within this fraction of a rounding step of a boundary is polyfit's,
+# so that it rounds as polyfit's does: over 4 orders of magnitude more than the largest
+# difference seen (6e-8 of a step, in 45 329 fits of 31 drives; 0.5 % of the fits fell within
+# the guard, 15 of which would have rounded one step off without it).
+ROUNDING_GUARD_STEPS = 1e-3
+# The normal equations are not solved when their determinant is below this fraction of the
+# product of their diagonal (clustered points): polyfit's SVD then.
+MIN_NORMAL_DET = 1e-9
+
 # numpy's least-squares kernel (the gufunc behind ``numpy.linalg.lstsq``, numpy 2): the same
 # LAPACK call on the same matrix, without lstsq's argument handling, which costs about as much
 # as the SVD of a ten-point fit. numpy 1 names it differently; lstsq itself is used there.
@@ -281,15 +291,76 @@ def _marking(samples: _Samples, coef: tuple[float, float, float], seen: bool) ->
     return MarkingFit(c0, c1, c2, min(xs), max(xs), n, math.sqrt(sq / n), seen)
 
 
-def _fit_all(markings: Sequence[tuple[_Samples, int, bool] | None]) -> list[MarkingFit | None]:
+def _closed_form_polyfit(samples: _Samples, degree: int) -> tuple[float, float, float] | None:
+    """The weighted least squares of :func:`_weighted_polyfits` from its normal equations, on
+    x scaled to [-1, 1] (a few hundred float operations; within about 1e-11, relative, of
+    polyfit's SVD); None where they are too ill-conditioned to trust (MIN_NORMAL_DET)."""
+    x, y, w = samples
+    lo, hi = min(x), max(x)
+    mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    s0 = s1 = s2 = s3 = s4 = t0 = t1 = t2 = 0.0
+    for xi, yi, wi in zip(x, y, w, strict=True):
+        v0 = wi * wi  # the squared weight times t^k, t the scaled x
+        t = (xi - mid) / half
+        v1 = v0 * t
+        v2 = v1 * t
+        s0 += v0
+        s1 += v1
+        s2 += v2
+        s3 += v2 * t
+        s4 += v2 * t * t
+        t0 += v0 * yi
+        t1 += v1 * yi
+        t2 += v2 * yi
+    r = mid / half  # back from t to x
+    if degree == 1:
+        det = s0 * s2 - s1 * s1
+        if not abs(det) > MIN_NORMAL_DET * s0 * s2:
+            return None
+        b0 = (t0 * s2 - s1 * t1) / det
+        b1 = (s0 * t1 - s1 * t0) / det
+        return b0 - b1 * r, b1 / half, 0.0
+    # the symmetric 3 x 3 system by its cofactors
+    m00, m01, m02 = s2 * s4 - s3 * s3, s2 * s3 - s1 * s4, s1 * s3 - s2 * s2
+    m11, m12, m22 = s0 * s4 - s2 * s2, s1 * s2 - s0 * s3, s0 * s2 - s1 * s1
+    det = s0 * m00 + s1 * m01 + s2 * m02
+    if not abs(det) > MIN_NORMAL_DET * s0 * s2 * s4:
+        return None
+    b0 = (m00 * t0 + m01 * t1 + m02 * t2) / det
+    b1 = (m01 * t0 + m11 * t1 + m12 * t2) / det
+    b2 = (m02 * t0 + m12 * t1 + m22 * t2) / det
+    return b0 - b1 * r + b2 * r * r, (b1 - 2.0 * b2 * r) / half, b2 / (half * half)
+
+
+def _near_rounding(coef: tuple[float, float, float], steps: tuple[float, float, float]) -> bool:
+    """Whether c0, c1 or c2 (= 2 coef[2]) lies within ROUNDING_GUARD_STEPS of a step of the
+    boundary between two multiples of ``steps`` (where rounding to them could go either way)."""
+    for value, step in zip((coef[0], coef[1], 2.0 * coef[2]), steps, strict=True):
+        q = value / step
+        if abs(q - math.floor(q) - 0.5) < ROUNDING_GUARD_STEPS:
+            return True
+    return False
+
+
+def _fit_all(
+    markings: Sequence[tuple[_Samples, int, bool] | None],
+    rounding: tuple[float, float, float] | None = None,
+) -> list[MarkingFit | None]:
     """Each (samples, degree, seen) fitted, or None for None; the fits of one length and degree
-    in one least-squares call."""
+    in one least-squares call. With ``rounding`` (see :func:`fit_lanes`), in closed form
+    where that rounds as polyfit."""
     out: list[MarkingFit | None] = [None] * len(markings)
     groups: dict[tuple[int, int], list[tuple[int, _Samples, bool]]] = {}
     for k, job in enumerate(markings):
-        if job is not None:
-            samples, degree, seen = job
-            groups.setdefault((len(samples.x), degree), []).append((k, samples, seen))
+        if job is None:
+            continue
+        samples, degree, seen = job
+        if rounding is not None:
+            coef = _closed_form_polyfit(samples, degree)
+            if coef is not None and not _near_rounding(coef, rounding):
+                out[k] = _marking(samples, coef, seen)
+                continue
+        groups.setdefault((len(samples.x), degree), []).append((k, samples, seen))
     for (_, degree), members in groups.items():
         coefs = _weighted_polyfits([samples for _, samples, _ in members], degree)
         for (k, samples, seen), coef in zip(members, coefs, strict=True):
@@ -328,11 +399,26 @@ def _lane_samples(lane: LaneLike, camera: CameraModel) -> tuple[_Samples, int, b
     return None if degree is None else (samples, degree, False)
 
 
-def fit_lanes(lanes: Sequence[LaneLike | None], camera: CameraModel) -> list[MarkingFit | None]:
+def fit_lanes(
+    lanes: Sequence[LaneLike | None],
+    camera: CameraModel,
+    *,
+    rounding: tuple[float, float, float] | None = None,
+) -> list[MarkingFit | None]:
     """:func:`fit_lane` of each lane, their least squares in one numpy call where they have
     as many points and the same degree (the two ego lanes of a frame, mostly): the same fits,
-    for half the calls."""
-    return _fit_all([None if lane is None else _lane_samples(lane, camera) for lane in lanes])
+    for half the calls.
+
+    ``rounding``: the steps (m, rad, 1/m) the caller rounds c0, c1 and c2 to (the CAN
+    signals' scaling). With it, a fit comes from its normal equations in closed form (an
+    order of magnitude faster than numpy's SVD, within about 1e-11 of it), except where a
+    coefficient lies within ROUNDING_GUARD_STEPS of a rounding boundary: that fit is numpy's
+    polyfit, as without ``rounding``. So the rounded coefficients are always polyfit's (a
+    heading on a boundary, which the lane-output detector's quantised points give, rounds as
+    it always has); the unrounded ones differ in their last digits.
+    """
+    jobs = [None if lane is None else _lane_samples(lane, camera) for lane in lanes]
+    return _fit_all(jobs, rounding)
 
 
 def fit_lane(lane: LaneLike | None, camera: CameraModel) -> MarkingFit | None:

@@ -79,6 +79,8 @@ class LdwPipeline:
         self.codec = codec or LdwCodec()
         self.gate = MeasurementGate()
         self._map_camera: CameraModel | None = None
+        # the markings' coefficients are sent rounded to the lane messages' steps
+        self._rounding = self.codec.lane_steps
 
     def reset(self, calibration: Calibration | None = None) -> None:
         """Start a new clip (optionally with another calibration); E2E counters run on."""
@@ -113,7 +115,7 @@ class LdwPipeline:
             w, h = frame.size
             cam = self.map_camera(w, h)
             lanes = (res.left, res.right)
-            fit_left, fit_right = fit_lanes((res.left, res.right), cam)
+            fit_left, fit_right = fit_lanes((res.left, res.right), cam, rounding=self._rounding)
             fits = (fit_left, fit_right)
             measured = self.gate.select(lanes, fits, frame.exist)
             lane = self.filter.update(frame.t, measured[0], measured[1], frame.speed)

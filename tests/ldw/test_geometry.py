@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ldw_demo.geometry import dlc, fit_lane, fit_lanes, fit_marking, lane_position
+from ldw_demo.geometry import MarkingFit, dlc, fit_lane, fit_lanes, fit_marking, lane_position
 from pyroneld.camera import CameraModel
 
 TRACK = 1.755
@@ -202,3 +202,58 @@ def test_lanes_fitted_together_fit_as_each_alone(
             want = _numpy_fit(lane.points, cam, lane.point_sigma)
             assert want is not None
             assert (got.c0, got.c1, got.c2) == want[:3]
+
+
+# The lane messages' steps of C0, C1, C2 (ldw.dbc), which the pipeline rounds the fits to.
+STEPS = (0.005, 0.00025, 5e-6)
+
+
+def _raw(fit: MarkingFit, steps: tuple[float, float, float]) -> tuple[int, ...]:
+    return tuple(round(v / s) for v, s in zip((fit.c0, fit.c1, fit.c2), steps, strict=True))
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    cam=st.sampled_from(CAMERAS),
+    n=st.integers(1, 30),
+    seed=st.integers(0, 2**32 - 1),
+    c0=st.floats(-4.0, 4.0),
+    c1=st.floats(-0.08, 0.08),
+    c2=st.floats(-1.0 / 250.0, 1.0 / 250.0),
+)
+def test_a_fit_for_rounding_rounds_as_polyfit(
+    cam: CameraModel, n: int, seed: int, c0: float, c1: float, c2: float
+) -> None:
+    """With ``rounding`` the fit comes from the normal equations: its coefficients round to
+    the steps as polyfit's do, and differ from them by a tiny fraction of a step."""
+    lane = _lane(cam, c0, c1, c2, n, seed)
+    (exact,) = fit_lanes([lane], cam)
+    (fast,) = fit_lanes([lane], cam, rounding=STEPS)
+    if exact is None:
+        assert fast is None
+        return
+    assert fast is not None
+    assert (fast.x_min, fast.x_max, fast.n_points, fast.seen) == (
+        exact.x_min,
+        exact.x_max,
+        exact.n_points,
+        exact.seen,
+    )
+    assert _raw(fast, STEPS) == _raw(exact, STEPS)
+    got, want = (fast.c0, fast.c1, fast.c2), (exact.c0, exact.c1, exact.c2)
+    for a, b, step in zip(got, want, STEPS, strict=True):
+        assert abs(a - b) <= 1e-6 * step
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_a_coefficient_on_a_rounding_boundary_is_polyfits_to_the_last_bit(seed: int) -> None:
+    """Steps chosen so that polyfit's c0, c1 and c2 each lie on a rounding boundary (half a
+    step between two multiples), where a difference in the last bit decides the rounding:
+    the fit must then be polyfit's itself."""
+    cam = CAMERAS[seed % 2]
+    lane = _lane(cam, 1.7, -0.02, 1.0 / 600.0, 12, seed)
+    (exact,) = fit_lanes([lane], cam)
+    assert exact is not None
+    steps = (exact.c0 / 340.5, exact.c1 / -80.5, exact.c2 / 333.5)
+    (fast,) = fit_lanes([lane], cam, rounding=steps)
+    assert fast == exact
