@@ -18,7 +18,8 @@ values are saturated and checked against the DBC's ranges and value tables here,
 raw numbers by each signal's own cantools conversion and packed with the bit layout cantools
 compiles for the message (``create_encode_decode_formats``), the bytes ``Message.encode`` gives
 (``tests/ldw/test_dbc_e2e.py`` holds the two equal), without ``encode``'s per-call checks,
-name look-ups and dictionaries, which cost several times the packing at 20 frames/s.
+name look-ups and dictionaries, which cost several times the packing at 20 frames/s. The
+E2E protection of each message (:class:`ldw_demo.e2e.Protector`) is also made once.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from importlib import resources
-from typing import Any
+from typing import Any, NamedTuple
 
 import can
 import cantools
@@ -63,8 +64,7 @@ def load_database() -> cantools.database.can.Database:
     return db
 
 
-@dataclass(frozen=True)
-class StatusValues:
+class StatusValues(NamedTuple):
     """Everything LDW_Status carries (m, s; None where there is no estimate)."""
 
     state: SystemState
@@ -80,8 +80,7 @@ class StatusValues:
     lane_width: float | None
 
 
-@dataclass(frozen=True)
-class LaneValues:
+class LaneValues(NamedTuple):
     """One marking for LDW_LaneLeft / LDW_LaneRight (m, rad, 1/m); None: no marking."""
 
     c0: float | None
@@ -108,6 +107,7 @@ class _SignalPlan:
     choices: dict[str, int]  # value-table names -> raw values
     lo: float  # the range with -inf / +inf where the DBC gives no bound
     hi: float
+    identity: bool  # raw = physical for integers (scale 1, offset 0, not a float signal)
 
 
 class MessagePacker:
@@ -134,8 +134,11 @@ class MessagePacker:
             choices = {str(text): int(raw) for raw, text in (sig.choices or {}).items()}
             lo = -math.inf if sig.minimum is None else float(sig.minimum)
             hi = math.inf if sig.maximum is None else float(sig.maximum)
+            # unscaled: cantools' conversion of an integer is the integer (its round())
+            conv = sig.conversion
+            identity = conv.scale == 1 and conv.offset == 0 and not sig.is_float
             self._plans[short] = _SignalPlan(
-                sig.name, sig.conversion, sig.minimum, sig.maximum, choices, lo, hi
+                sig.name, sig.conversion, sig.minimum, sig.maximum, choices, lo, hi, identity
             )
 
     def _raw(self, plan: _SignalPlan, value: float | int | str | None) -> int | float:
@@ -163,11 +166,14 @@ class MessagePacker:
         if len(values) != len(plans):
             missing = sorted(set(plans) - set(values))
             raise EncodeError(f"{self.msg.name}: signals missing: {missing}")
-        raw = {}
+        raw: dict[str, int | float] = {}
         for short, value in values.items():
             plan = plans[short]
-            if type(value) is float and plan.lo <= value <= plan.hi:  # the common case, inline
+            # the common cases inline: a float in range, an integer of an unscaled signal
+            if type(value) is float and plan.lo <= value <= plan.hi:
                 raw[plan.name] = plan.conversion.numeric_scaled_to_raw(value)
+            elif type(value) is int and plan.identity and plan.lo <= value <= plan.hi:
+                raw[plan.name] = value
             else:
                 raw[plan.name] = self._raw(plan, value)
         big, little = self._formats.big_endian, self._formats.little_endian
@@ -191,6 +197,9 @@ class LdwCodec:
         self.lanes = {side: self.db.get_message_by_name(n) for side, n in LANE_MESSAGES.items()}
         self._counters: dict[int, int] = {m.frame_id: 0 for m in self.db.messages}
         self._packers = {m.frame_id: MessagePacker(m) for m in (self.status, *self.lanes.values())}
+        self._protectors = {
+            m.frame_id: e2e.Protector(m) for m in (self.status, *self.lanes.values())
+        }
         self._crc_counter = {
             m.frame_id: (
                 e2e.crc_signal(m)[len(m.name) + 1 :],
@@ -200,6 +209,22 @@ class LdwCodec:
         }
         status = self._packers[self.status.frame_id]
         self._tlc_limits = {short: status.tlc_limit(short) for short in ("TLCLeft", "TLCRight")}
+
+    @property
+    def lane_steps(self) -> tuple[float, float, float]:
+        """The steps (scale) C0, C1 and C2 are sent in (m, rad, 1/m), the same for both lane
+        messages."""
+        steps = {
+            tuple(
+                float(msg.get_signal_by_name(signal_name(msg.name, short)).scale)
+                for short in ("C0", "C1", "C2")
+            )
+            for msg in self.lanes.values()
+        }
+        if len(steps) != 1:
+            raise ValueError(f"{DBC_NAME}: the lane messages scale C0, C1, C2 differently")
+        c0, c1, c2 = steps.pop()
+        return c0, c1, c2
 
     @property
     def cycle_time_s(self) -> float:
@@ -220,7 +245,7 @@ class LdwCodec:
         crc_name, counter_name = self._crc_counter[frame_id]
         values[crc_name] = 0
         values[counter_name] = counter
-        payload = e2e.protect(msg, self._packers[frame_id].encode(values))
+        payload = self._protectors[frame_id](self._packers[frame_id].encode(values))
         return can.Message(arbitration_id=frame_id, data=payload, is_extended_id=False)
 
     def _tlc(self, short: str, tlc: float | None) -> float | str:

@@ -13,14 +13,14 @@ tracker rejects (bad maps) is not silent: the cycle reports FAULT and still send
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import can
 
 from ldw_demo.calibration import Calibration
 from ldw_demo.codec import LaneValues, LdwCodec, StatusValues
 from ldw_demo.gating import MeasurementGate
-from ldw_demo.geometry import MarkingFit, fit_lane
+from ldw_demo.geometry import MarkingFit, fit_lanes
 from ldw_demo.motion import LaneFilter, LaneState
 from ldw_demo.rules import SIDES, RuleConfig, RuleOutput, SideInput, WarningRules
 from ldw_demo.sources import FrameInput
@@ -36,8 +36,7 @@ HIGH_QUALITY_CONFIDENCE = 0.8
 HIGH_QUALITY_POINTS = 5
 
 
-@dataclass(frozen=True)
-class Cycle:
+class Cycle(NamedTuple):
     """Everything one cycle computed (see the module docstring)."""
 
     frame: FrameInput
@@ -80,6 +79,8 @@ class LdwPipeline:
         self.codec = codec or LdwCodec()
         self.gate = MeasurementGate()
         self._map_camera: CameraModel | None = None
+        # the markings' coefficients are sent rounded to the lane messages' steps
+        self._rounding = self.codec.lane_steps
 
     def reset(self, calibration: Calibration | None = None) -> None:
         """Start a new clip (optionally with another calibration); E2E counters run on."""
@@ -114,7 +115,8 @@ class LdwPipeline:
             w, h = frame.size
             cam = self.map_camera(w, h)
             lanes = (res.left, res.right)
-            fits = (fit_lane(res.left, cam), fit_lane(res.right, cam))
+            fit_left, fit_right = fit_lanes((res.left, res.right), cam, rounding=self._rounding)
+            fits = (fit_left, fit_right)
             measured = self.gate.select(lanes, fits, frame.exist)
             lane = self.filter.update(frame.t, measured[0], measured[1], frame.speed)
         except (RoneldError, ValueError) as error:
@@ -126,16 +128,12 @@ class LdwPipeline:
                 for name, st in (("left", lane.left), ("right", lane.right))
             }
         out = self.rules.step(frame.t, frame.speed, frame.turn_signal, sides, fault is not None)
-        quality = tuple(
-            side_quality(
-                out.available[name],
-                lanes[k],
-                fits[k],
-                lane is not None and (lane.left if k == 0 else lane.right).accepted,
-            )
-            for k, name in enumerate(SIDES)
+        left_accepted = lane is not None and lane.left.accepted
+        right_accepted = lane is not None and lane.right.accepted
+        q = (
+            side_quality(out.available["left"], lanes[0], fits[0], left_accepted),
+            side_quality(out.available["right"], lanes[1], fits[1], right_accepted),
         )
-        q = (quality[0], quality[1])
         messages = self._messages(out, lane, fits, q)
         return Cycle(frame, lanes, fits, lane, out, q, messages, fault)
 

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
 from enum import Enum, IntEnum
+from typing import NamedTuple
 
 from ldw_demo.timing import FrameClock, frames_for
 
@@ -70,6 +71,7 @@ DEFAULT_WARNING_MIN_S = 1.0
 DEFAULT_WARNING_MAX_S = 2.5
 
 SIDES = ("left", "right")
+TURN_SIGNALS = ("off", *SIDES)
 
 
 class SystemState(IntEnum):
@@ -131,8 +133,7 @@ class RuleConfig:
         return {f.name: float(getattr(self, f.name)) for f in fields(self)}
 
 
-@dataclass(frozen=True)
-class SideInput:
+class SideInput(NamedTuple):
     """One side for one cycle: DLC (m), rate of departure (m/s), TLC (s or None) and whether
     the marking was seen (detected and accepted) in this frame."""
 
@@ -154,8 +155,7 @@ class Onset:
     reason: str  # "tlc" or "line"
 
 
-@dataclass(frozen=True)
-class RuleOutput:
+class RuleOutput(NamedTuple):
     """The decision of one cycle."""
 
     state: SystemState
@@ -200,7 +200,7 @@ class WarningRules:
     ) -> RuleOutput:
         """One cycle at time ``t`` (s); ``sides`` None when there is no lane estimate yet;
         ``speed_mps`` None without a speed signal (standby)."""
-        if turn_signal not in ("off", *SIDES):
+        if turn_signal not in TURN_SIGNALS:
             raise ValueError(f"turn_signal must be 'off', 'left' or 'right', got {turn_signal!r}")
         cfg = self.config
         self._clock.tick(t)
