@@ -26,7 +26,6 @@ from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol
 
 import numpy as np
-from numpy.linalg import _umath_linalg
 from numpy.typing import NDArray
 
 from pyroneld.camera import CameraModel
@@ -159,7 +158,14 @@ MIN_NORMAL_DET = 1e-9
 # numpy's least-squares kernel (the gufunc behind ``numpy.linalg.lstsq``, numpy 2): the same
 # LAPACK call on the same matrix, without lstsq's argument handling, which costs about as much
 # as the SVD of a ten-point fit. numpy 1 names it differently; lstsq itself is used there.
-_LSTSQ_KERNEL: np.ufunc | None = getattr(_umath_linalg, "lstsq", None)
+# It is private, so its absence (an ImportError or no such name) falls back to lstsq itself.
+_LSTSQ_KERNEL: np.ufunc | None
+try:
+    from numpy.linalg import _umath_linalg
+except ImportError:  # pragma: no cover - numpy without the private module
+    _LSTSQ_KERNEL = None
+else:
+    _LSTSQ_KERNEL = getattr(_umath_linalg, "lstsq", None)
 
 
 def _lstsq(a: FloatArray, b: FloatArray, rcond: float) -> list[list[float]]:
