@@ -68,9 +68,10 @@ check-heap: lib
 # well as from anywhere else. It is rebuilt only when a file the build reads changes (the
 # stamp); `make dist-check` proves what `pip install` builds from the source release.
 VENV_STAMP := $(VENV)/.roneld-installed
-PYX_SRCS := $(shell find pyroneld -name '*.pyx')
+# pyroneld's extension modules and the LDW's compiled kernels (ldw_demo/_*.pyx).
+PYX_SRCS := $(shell find pyroneld ldw_demo -name '*.pyx')
 PKG_BUILD_SRCS := pyproject.toml setup.py MANIFEST.in $(LIB_SRCS) $(LIB_HDRS) $(PYX_SRCS) \
-  $(filter-out $(PYX_SRCS:.pyx=.c),$(shell find pyroneld -name '*.pxd' -o -name '*.pxi' -o -name '*.c' -o -name '*.h'))
+  $(filter-out $(PYX_SRCS:.pyx=.c),$(shell find pyroneld ldw_demo -name '*.pxd' -o -name '*.pxi' -o -name '*.c' -o -name '*.h'))
 
 $(VPY):
 	$(PYTHON) -m venv $(VENV)
@@ -176,16 +177,16 @@ lint:
 	$(MAKE) --no-print-directory py-checks
 
 # The Python layers' dependency rule (import-linter, pyproject.toml), mypy, and stubtest so that
-# the stubs (pyroneld/_*.pyi) cannot drift from the built extension modules, one per .pyx
-# (docs/ARCHITECTURE.md). The stubtest script (not `python -m`, which would put the source tree
+# the stubs (pyroneld/_*.pyi, ldw_demo/_*.pyi) cannot drift from the built extension modules,
+# one per .pyx (docs/ARCHITECTURE.md). The stubtest script (not `python -m`, which would put the source tree
 # first) imports the installed extensions.
-EXT_MODULES := $(sort $(patsubst pyroneld/%.pyx,pyroneld.%,$(PYX_SRCS)))
+EXT_MODULES := $(sort $(subst /,.,$(PYX_SRCS:.pyx=)))
 py-checks:
 	$(VENV)/bin/lint-imports
 	$(VENV)/bin/mypy pyroneld ldw_demo
 	$(VENV)/bin/stubtest $(EXT_MODULES) --allowlist tools/stubtest_allowlist.txt
 
 clean:
-	rm -rf build out $(PYX_SRCS:.pyx=.c) pyroneld/*.so *.egg-info $(VENV_STAMP)
+	rm -rf build out $(PYX_SRCS:.pyx=.c) pyroneld/*.so ldw_demo/*.so *.egg-info $(VENV_STAMP)
 
 -include mk/*.mk

@@ -34,6 +34,13 @@ MODULES = {
     "_bench": ["pyroneld/_floor.c"],
     "_testhooks": [],
 }
+# The LDW's per-cycle kernels, one per .pyx of ldw_demo/ (they use no libroneld): _packing (a
+# message's bytes, counter and CRC).
+LDW_MODULES = ["_packing"]
+# They repeat the Python reference's double arithmetic operation for operation, so that every
+# float and every CAN byte is the same: no fused multiply-add (contracting a * b + c rounds
+# once instead of twice), and no fast-math.
+LDW_CFLAGS = ["-O3", "-ffp-contract=off"]
 extensions = [
     Extension(
         f"pyroneld.{name}",
@@ -42,6 +49,9 @@ extensions = [
         extra_compile_args=["-O3"],
     )
     for name, extra in MODULES.items()
+] + [
+    Extension(f"ldw_demo.{name}", sources=[f"ldw_demo/{name}.pyx"], extra_compile_args=LDW_CFLAGS)
+    for name in LDW_MODULES
 ]
 
 setup(

@@ -20,6 +20,12 @@ compiles for the message (``create_encode_decode_formats``), the bytes ``Message
 (``tests/ldw/test_dbc_e2e.py`` holds the two equal), without ``encode``'s per-call checks,
 name look-ups and dictionaries, which cost several times the packing at 20 frames/s. The
 E2E protection of each message (:class:`ldw_demo.e2e.Protector`) is also made once.
+
+Per cycle a frame is packed and protected in one call of the compiled packer
+(:func:`ldw_demo.packing.frame_packer`: the same saturation, scaling and rounding in C doubles,
+the same bit layout and CRC); the two above are its reference, and they pack any frame the
+compiled packer hands back (a NaN, a value-table name it does not know, a value out of range),
+so their checks and errors are the codec's as before.
 """
 
 from __future__ import annotations
@@ -37,6 +43,8 @@ from cantools.database.errors import EncodeError
 from cantools.database.utils import create_encode_decode_formats
 
 from ldw_demo import e2e
+from ldw_demo._packing import FramePacker
+from ldw_demo.packing import frame_packer
 from ldw_demo.rules import SystemState
 
 DBC_NAME = "ldw.dbc"
@@ -48,6 +56,22 @@ NO_CROSSING = "NoCrossing"
 NOT_AVAILABLE = "NotAvailable"
 # The quality level of an unavailable side (VAL_ of the Quality signals).
 QUALITY_UNAVAILABLE = 0
+# The signals the codec fills, by short name, in the order it hands their values to the packer
+# (the E2E CRC and counter come last, from the protection).
+STATUS_SIGNALS = (
+    "SystemState",
+    "WarningLeft",
+    "WarningRight",
+    "QualityLeft",
+    "QualityRight",
+    "DLCLeft",
+    "DLCRight",
+    "TLCLeft",
+    "TLCRight",
+    "LateralOffset",
+    "LaneWidth",
+)
+LANE_SIGNALS = ("Quality", "Seen", "C0", "C1", "C2", "ViewRange")
 
 
 def signal_name(message: str, signal: str) -> str:
@@ -189,9 +213,15 @@ class MessagePacker:
 
 
 class LdwCodec:
-    """Builds and decodes the LDW frames (see the module docstring)."""
+    """Builds and decodes the LDW frames (see the module docstring).
 
-    def __init__(self, db: cantools.database.can.Database | None = None) -> None:
+    ``compiled=False``: every frame from the Python packer and protector, the compiled
+    packer's reference (the same bytes; tests compare the two).
+    """
+
+    def __init__(
+        self, db: cantools.database.can.Database | None = None, *, compiled: bool = True
+    ) -> None:
         self.db = db if db is not None else load_database()
         self.status = self.db.get_message_by_name(STATUS_MESSAGE)
         self.lanes = {side: self.db.get_message_by_name(n) for side, n in LANE_MESSAGES.items()}
@@ -209,6 +239,14 @@ class LdwCodec:
         }
         status = self._packers[self.status.frame_id]
         self._tlc_limits = {short: status.tlc_limit(short) for short in ("TLCLeft", "TLCRight")}
+        self._orders: dict[int, tuple[str, ...]] = {self.status.frame_id: STATUS_SIGNALS}
+        self._orders.update({m.frame_id: LANE_SIGNALS for m in self.lanes.values()})
+        self._compiled: dict[int, FramePacker | None] = {
+            frame_id: frame_packer(self.db.get_message_by_frame_id(frame_id), order)
+            if compiled
+            else None
+            for frame_id, order in self._orders.items()
+        }
 
     @property
     def lane_steps(self) -> tuple[float, float, float]:
@@ -238,15 +276,30 @@ class LdwCodec:
             self._counters[key] = 0
 
     # ------------------------------------------------------------------ encoding
-    def _frame(self, msg: Message, values: dict[str, Any]) -> can.Message:
+    def _frame(self, msg: Message, values: tuple[float | int | str | None, ...]) -> can.Message:
+        """The frame of ``msg`` with ``values`` (its signals in the codec's order) and the next
+        E2E counter."""
         frame_id = msg.frame_id
         counter = self._counters[frame_id]
         self._counters[frame_id] = (counter + 1) % e2e.COUNTER_MODULO
-        crc_name, counter_name = self._crc_counter[frame_id]
-        values[crc_name] = 0
-        values[counter_name] = counter
-        payload = self._protectors[frame_id](self._packers[frame_id].encode(values))
+        compiled = self._compiled[frame_id]
+        payload = None if compiled is None else compiled.pack(values, counter)
+        if payload is None:
+            payload = self._reference_payload(frame_id, values, counter)
         return can.Message(arbitration_id=frame_id, data=payload, is_extended_id=False)
+
+    def _reference_payload(
+        self, frame_id: int, values: tuple[float | int | str | None, ...], counter: int
+    ) -> bytes:
+        """The protected payload from the Python packer and protector (the compiled packer's
+        reference; it raises where a strict ``Message.encode`` would)."""
+        named: dict[str, float | int | str | None] = dict(
+            zip(self._orders[frame_id], values, strict=True)
+        )
+        crc_name, counter_name = self._crc_counter[frame_id]
+        named[crc_name] = 0
+        named[counter_name] = counter
+        return self._protectors[frame_id](self._packers[frame_id].encode(named))
 
     def _tlc(self, short: str, tlc: float | None) -> float | str:
         if tlc is None or tlc > self._tlc_limits[short]:
@@ -254,38 +307,39 @@ class LdwCodec:
         return max(float(tlc), 0.0)
 
     def status_frame(self, v: StatusValues) -> can.Message:
-        msg = self.status
         left = v.quality_left != QUALITY_UNAVAILABLE
         right = v.quality_right != QUALITY_UNAVAILABLE
+        # in the order of STATUS_SIGNALS
         return self._frame(
-            msg,
-            {
-                "SystemState": int(v.state),
-                "WarningLeft": int(v.warning_left),
-                "WarningRight": int(v.warning_right),
-                "QualityLeft": int(v.quality_left),
-                "QualityRight": int(v.quality_right),
-                "DLCLeft": _estimate(v.dlc_left, left),
-                "DLCRight": _estimate(v.dlc_right, right),
-                "TLCLeft": self._tlc("TLCLeft", v.tlc_left) if left else None,
-                "TLCRight": self._tlc("TLCRight", v.tlc_right) if right else None,
-                "LateralOffset": _estimate(v.lateral_offset, left or right),
-                "LaneWidth": _estimate(v.lane_width, left or right),
-            },
+            self.status,
+            (
+                int(v.state),
+                int(v.warning_left),
+                int(v.warning_right),
+                int(v.quality_left),
+                int(v.quality_right),
+                _estimate(v.dlc_left, left),
+                _estimate(v.dlc_right, right),
+                self._tlc("TLCLeft", v.tlc_left) if left else None,
+                self._tlc("TLCRight", v.tlc_right) if right else None,
+                _estimate(v.lateral_offset, left or right),
+                _estimate(v.lane_width, left or right),
+            ),
         )
 
     def lane_frame(self, side: str, v: LaneValues) -> can.Message:
         available = v.quality != QUALITY_UNAVAILABLE
+        # in the order of LANE_SIGNALS
         return self._frame(
             self.lanes[side],
-            {
-                "Quality": int(v.quality),
-                "Seen": int(v.seen),
-                "C0": _estimate(v.c0, available),
-                "C1": _estimate(v.c1, available),
-                "C2": _estimate(v.c2, available),
-                "ViewRange": _estimate(v.view_range, available),
-            },
+            (
+                int(v.quality),
+                int(v.seen),
+                _estimate(v.c0, available),
+                _estimate(v.c1, available),
+                _estimate(v.c2, available),
+                _estimate(v.view_range, available),
+            ),
         )
 
     # ------------------------------------------------------------------ decoding

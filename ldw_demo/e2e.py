@@ -63,6 +63,11 @@ def _crc_table() -> tuple[int, ...]:
 _CRC_TABLE = _crc_table()
 
 
+def crc_table() -> tuple[int, ...]:
+    """The CRC-8H2F table the sender uses (see :func:`_crc_table`): 256 register values."""
+    return _CRC_TABLE
+
+
 def profile2_crc(data: bytes, data_id: int) -> int:
     """CRC-8H2F over ``data`` followed by ``data_id``: cantools' ``compute_profile2_crc`` of a
     payload whose bytes 1.. are ``data``, one table look-up per byte."""
