@@ -28,6 +28,7 @@ from typing import NamedTuple, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from ldw_demo._ground_fit import NO_FIT, GroundFit
 from pyroneld.camera import CameraModel
 
 FloatArray = NDArray[np.float64]
@@ -143,6 +144,42 @@ def _projection_of(camera: CameraModel) -> _GroundProjection:
     proj = _GroundProjection.of(camera)
     _projection = (camera, proj)
     return proj
+
+
+# The last camera's compiled fit (see _kernel_of).
+_kernel: tuple[CameraModel, GroundFit] | None = None
+
+
+def _kernel_of(camera: CameraModel) -> GroundFit:
+    """The compiled per-cycle fit (:class:`ldw_demo._ground_fit.GroundFit`) of ``camera``:
+    its projection's doubles and this module's limits, made once per camera."""
+    global _kernel
+    last = _kernel
+    if last is not None and last[0] is camera:
+        return last[1]
+    proj = _projection_of(camera)
+    limits = (
+        MIN_FIT_RANGE_M,
+        MIN_POINT_SIGMA_PX,
+        MIN_FIT_POINTS,
+        CURVE_FIT_MIN_POINTS,
+        CURVE_FIT_MIN_SPAN_M,
+        MIN_NORMAL_DET,
+        ROUNDING_GUARD_STEPS,
+    )
+    kernel = GroundFit(
+        proj.cx,
+        proj.cy,
+        proj.fx,
+        proj.fy,
+        proj.rot,
+        proj.height,
+        proj.forward,
+        proj.lateral,
+        limits,
+    )
+    _kernel = (camera, kernel)
+    return kernel
 
 
 # A closed-form fit (fit_lanes with ``rounding``) is within about 1e-11 (relative) of polyfit's;
@@ -410,6 +447,7 @@ def fit_lanes(
     camera: CameraModel,
     *,
     rounding: tuple[float, float, float] | None = None,
+    compiled: bool = True,
 ) -> list[MarkingFit | None]:
     """:func:`fit_lane` of each lane, their least squares in one numpy call where they have
     as many points and the same degree (the two ego lanes of a frame, mostly): the same fits,
@@ -422,9 +460,65 @@ def fit_lanes(
     polyfit, as without ``rounding``. So the rounded coefficients are always polyfit's (a
     heading on a boundary, which the lane-output detector's quantised points give, rounds as
     it always has); the unrounded ones differ in their last digits.
+
+    With ``rounding``, each lane's back-projection, closed form, guard and residual run in the
+    compiled kernel (:mod:`ldw_demo._ground_fit`: the same double operations in the same
+    order, so the same fits to the bit); ``compiled=False`` runs their Python, the kernel's
+    reference.
     """
-    jobs = [None if lane is None else _lane_samples(lane, camera) for lane in lanes]
-    return _fit_all(jobs, rounding)
+    if rounding is None or not compiled:
+        return _fit_all(
+            [None if lane is None else _lane_samples(lane, camera) for lane in lanes], rounding
+        )
+    kernel = _kernel_of(camera)
+    out: list[MarkingFit | None] = []
+    reference: list[int] = []
+    for k, lane in enumerate(lanes):
+        fit = None if lane is None else _compiled_lane_fit(kernel, lane, rounding)
+        if fit is _REFERENCE_FIT:
+            reference.append(k)
+            fit = None
+        out.append(fit)
+    if reference:
+        # the lanes the closed form does not decide, as the Python reference fits them
+        jobs = [_lane_samples(lane, camera) for lane in _present(lanes, reference)]
+        for k, fit in zip(reference, _fit_all(jobs, rounding), strict=True):
+            out[k] = fit
+    return out
+
+
+def _present(lanes: Sequence[LaneLike | None], indices: Sequence[int]) -> list[LaneLike]:
+    """The lanes at ``indices``, none of which is None."""
+    out = []
+    for k in indices:
+        lane = lanes[k]
+        assert lane is not None
+        out.append(lane)
+    return out
+
+
+# What _compiled_lane_fit returns for a lane it leaves to the Python reference.
+_REFERENCE_FIT = MarkingFit(0.0, 0.0, 0.0, 0.0, 0.0, 0, 0.0, False)
+
+
+def _compiled_lane_fit(
+    kernel: GroundFit, lane: LaneLike, rounding: tuple[float, float, float]
+) -> MarkingFit | None:
+    """:func:`_lane_samples` and :func:`_fit_all` of one lane with ``rounding``, in the
+    compiled kernel: the marking, None without one, or _REFERENCE_FIT where the closed form
+    does not decide it (its points or polyline are then fitted by the reference)."""
+    if lane.seen:
+        points = lane.points
+        if len(points) >= MIN_FIT_POINTS:
+            fit = kernel.fit(points, lane.point_sigma, MAX_FIT_RANGE_M, rounding)
+            if type(fit) is tuple:
+                return MarkingFit(*fit, True)
+            if fit != NO_FIT:
+                return _REFERENCE_FIT
+    fit = kernel.fit(lane.polyline(), None, MAX_FIT_RANGE_M, rounding)
+    if type(fit) is tuple:
+        return MarkingFit(*fit, False)
+    return None if fit == NO_FIT else _REFERENCE_FIT
 
 
 def fit_lane(lane: LaneLike | None, camera: CameraModel) -> MarkingFit | None:
