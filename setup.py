@@ -35,8 +35,9 @@ MODULES = {
     "_testhooks": [],
 }
 # The LDW's per-cycle kernels, one per .pyx of ldw_demo/ (they use no libroneld): _packing (a
-# message's bytes, counter and CRC) and _ground_fit (a lane's points on the road and its fit).
-LDW_MODULES = ["_packing", "_ground_fit"]
+# message's bytes, counter and CRC), _ground_fit (a lane's points on the road and its fit) and
+# _lane_filter (the Kalman filter of the lane position, its gates and start rules).
+LDW_MODULES = ["_packing", "_ground_fit", "_lane_filter"]
 # They repeat the Python reference's double arithmetic operation for operation, so that every
 # float and every CAN byte is the same: no fused multiply-add (contracting a * b + c rounds
 # once instead of twice), and no fast-math.

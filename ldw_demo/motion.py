@@ -30,14 +30,21 @@ Robustness:
 Rates of departure are ``v`` towards the left marking and ``-v`` towards the right one (the
 markings are parallel near the vehicle); the time to line crossing is ``DLC / rate`` while
 departing.
+
+:class:`LaneFilter` is the filter in Python; :func:`compiled_lane_filter` makes the same filter
+in compiled code (:mod:`ldw_demo._lane_filter`, the same double operations in the same order:
+the same LaneStates to the bit), which the pipeline runs every cycle; both take their constants
+from this module.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import NamedTuple, Protocol
 
+from ldw_demo import timing
+from ldw_demo._lane_filter import LaneFilterCore
 from ldw_demo.geometry import DEFAULT_MARKING_WIDTH_M, MarkingFit, lane_position
 from ldw_demo.timing import FrameClock, frames_for
 
@@ -138,6 +145,8 @@ COAST_LIMIT_S = 0.5
 # (road works) also make a plausible lane, just not this road's. Only the ego pair teaches
 # the lane width: a marking further out measures the offset with the width as it is.
 WIDTH_MEMORY_MIN_S = 1.0
+# ... and in no fewer frames than this (at 1-2 frames/s).
+WIDTH_MEMORY_MIN_FRAMES = 3
 WIDTH_MEMORY_S = 10.0
 RESTART_WIDTH_TOL_M = 0.4
 # Below this rate of departure (m/s) no time to line crossing is predicted.
@@ -361,7 +370,7 @@ class LaneFilter:
             if speed is not None:
                 rate = speed * abs(math.sin((h_left + h_right) / 2.0))
                 parallel = parallel and rate <= MAX_START_RATE_MPS
-            known = self._width_frames >= self._frames(WIDTH_MEMORY_MIN_S, 3)
+            known = self._width_frames >= self._frames(WIDTH_MEMORY_MIN_S, WIDTH_MEMORY_MIN_FRAMES)
             if (
                 parallel
                 and lo <= width <= hi
@@ -608,3 +617,64 @@ class LaneFilter:
             lane_shift=self.lane_shift,
             lane_changed=changed,
         )
+
+
+class LaneFilterLike(Protocol):
+    """What the pipeline calls of a lane filter: :class:`LaneFilter` or its compiled twin."""
+
+    def update(
+        self, t: float, left: MarkingFit | None, right: MarkingFit | None, speed: float | None
+    ) -> LaneState | None: ...
+    def reset(self) -> None: ...
+
+
+# The constants the compiled filter takes from this module (and from ldw_demo.timing), by name.
+_COMPILED_CONSTANTS = (
+    "LATERAL_ACCEL_SIGMA",
+    "LANE_WIDTH_WALK",
+    "MARKING_SIGMA_M",
+    "HEADING_SIGMA_RAD",
+    "MIN_HEADING_SPEED_MPS",
+    "INIT_OFFSET_SIGMA",
+    "INIT_RATE_SIGMA",
+    "INIT_WIDTH_SIGMA",
+    "ONE_SIDED_WIDTH_SIGMA",
+    "DEFAULT_LANE_WIDTH_M",
+    "LANE_WIDTH_RANGE_M",
+    "OUTLIER_GATE_M",
+    "MAX_LATERAL_ACCEL_MPS2",
+    "RATE_GATE_MPS",
+    "RATE_STEP_MARGIN",
+    "HEADING_AGREEMENT_RAD",
+    "HEADING_GATE_RAD",
+    "HEADING_NOISE_MEMORY_S",
+    "OUTER_MARKINGS",
+    "REINDEX_HYSTERESIS_M",
+    "MIN_CONFIRM_FRAMES",
+    "REINIT_AFTER_REJECTED_S",
+    "START_CONFIRM_S",
+    "START_CONSISTENCY_M",
+    "START_PARALLEL_RAD",
+    "MAX_START_RATE_MPS",
+    "ONE_SIDED_START_S",
+    "ONE_SIDED_MIN_FRAMES",
+    "COAST_LIMIT_S",
+    "WIDTH_MEMORY_MIN_S",
+    "WIDTH_MEMORY_MIN_FRAMES",
+    "WIDTH_MEMORY_S",
+    "RESTART_WIDTH_TOL_M",
+    "MIN_TLC_RATE_MPS",
+)
+
+
+def compiled_lane_filter(
+    track_width: float, marking_width: float = DEFAULT_MARKING_WIDTH_M
+) -> LaneFilterCore:
+    """:class:`LaneFilter` in compiled code: ``update`` gives the same LaneStates to the bit
+    (tests/ldw/test_lane_filter.py), for a tenth of the time."""
+    constants: dict[str, object] = {name: globals()[name] for name in _COMPILED_CONSTANTS}
+    constants["NOMINAL_FRAME_INTERVAL_S"] = timing.NOMINAL_FRAME_INTERVAL_S
+    constants["FRAME_INTERVAL_RANGE_S"] = timing.FRAME_INTERVAL_RANGE_S
+    return LaneFilterCore(
+        track_width, marking_width, constants, (SideState, LaneState), lane_position
+    )

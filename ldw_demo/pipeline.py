@@ -21,7 +21,7 @@ from ldw_demo.calibration import Calibration
 from ldw_demo.codec import LaneValues, LdwCodec, StatusValues
 from ldw_demo.gating import MeasurementGate
 from ldw_demo.geometry import MarkingFit, fit_lanes
-from ldw_demo.motion import LaneFilter, LaneState
+from ldw_demo.motion import LaneFilterLike, LaneState, compiled_lane_filter
 from ldw_demo.rules import SIDES, RuleConfig, RuleOutput, SideInput, WarningRules
 from ldw_demo.sources import FrameInput
 from pyroneld import Lane, RoneldError, Tracker
@@ -74,7 +74,9 @@ class LdwPipeline:
         self.calibration = calibration
         self.preset = preset
         self.tracker = Tracker(preset=preset)
-        self.filter = LaneFilter(calibration.track_width, calibration.marking_width)
+        self.filter: LaneFilterLike = compiled_lane_filter(
+            calibration.track_width, calibration.marking_width
+        )
         self.rules = WarningRules(rules or RuleConfig())
         self.codec = codec or LdwCodec()
         self.gate = MeasurementGate()
@@ -86,7 +88,7 @@ class LdwPipeline:
         """Start a new clip (optionally with another calibration); E2E counters run on."""
         if calibration is not None:
             self.calibration = calibration
-            self.filter = LaneFilter(calibration.track_width, calibration.marking_width)
+            self.filter = compiled_lane_filter(calibration.track_width, calibration.marking_width)
             self._map_camera = None
         self.tracker.reset()
         self.filter.reset()
