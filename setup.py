@@ -40,8 +40,10 @@ MODULES = {
 LDW_MODULES = ["_packing", "_ground_fit", "_lane_filter"]
 # They repeat the Python reference's double arithmetic operation for operation, so that every
 # float and every CAN byte is the same: no fused multiply-add (contracting a * b + c rounds
-# once instead of twice), and no fast-math.
-LDW_CFLAGS = ["-O3", "-ffp-contract=off"]
+# once instead of twice), no fast-math, and the C library's pow, sin, cos, asin and sqrt
+# called as Python's math and ** call them (as builtins the compiler turns pow(x, 2.0) into
+# x * x, which the library's pow does not always round alike).
+LDW_CFLAGS = ["-O3", "-ffp-contract=off", "-fno-builtin"]
 extensions = [
     Extension(
         f"pyroneld.{name}",

@@ -141,25 +141,39 @@ def test_reset_forgets_the_lane_as_the_reference() -> None:
         assert _bits(a) == _bits(b)
 
 
-@pytest.mark.parametrize(("scenario", "seed"), [("smoke", 0), ("smoke", 4)])
-def test_the_markings_of_a_drive_filter_as_the_reference(scenario: str, seed: int) -> None:
-    """Real tracker output: the drive's gated markings, frame by frame."""
+@pytest.mark.parametrize(
+    ("scenario", "seed"),
+    [
+        ("smoke", 0),
+        ("smoke", 4),
+        # the default drive at seed 1: a frame where the C compiler's pow(x, 2.0) -> x * x
+        # (a builtin, now off) rounded one covariance element a bit off the C library's pow
+        pytest.param(None, 1, marks=pytest.mark.slow),
+    ],
+)
+def test_the_markings_of_a_drive_filter_as_the_reference(scenario: str | None, seed: int) -> None:
+    """Real tracker output: the drive's gated markings, frame by frame, segment by segment."""
     from ldw_demo.drive import segments_for
     from ldw_demo.pipeline import LdwPipeline
 
-    frames: list[Frame] = []
-    (segment,) = segments_for(scenario, seed)
-    pipeline = LdwPipeline(segment.calibration)
-
-    def record(t: float, left: Any, right: Any, speed: Any) -> None:
-        frames.append((t, left, right, speed))
-
     class Recorder:
-        update = staticmethod(record)
+        def __init__(self) -> None:
+            self.frames: list[Frame] = []
+
+        def update(self, t: float, left: Any, right: Any, speed: Any) -> None:
+            self.frames.append((t, left, right, speed))
 
         def reset(self) -> None: ...
 
-    pipeline.filter = Recorder()
-    for frame in segment.frames(False):
-        pipeline.step(frame)
-    assert _same(frames, segment.calibration.track_width, segment.calibration.marking_width) > 50
+    segments = segments_for(scenario, seed)
+    pipeline = LdwPipeline(segments[0].calibration)
+    states = 0
+    for segment in segments:
+        pipeline.reset(segment.calibration)
+        recorder = Recorder()
+        pipeline.filter = recorder
+        for frame in segment.frames(False):
+            pipeline.step(frame)
+        cal = segment.calibration
+        states += _same(recorder.frames, cal.track_width, cal.marking_width)
+    assert states > 50
