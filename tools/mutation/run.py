@@ -7,7 +7,8 @@ Usage (from the repository root, after `make venv`)::
     .venv/bin/python tools/mutation/run.py --only K01 W01 --keep-going
 
 How it stays fast: the C file of each Cython extension module (pyroneld/_core.c and the
-others, one per .pyx) and every libroneld object are compiled once into build/mutation/; a C
+others, one per .pyx) and every libroneld object are compiled once into build/mutation/ (the
+LDW's kernels, ldw_demo/_*.pyx, too: no mutant touches them); a C
 mutant recompiles only the one mutated file and relinks every extension module (each links
 libroneld, as setup.py builds them) into a staging copy of the packages
 (build/mutation/stage, put first on PYTHONPATH), which the tests then import. A
@@ -62,6 +63,9 @@ EXTENSIONS: dict[str, list[str]] = {
     p.stem: (["_floor.c"] if p.stem == "_bench" else [])
     for p in sorted((ROOT / "pyroneld").glob("*.pyx"))
 }
+# The LDW's compiled kernels: each ldw_demo/<name>.pyx (setup.py's LDW_MODULES). They link no
+# libroneld and no mutant touches them, so they are built once into the staging copy.
+LDW_EXTENSIONS = [p.stem for p in sorted((ROOT / "ldw_demo").glob("*.pyx"))]
 EXT_FLAGS = [
     "-O1",
     "-fwrapv",
@@ -74,6 +78,9 @@ EXT_FLAGS = [
     "-I",
     sysconfig.get_paths()["include"],
 ]
+# setup.py's LDW_CFLAGS: the kernels repeat the Python's double arithmetic (no FMA
+# contraction, the C library's functions rather than the compiler's builtins).
+LDW_EXT_FLAGS = [*EXT_FLAGS, "-ffp-contract=off", "-fno-builtin"]
 
 # Test groups: what a mutant of each kind runs against, fastest killers first (pytest -x
 # stops at the first failure): the boundary tests (tiny maps), the oracle's agreement grid,
@@ -134,13 +141,13 @@ def link(objs: list[Path], out: Path) -> None:
         raise SetupError(f"linking {out} failed:\n{res.stderr}")
 
 
-def extension_c(name: str) -> Path:
-    """The C file of extension module ``name``: cythonized into build/mutation/, or the package
-    build's pyroneld/<name>.c when this venv has no cython."""
-    pyx = ROOT / "pyroneld" / f"{name}.pyx"
+def extension_c(name: str, package: str = "pyroneld") -> Path:
+    """The C file of extension module ``package.name``: cythonized into build/mutation/, or the
+    package build's <package>/<name>.c when this venv has no cython."""
+    pyx = ROOT / package / f"{name}.pyx"
     cython = Path(sys.executable).with_name("cython")
     if cython.exists():
-        out = BUILD / f"{name}.c"
+        out = BUILD / (f"{name}.c" if package == "pyroneld" else f"{package}{name}.c")
         res = run(
             [
                 str(cython),
@@ -163,9 +170,9 @@ def extension_c(name: str) -> Path:
         return out
     built = pyx.with_suffix(".c")
     if not built.exists():
-        raise SetupError(f"neither cython nor pyroneld/{built.name}: run `make venv` first")
+        raise SetupError(f"neither cython nor {package}/{built.name}: run `make venv` first")
     if built.stat().st_mtime < pyx.stat().st_mtime:
-        raise SetupError(f"pyroneld/{built.name} is older than {pyx.name}: run `make venv` first")
+        raise SetupError(f"{package}/{built.name} is older than {pyx.name}: run `make venv` first")
     return built
 
 
@@ -203,6 +210,10 @@ def prepare() -> tuple[dict[str, Path], dict[str, list[Path]]]:
     for pkg in ("pyroneld", "ldw_demo"):
         shutil.copytree(ROOT / pkg, STAGE / pkg, ignore=ignore)
     link_extensions(ext_objs, list(lib_objs.values()))
+    for name in LDW_EXTENSIONS:
+        obj = BUILD / "obj" / f"ldw_demo{name}.o"
+        compile_c(extension_c(name, "ldw_demo"), obj, LDW_EXT_FLAGS)
+        link([obj], STAGE / "ldw_demo" / f"{name}{ext_suffix()}")
     (BUILD / "baseline").mkdir(exist_ok=True)
     for name in ext_objs:
         shutil.copy2(staged_so(name), BUILD / "baseline" / f"{name}.so")
