@@ -7,9 +7,10 @@ check-manifest from the ``test`` extra):
 2. ``check-manifest``: every file git tracks is in the sdist or deliberately left out
    (``[tool.check-manifest]`` in pyproject.toml);
 3. the contents: the sdist has every source the extension is built from (each
-   ``libroneld/src/*.c``, the headers, the .pyx/.pxd/.pyi, ``ldw.dbc``) and none of the C
-   files Cython generates from each .pyx; the wheel has every compiled extension module (one
-   per .pyx) with its stub, ``ldw.dbc``, and no C or Cython source;
+   ``libroneld/src/*.c``, the headers, the .pyx/.pxd/.pyi of pyroneld and ldw_demo,
+   ``ldw.dbc``) and none of the C files Cython generates from each .pyx; the wheel has every
+   compiled extension module (one per .pyx) with its stub, ``ldw.dbc``, and no C or Cython
+   source;
 4. a fresh venv in a temporary directory outside the repository: the sdist is installed as
    ``pip install`` does it, in two visible steps (``pip wheel`` of the sdist, the wheel that
    step 3 checks, then ``pip install`` of that wheel; timed; only numpy is pulled in), so
@@ -37,10 +38,13 @@ import tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: The extension modules, one per .pyx of pyroneld/ (setup.py builds each).
-EXTENSIONS = sorted(p.stem for p in (ROOT / "pyroneld").glob("*.pyx"))
+#: The extension modules as (package, name), one per .pyx of pyroneld/ and of ldw_demo/ (the
+#: LDW's compiled kernels; setup.py builds each).
+EXTENSIONS = sorted(
+    (pkg, p.stem) for pkg in ("pyroneld", "ldw_demo") for p in (ROOT / pkg).glob("*.pyx")
+)
 #: What Cython writes next to each .pyx at build time: never in a release.
-GENERATED = {f"pyroneld/{name}.c" for name in EXTENSIONS}
+GENERATED = {f"{pkg}/{name}.c" for pkg, name in EXTENSIONS}
 
 #: Run in the fresh venv from a directory outside the repository.
 SMOKE = r"""
@@ -134,6 +138,8 @@ def check_sdist(sdist: Path) -> None:
         "pyroneld/*.pyi",
         "pyroneld/*.c",
         "pyroneld/*.h",
+        "ldw_demo/*.pyx",
+        "ldw_demo/*.pyi",
         "libroneld/cmake/*",
     ):
         need |= {str(p.relative_to(ROOT)) for p in ROOT.glob(pattern)}
@@ -156,13 +162,11 @@ def check_wheel(wheel: Path) -> None:
     sources = sorted(n for n in names if n.endswith((".c", ".h", ".pyx")))
     if sources:
         raise CheckError(f"the wheel carries sources it does not need: {sources}")
-    for name in EXTENSIONS:
-        if not any(
-            n.startswith(f"pyroneld/{name}.") and n.endswith((".so", ".pyd")) for n in names
-        ):
-            raise CheckError(f"the wheel has no compiled pyroneld.{name}")
+    for pkg, name in EXTENSIONS:
+        if not any(n.startswith(f"{pkg}/{name}.") and n.endswith((".so", ".pyd")) for n in names):
+            raise CheckError(f"the wheel has no compiled {pkg}.{name}")
     for need in (
-        *(f"pyroneld/{name}.pyi" for name in EXTENSIONS),
+        *(f"{pkg}/{name}.pyi" for pkg, name in EXTENSIONS),
         "pyroneld/py.typed",
         "ldw_demo/ldw.dbc",
         "ldw_demo/py.typed",
@@ -228,7 +232,12 @@ def fresh_venv(sdist: Path, wheel_dir: Path) -> Path:
         helptext = run([str(venv / "bin" / "ldw-demo"), "--help"], cwd=home, quiet=True)
         if "usage: ldw-demo" not in helptext:
             raise CheckError(f"ldw-demo --help printed no usage:\n{helptext}")
-        say(f"fresh venv: `pyroneld --version` -> {out!r}; `ldw-demo --help` prints its usage")
+        # the LDW's compiled kernels load from the installed wheel (the pipeline imports them)
+        run([str(python), "-c", "import ldw_demo.pipeline"], cwd=home)
+        say(
+            f"fresh venv: `pyroneld --version` -> {out!r}; `ldw-demo --help` prints its usage; "
+            f"ldw_demo.pipeline and its compiled kernels import"
+        )
     return wheel
 
 
