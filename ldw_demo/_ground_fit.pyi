@@ -4,10 +4,12 @@ from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
+from typing_extensions import disjoint_base
 
 NO_FIT: int
 REFERENCE: int
 
+@disjoint_base
 class GroundFit:
     def __init__(
         self,

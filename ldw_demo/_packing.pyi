@@ -2,10 +2,13 @@
 
 from collections.abc import Sequence
 
+from typing_extensions import disjoint_base
+
 KIND_IDENTITY: int
 KIND_LINEAR: int
 INT_LIMIT: int
 
+@disjoint_base
 class FramePacker:
     def __init__(
         self,
