@@ -19,12 +19,15 @@ cProfile and prints its N costliest functions by internal time.
 
 Stages: ``tracker`` the C call (``Tracker.update``: maps check, ``roneld_process``, the
 Result); ``result`` the Lane objects and their point tables; ``geometry`` the markings on the
-road (``fit_lanes``); ``gate``; ``filter`` (``LaneFilter.update``); ``rules``
-(``WarningRules.step``); ``codec`` the three messages' signal values; ``dbc encode`` the DBC
-packing (cantools' ``Message.encode``, or ``codec.MessagePacker``); ``e2e`` the Profile 2
-CRC; ``can_output`` stamping the frame; ``bus.send`` python-can's virtual bus; ``log`` the
-candump line (``can.Logger``), written once the cycle's last frame is out: it is shown, but
-not counted in ``cycle``, as ``latency_ms`` does not count it.
+road (``fit_lanes``); ``gate``; ``filter`` (``LaneFilter.update``, or the compiled filter's);
+``rules`` (``WarningRules.step``); ``codec`` the three messages' signal values and their
+``can.Message``; ``dbc encode`` the DBC packing (cantools' ``Message.encode``, or
+``codec.MessagePacker``, or the compiled packer, which also does the E2E counter and CRC);
+``e2e`` the Profile 2 CRC (in Python); ``can_output`` stamping the frame; ``bus.send``
+python-can's virtual bus; ``log`` the candump line (``can.Logger``), written once the cycle's
+last frame is out: it is shown, but not counted in ``cycle``, as ``latency_ms`` does not count
+it. The compiled filter and packer are timed through the factories that make them
+(``FACTORIES``).
 """
 
 from __future__ import annotations
@@ -68,6 +71,13 @@ STAGES: tuple[tuple[str, str, str], ...] = (
     ("bus.send", "can.interfaces.virtual", "VirtualBus.send"),
     ("log", "ldw_demo.can_output", "CanOutput.log"),
     ("log", "can.io.canutils", "CanutilsLogWriter.on_message_received"),
+)
+# Compiled objects (extension types, whose methods cannot be wrapped in place), timed through
+# the factory that makes them: (stage, module, factory, methods). The factory's product is
+# wrapped in a proxy that times those methods (about a microsecond per call, as a wrapper).
+FACTORIES: tuple[tuple[str, str, str, tuple[str, ...]], ...] = (
+    ("filter", "ldw_demo.pipeline", "compiled_lane_filter", ("update",)),
+    ("dbc encode", "ldw_demo.codec", "frame_packer", ("pack",)),
 )
 # Stages the frame loop runs after the cycle's last frame is out (not in latency_ms).
 AFTER_CYCLE = frozenset({"log"})
@@ -163,6 +173,17 @@ class StageClock:
         return wrapper
 
 
+class _TimedProxy:
+    """``target`` with the methods ``timed`` (name -> timed callable) replaced."""
+
+    def __init__(self, target: Any, timed: dict[str, Callable[..., Any]]) -> None:
+        self._target = target
+        self.__dict__.update(timed)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._target, name)
+
+
 def _resolve(module: str, path: str) -> tuple[Any, str] | None:
     obj: Any = importlib.import_module(module)
     *owners, attr = path.split(".")
@@ -195,6 +216,13 @@ class Instrumented:
             fn = getattr(owner, attr)
             wrapped = self.clock.timed_tracker(fn) if stage == "tracker" else None
             self._patch(owner, attr, wrapped or self.clock.timed(stage, fn))
+        for stage, module, path, methods in FACTORIES:
+            found = _resolve(module, path)
+            if found is None:
+                self.skipped.append(f"{module}.{path}")
+                continue
+            owner, attr = found
+            self._patch(owner, attr, self._timed_factory(stage, getattr(owner, attr), methods))
         # A cycle starts when the pipeline's step is called and ends when the frame loop
         # records it (right after it took the latency).
         from ldw_demo.pipeline import LdwPipeline
@@ -217,6 +245,20 @@ class Instrumented:
         self._patch(LdwPipeline, "step", step_wrapper)
         self._patch(runner, "record_cycle", record_wrapper)
         return self
+
+    def _timed_factory(
+        self, stage: str, factory: Callable[..., Any], methods: tuple[str, ...]
+    ) -> Callable[..., Any]:
+        clock = self.clock
+
+        @functools.wraps(factory)
+        def make(*args: Any, **kwargs: Any) -> Any:
+            made = factory(*args, **kwargs)
+            if made is None:
+                return None
+            return _TimedProxy(made, {m: clock.timed(stage, getattr(made, m)) for m in methods})
+
+        return make
 
     def __exit__(self, *exc: object) -> None:
         for owner, attr, old in reversed(self._undo):
