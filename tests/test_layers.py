@@ -2,13 +2,15 @@
 
 import-linter (the contracts in pyproject.toml, run by ``make lint`` and ``make test``) sees only
 Python source, so it cannot see the compiled ``pyroneld._core``. This test reads ldw_demo's
-imports from its source and asserts it names no private module of pyroneld (``pyroneld._x`` or
-``pyroneld.y._x``): the LDW application is a client of pyroneld's public modules only.
+imports from its source (its Python modules and its Cython kernels) and asserts it names no
+private module of pyroneld (``pyroneld._x`` or ``pyroneld.y._x``): the LDW application is a
+client of pyroneld's public modules only.
 """
 
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -44,6 +46,27 @@ def test_ldw_demo_imports_only_public_pyroneld_modules() -> None:
         f"{path.relative_to(REPO)}: {name}"
         for path in files
         for name in _imported_modules(path)
+        if _is_private_pyroneld(name)
+    ]
+    assert not private, private
+
+
+def _pyx_imports(path: Path) -> list[str]:
+    """The modules a Cython source imports or cimports (``import x``, ``from x import``,
+    ``cimport x``, ``from x cimport``)."""
+    pattern = re.compile(r"^\s*(?:from\s+([\w.]+)\s+c?import\b|c?import\s+([\w.]+))", re.M)
+    return [a or b for a, b in pattern.findall(path.read_text(encoding="utf-8"))]
+
+
+def test_ldw_demo_compiled_kernels_import_only_public_pyroneld_modules() -> None:
+    """The same rule for ldw_demo's Cython sources (the LDW's compiled kernels)."""
+    files = sorted((REPO / "ldw_demo").glob("*.pyx"))
+    assert files
+    assert any("libc.math" in _pyx_imports(p) for p in files)  # the parser sees cimports
+    private = [
+        f"{path.relative_to(REPO)}: {name}"
+        for path in files
+        for name in _pyx_imports(path)
         if _is_private_pyroneld(name)
     ]
     assert not private, private
