@@ -5,6 +5,9 @@ from typing import Any
 
 from typing_extensions import disjoint_base
 
+from ldw_demo.geometry import MarkingFit
+from ldw_demo.motion import LaneState
+
 @disjoint_base
 class LaneFilterCore:
     started: bool
@@ -27,4 +30,6 @@ class LaneFilterCore:
     def x_state(self) -> list[float]: ...
     @property
     def p_state(self) -> list[list[float]]: ...
-    def update(self, t: float, left: Any, right: Any, speed: float | None) -> Any: ...
+    def update(
+        self, t: float, left: MarkingFit | None, right: MarkingFit | None, speed: float | None
+    ) -> LaneState | None: ...
