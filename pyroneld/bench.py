@@ -15,6 +15,14 @@ float32 maps (``maps.astype(np.float32) / 255``):
   (:func:`pyroneld._bench.time_stream`) and numpy's ``maps.max()``; the faster is "the floor";
 - **PNG decoding**: :func:`pyroneld.culane.load_maps` (the same for both inputs).
 
+Then **cold**, as a camera delivers a clip: the frames, decoded beforehand, are walked in
+order, each read once per round by the C core (one tracker tracking the clip) or by the C
+streaming pass, in alternating rounds, so that each frame comes from memory rather than
+from the cache its previous reading filled (the clip's frames together are larger than
+any last-level cache; a clip smaller than :data:`COLD_EVICT_BYTES` gets an untimed read of
+an eviction buffer that size before each frame). The per-frame cold figure is the median
+over ``cold_rounds`` rounds.
+
 The report gives the median and 95th percentile over frames of the per-frame figures and
 the ratio of each median to the floor's median. Timing lives here, never in the tests.
 """
@@ -43,6 +51,10 @@ from pyroneld.tracker import Tracker
 tqdm = require("tqdm", "tools").tqdm
 
 __all__ = [
+    "COLD_CORE",
+    "COLD_EVICT_BYTES",
+    "COLD_STREAM",
+    "DEFAULT_COLD_ROUNDS",
     "DEFAULT_DECODE_REPEATS",
     "DEFAULT_REPEATS",
     "DTYPES",
@@ -61,6 +73,13 @@ DEFAULT_DECODE_REPEATS = 3
 DTYPES = ("uint8", "float32")
 #: Full scale of 8-bit maps, to make float32 probabilities of them.
 _UINT8_FULL_SCALE = 255.0
+#: Rounds of the cold walk (each round reads every frame once; 0: no cold walk).
+DEFAULT_COLD_ROUNDS = 5
+#: A clip whose frames together are smaller than this is not cold by its walk alone: each
+#: frame is then preceded by an untimed read of a buffer this size. 256 MiB is larger than
+#: the last-level cache of any desktop or server processor we know of (AMD's 3D V-Cache
+#: parts: 96-128 MiB of L3 per socket in 2024).
+COLD_EVICT_BYTES = 256 * 1024 * 1024
 #: The percentile reported next to the median.
 TAIL_PERCENTILE = 95.0
 _US = 1e6
@@ -71,6 +90,9 @@ OVERHEAD = "Python call - C core"
 STREAM = "floor: C streaming pass"
 NUMPY = "floor: numpy maps.max()"
 DECODE = "PNG decoding (load_maps)"
+#: The two cold measures (keys of :attr:`BenchResult.cold`).
+COLD_CORE = "C core, cold"
+COLD_STREAM = "floor: C streaming pass, cold"
 
 
 @dataclass(frozen=True)
@@ -107,6 +129,11 @@ class BenchResult:
         dtype name (or ``"png"``) -> measure name -> :class:`Stat`.
     floor : dict
         dtype name -> the measure taken as the floor (the faster streaming pass).
+    cold_rounds : int
+        Rounds of the cold walk (0: none was made).
+    cold : dict
+        dtype name -> :data:`COLD_CORE` / :data:`COLD_STREAM` -> :class:`Stat`, the clip
+        walked cold; empty without a cold walk.
     issues : list of str
         Frames skipped for a bad file.
     """
@@ -119,6 +146,8 @@ class BenchResult:
     preset: Preset
     stats: dict[str, dict[str, Stat]] = field(default_factory=dict)
     floor: dict[str, str] = field(default_factory=dict)
+    cold_rounds: int = 0
+    cold: dict[str, dict[str, Stat]] = field(default_factory=dict)
     issues: list[str] = field(default_factory=list)
 
     def floor_us(self, dtype: str) -> float:
@@ -128,6 +157,11 @@ class BenchResult:
     def ratio(self, dtype: str, measure: str) -> float:
         """A measure's median over the floor's median."""
         return self.stats[dtype][measure].median_us / self.floor_us(dtype)
+
+    def cold_ratio(self, dtype: str) -> float:
+        """The cold C core's median over the cold streaming pass's median."""
+        cold = self.cold[dtype]
+        return cold[COLD_CORE].median_us / cold[COLD_STREAM].median_us
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-friendly form (microseconds)."""
@@ -145,6 +179,12 @@ class BenchResult:
             },
             "floor": self.floor,
             "core_to_floor": {dtype: self.ratio(dtype, CORE) for dtype in self.floor},
+            "cold_rounds": self.cold_rounds,
+            "cold": {
+                dtype: {name: vars(stat) for name, stat in measures.items()}
+                for dtype, measures in self.cold.items()
+            },
+            "core_to_floor_cold": {dtype: self.cold_ratio(dtype) for dtype in self.cold},
             "issues": self.issues,
         }
 
@@ -192,6 +232,7 @@ def run_bench(
     preset: Preset = "roneldv2",
     dtypes: Sequence[str] = DTYPES,
     progress: bool = True,
+    cold_rounds: int = DEFAULT_COLD_ROUNDS,
 ) -> BenchResult:
     """Time the tracker, the wrapper, PNG decoding and the floor on a clip's frames.
 
@@ -209,6 +250,9 @@ def run_bench(
         Inputs to time, among :data:`DTYPES`.
     progress : bool, optional
         Show a tqdm progress bar on stderr.
+    cold_rounds : int, optional
+        Rounds of the cold walk (each frame read once per round by the core, and once by
+        the streaming pass); 0 for none.
 
     Returns
     -------
@@ -217,15 +261,18 @@ def run_bench(
     Raises
     ------
     ValueError
-        Bad repeats or dtypes, or no readable frame.
+        Bad repeats, cold rounds or dtypes, or no readable frame.
     """
     _check_bench_args(repeats, decode_repeats, dtypes)
+    if cold_rounds < 0:
+        raise ValueError(f"cold rounds must be 0 or more, got {cold_rounds}")
     reader = ClipReader(clip_dir)
     trackers = {dtype: Tracker(preset=preset) for dtype in dtypes}
     figures: dict[str, dict[str, list[float]]] = {
         dtype: {name: [] for name in (CORE, PYTHON, OVERHEAD, STREAM, NUMPY)} for dtype in dtypes
     }
     decode: list[float] = []
+    inputs: dict[str, list[npt.NDArray[np.generic]]] = {dtype: [] for dtype in dtypes}
     shape: tuple[int, ...] = ()
     total = len(reader) if max_frames is None else min(len(reader), max_frames)
     with tqdm(total=total, desc="bench", unit="frame", disable=not progress) as bar:
@@ -235,7 +282,10 @@ def run_bench(
             decode.append(_median_seconds(partial(culane.load_maps, item.frame), decode_repeats))
             shape = item.maps.shape
             for dtype in dtypes:
-                _time_frame(figures[dtype], trackers[dtype], _as_input(item.maps, dtype), repeats)
+                maps = _as_input(item.maps, dtype)
+                _time_frame(figures[dtype], trackers[dtype], maps, repeats)
+                if cold_rounds:
+                    inputs[dtype].append(maps)
             bar.update(1)
     if not decode:
         raise ValueError(f"{reader.clip_dir}: no readable frame to time")
@@ -246,10 +296,43 @@ def run_bench(
         repeats=repeats,
         decode_repeats=decode_repeats,
         preset=preset,
+        cold_rounds=cold_rounds,
         issues=reader.issues,
     )
     _add_stats(result, figures, decode)
+    for dtype in dtypes if cold_rounds else ():
+        result.cold[dtype] = _cold_walk(inputs[dtype], preset, cold_rounds)
     return result
+
+
+def _cold_walk(
+    frames: Sequence[npt.NDArray[np.generic]], preset: Preset, rounds: int
+) -> dict[str, Stat]:
+    """The clip walked as a stream: per frame, the median over rounds of one cold reading.
+
+    Rounds alternate: the core tracks the whole clip once (a reset tracker each round), then
+    the streaming pass reads it once, so each timed reading finds its frame evicted by the
+    rest of the clip (or, for a small clip, by the eviction buffer).
+    """
+    clip_bytes = sum(f.nbytes for f in frames)
+    evict = np.ones(COLD_EVICT_BYTES, dtype=np.uint8) if clip_bytes < COLD_EVICT_BYTES else None
+    core = np.empty((rounds, len(frames)), dtype=np.float64)
+    stream = np.empty_like(core)
+    tracker = Tracker(preset=preset)
+    for r in range(rounds):
+        tracker.reset()
+        for i, maps in enumerate(frames):
+            if evict is not None:
+                evict.max()
+            core[r, i] = float(_bench.time_core(tracker, maps, repeats=1)[0])
+        for i, maps in enumerate(frames):
+            if evict is not None:
+                evict.max()
+            stream[r, i] = float(_bench.time_stream(maps, repeats=1)[0])
+    return {
+        COLD_CORE: Stat.of(np.median(core, axis=0)),
+        COLD_STREAM: Stat.of(np.median(stream, axis=0)),
+    }
 
 
 def _check_bench_args(repeats: int, decode_repeats: int, dtypes: Sequence[str]) -> None:
@@ -290,7 +373,7 @@ def format_bench(result: BenchResult) -> str:
     lines = [
         f"{result.frames} frames of {k}x{h}x{w} maps from {result.clip}, preset "
         f"{result.preset}; per frame: median of {result.repeats} warm-cache repeats "
-        f"(decoding: {result.decode_repeats})",
+        f"(decoding: {result.decode_repeats}); cold: median of {result.cold_rounds} walks",
         f"{'input':<8}  {'measure':<30}  {'median us':>10}  {'p95 us':>10}  {'x floor':>8}",
     ]
     for dtype in result.floor:
@@ -302,6 +385,13 @@ def format_bench(result: BenchResult) -> str:
                 f"{dtype:<8}  {name + mark:<30}  {stat.median_us:10.1f}  {stat.p95_us:10.1f}  "
                 f"{ratio}"
             )
+    for dtype, measures in result.cold.items():
+        floor = measures[COLD_STREAM].median_us
+        for name, stat in measures.items():
+            lines.append(
+                f"{dtype:<8}  {name:<30}  {stat.median_us:10.1f}  {stat.p95_us:10.1f}  "
+                f"{stat.median_us / floor:8.2f}"
+            )
     decode = result.stats["png"][DECODE]
     lines.append(f"{'png':<8}  {DECODE:<30}  {decode.median_us:10.1f}  {decode.p95_us:10.1f}")
     lines.append("* the floor: the faster of the two streaming passes")
@@ -309,6 +399,11 @@ def format_bench(result: BenchResult) -> str:
         lines.append(
             f"{dtype}: C core / floor = {result.ratio(dtype, CORE):.2f}, "
             + _overhead_text(result.stats[dtype][OVERHEAD].median_us)
+        )
+    for dtype in result.cold:
+        lines.append(
+            f"{dtype} cold (the clip walked once per round, {result.cold_rounds} rounds): "
+            f"C core / floor = {result.cold_ratio(dtype):.2f}"
         )
     return "\n".join(lines)
 

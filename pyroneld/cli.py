@@ -235,6 +235,13 @@ def _add_bench_parser(
         default=None,
         help=f"time only N frames, 1..{MAX_FRAMES}",
     )
+    be.add_argument(
+        "--cold-rounds",
+        type=int_in(0, MAX_REPEATS),
+        default=bench.DEFAULT_COLD_ROUNDS,
+        help=f"walks of the clip cold, each frame read once per walk, 0..{MAX_REPEATS} "
+        "(%(default)s; 0: no cold walk)",
+    )
     be.add_argument("--preset", choices=presets, default="roneldv2", help="tracker preset")
     be.add_argument(
         "--dtypes",
@@ -431,6 +438,7 @@ def _bench(args: argparse.Namespace) -> int:
             preset=args.preset,
             dtypes=dtypes,
             progress=not args.no_progress,
+            cold_rounds=args.cold_rounds,
         )
     except ValueError as error:
         _warn(str(error))

@@ -22,7 +22,7 @@ def test_bench_reports_every_measure_and_the_floor(
     clip = make_clip(tmp_path / "clip")
     out = tmp_path / "bench.json"
     args = ["bench", str(clip), "--repeats", "3", "--decode-repeats", "1", "--json", str(out)]
-    assert main([*args, "--no-progress"]) == 0
+    assert main([*args, "--cold-rounds", "2", "--no-progress"]) == 0
     printed = capsys.readouterr().out
     data = json.loads(out.read_text())
     assert data["frames"] == 4 and data["maps_shape"] == [4, 288, 800]
@@ -40,6 +40,28 @@ def test_bench_reports_every_measure_and_the_floor(
         assert f"{dtype}: C core / floor = {ratio:.2f}" in printed
     assert data["stats"]["png"][bench.DECODE]["median_us"] > 0
     assert bench.DECODE in printed
+    # the cold walk: both measures per input, the ratio their medians' quotient, printed
+    assert data["cold_rounds"] == 2 and set(data["cold"]) == set(bench.DTYPES)
+    for dtype, cold in data["cold"].items():
+        assert set(cold) == {bench.COLD_CORE, bench.COLD_STREAM}
+        assert all(0 < s["median_us"] <= s["p95_us"] for s in cold.values())
+        ratio = cold[bench.COLD_CORE]["median_us"] / cold[bench.COLD_STREAM]["median_us"]
+        assert data["core_to_floor_cold"][dtype] == pytest.approx(ratio)
+        assert f"{dtype} cold (the clip walked once per round, 2 rounds): " in printed
+        assert f"C core / floor = {ratio:.2f}" in printed
+
+
+def test_bench_cold_walk_rounds(tmp_path: Path, make_clip) -> None:
+    """Every input gets its cold figures; 0 rounds makes no cold walk; fewer is an error."""
+    clip = make_clip(tmp_path / "clip")
+    result = bench.run_bench(clip, repeats=1, decode_repeats=1, progress=False, cold_rounds=1)
+    assert result.cold_rounds == 1 and set(result.cold) == set(bench.DTYPES)
+    assert "cold" in bench.format_bench(result)
+    none = bench.run_bench(clip, repeats=1, decode_repeats=1, progress=False, cold_rounds=0)
+    assert none.cold == {} and none.as_dict()["core_to_floor_cold"] == {}
+    assert " cold (" not in bench.format_bench(none)
+    with pytest.raises(ValueError, match="cold rounds must be 0 or more, got -1"):
+        bench.run_bench(clip, repeats=1, decode_repeats=1, progress=False, cold_rounds=-1)
 
 
 def test_bench_options_and_errors(
@@ -53,6 +75,7 @@ def test_bench_options_and_errors(
     assert main([*args, "--dtypes", "float16"]) == 2
     assert "--dtypes 'float16'" in capsys.readouterr().err
     assert main([*args, "--repeats", "0"]) == 2
+    assert main([*args, "--cold-rounds", "-1"]) == 2
     (tmp_path / "empty").mkdir()
     assert main(["bench", str(tmp_path / "empty"), "--no-progress"]) == 1
     assert "no readable frame" in capsys.readouterr().err

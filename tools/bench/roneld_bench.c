@@ -1,15 +1,18 @@
 /*
  * roneld_bench.c - host benchmark and profiling driver for libroneld: runs the
  * tracker over frames stored raw in a file and prints the median time per
- * frame of roneld_process and of one streaming pass over the same maps.
- * Both are timed with the frame already in cache (an untimed pass first).
+ * frame of roneld_process and of one streaming pass over the same maps, twice:
+ * hot, with the frame already in cache (an untimed pass first), and cold, the
+ * clip walked as a camera delivers it (each frame read once per walk, walks of
+ * the core and of the pass alternating; a clip smaller than BENCH_EVICT_BYTES
+ * gets an untimed read of an eviction buffer that size before each frame).
  * Made for `valgrind --tool=callgrind` and perf (see docs/BENCHMARKS.md).
  *
  * File format (written by tools/bench/dump_frames.py): four little-endian
  * uint32 (frames N, maps K, rows H, columns W), then N*K*H*W uint8 values,
  * each frame in CHW order.
  *
- * usage: roneld_bench FILE [REPEATS] [f32]
+ * usage: roneld_bench FILE [REPEATS] [f32]   (REPEATS: the hot repeats per frame)
  */
 #define _POSIX_C_SOURCE 199309L
 #include <stdint.h>
@@ -35,7 +38,93 @@ static int bench_cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* The cold walk's eviction buffer: larger than any last-level cache we know of
+ * (AMD's 3D V-Cache parts: 96-128 MiB of L3), as COLD_EVICT_BYTES in pyroneld/bench.py. */
+#define BENCH_EVICT_BYTES ((size_t)256U * 1024U * 1024U)
+/* Walks of the cold measurement (pyroneld bench's --cold-rounds default). */
+#define BENCH_COLD_WALKS 5
+
 static roneld_tracker_t bench_tracker;
+
+typedef struct {
+    const uint8_t *u8;
+    const float *f32;
+    uint32_t frames, count, height, width;
+} bench_clip_t;
+
+static void bench_frame(const bench_clip_t *clip, uint32_t i, roneld_maps_t *maps)
+{
+    size_t frame = (size_t)clip->count * clip->height * clip->width;
+    const void *data = clip->f32 != NULL ? (const void *)(clip->f32 + i * frame)
+                                         : (const void *)(clip->u8 + i * frame);
+    roneld_maps_chw(maps, clip->f32 != NULL ? RONELD_DTYPE_F32 : RONELD_DTYPE_U8, data, clip->count,
+                    clip->height, clip->width);
+}
+
+/* An untimed read of every byte of the eviction buffer (NULL: none needed). */
+static void bench_evict(const uint8_t *evict)
+{
+    if (evict != NULL) {
+        volatile uint8_t sink = 0U;
+        uint64_t acc = 0U;
+        for (size_t j = 0U; j < BENCH_EVICT_BYTES; j += sizeof(uint64_t)) {
+            uint64_t v;
+            memcpy(&v, evict + j, sizeof(v));
+            acc ^= v;
+        }
+        sink = (uint8_t)acc;
+        (void)sink;
+    }
+}
+
+/* The cold walk: per frame, the median over `walks` walks of one cold reading by the
+ * core (tc) and by the streaming pass (ts). Returns 0, or 1 when the core fails. */
+static int bench_cold(const bench_clip_t *clip, int walks, const uint8_t *evict, double *tc,
+                      double *ts)
+{
+    size_t n = clip->frames;
+    volatile float sink = 0.0f;
+    double *core = malloc((size_t)walks * n * sizeof(double));
+    double *pass = malloc((size_t)walks * n * sizeof(double));
+    if (core == NULL || pass == NULL) {
+        fprintf(stderr, "out of memory\n");
+        return 1;
+    }
+    for (int r = 0; r < walks; ++r) {
+        roneld_reset(&bench_tracker);
+        for (uint32_t i = 0U; i < clip->frames; ++i) {
+            roneld_maps_t maps;
+            roneld_result_t res;
+            bench_frame(clip, i, &maps);
+            bench_evict(evict);
+            double t0 = bench_now();
+            roneld_status_t st = roneld_process(&bench_tracker, &maps, &res);
+            core[(size_t)i * (size_t)walks + (size_t)r] = bench_now() - t0;
+            if (st != RONELD_OK) {
+                fprintf(stderr, "frame %u: %s\n", (unsigned)i, roneld_status_str(st));
+                return 1;
+            }
+        }
+        for (uint32_t i = 0U; i < clip->frames; ++i) {
+            roneld_maps_t maps;
+            bench_frame(clip, i, &maps);
+            bench_evict(evict);
+            double t0 = bench_now();
+            sink = pyroneld_floor_pass(&maps);
+            pass[(size_t)i * (size_t)walks + (size_t)r] = bench_now() - t0;
+        }
+    }
+    for (size_t i = 0U; i < n; ++i) { /* each frame's median over the walks */
+        qsort(core + i * (size_t)walks, (size_t)walks, sizeof(double), bench_cmp);
+        qsort(pass + i * (size_t)walks, (size_t)walks, sizeof(double), bench_cmp);
+        tc[i] = core[i * (size_t)walks + (size_t)walks / 2U];
+        ts[i] = pass[i * (size_t)walks + (size_t)walks / 2U];
+    }
+    (void)sink;
+    free(core);
+    free(pass);
+    return 0;
+}
 
 int main(int argc, char **argv)
 {
@@ -68,19 +157,29 @@ int main(int argc, char **argv)
     roneld_config_t cfg;
     roneld_config_default(&cfg, RONELD_PRESET_RONELDV2);
     roneld_init(&bench_tracker, &cfg);
+    const bench_clip_t clip = {u8, f32, hdr[0], hdr[1], hdr[2], hdr[3]};
     size_t runs = (size_t)hdr[0] * (size_t)repeats;
     double *tc = malloc(runs * sizeof(double));
     double *ts = malloc(runs * sizeof(double));
+    double *cc = malloc((size_t)hdr[0] * sizeof(double));
+    double *cs = malloc((size_t)hdr[0] * sizeof(double));
+    size_t bytes = total * (use_f32 ? sizeof(float) : 1U);
+    uint8_t *evict = bytes < BENCH_EVICT_BYTES ? malloc(BENCH_EVICT_BYTES) : NULL;
+    if (tc == NULL || ts == NULL || cc == NULL || cs == NULL ||
+        (bytes < BENCH_EVICT_BYTES && evict == NULL)) {
+        fprintf(stderr, "out of memory\n");
+        return 2;
+    }
+    if (evict != NULL) {
+        memset(evict, 1, BENCH_EVICT_BYTES);
+    }
     volatile float sink = 0.0f;
     size_t k = 0U;
     for (int r = 0; r < repeats; ++r) {
         roneld_reset(&bench_tracker);
         for (uint32_t i = 0U; i < hdr[0]; ++i, ++k) {
             roneld_maps_t maps;
-            const void *data =
-                use_f32 ? (const void *)(f32 + i * frame) : (const void *)(u8 + i * frame);
-            roneld_maps_chw(&maps, use_f32 ? RONELD_DTYPE_F32 : RONELD_DTYPE_U8, data, hdr[1],
-                            hdr[2], hdr[3]);
+            bench_frame(&clip, i, &maps);
             roneld_result_t res;
             /* both timings with the frame in cache (as when the network has just
              * written it): one untimed pass first */
@@ -97,6 +196,9 @@ int main(int argc, char **argv)
             ts[k] = bench_now() - t0;
         }
     }
+    if (bench_cold(&clip, BENCH_COLD_WALKS, evict, cc, cs) != 0) {
+        return 1;
+    }
     qsort(tc, runs, sizeof(double), bench_cmp);
     qsort(ts, runs, sizeof(double), bench_cmp);
     printf("%s frames=%u K=%u H=%u W=%u: core median %.1f us p95 %.1f us, stream median %.1f us, "
@@ -104,9 +206,19 @@ int main(int argc, char **argv)
            use_f32 ? "f32" : "u8", (unsigned)hdr[0], (unsigned)hdr[1], (unsigned)hdr[2],
            (unsigned)hdr[3], 1e6 * tc[runs / 2U], 1e6 * tc[(runs * 95U) / 100U],
            1e6 * ts[runs / 2U], tc[runs / 2U] / ts[runs / 2U]);
+    size_t n = hdr[0];
+    qsort(cc, n, sizeof(double), bench_cmp);
+    qsort(cs, n, sizeof(double), bench_cmp);
+    printf("%s cold (%d walks%s): core median %.1f us p95 %.1f us, stream median %.1f us, "
+           "ratio %.2f\n",
+           use_f32 ? "f32" : "u8", BENCH_COLD_WALKS, evict != NULL ? ", eviction read" : "",
+           1e6 * cc[n / 2U], 1e6 * cc[(n * 95U) / 100U], 1e6 * cs[n / 2U], cc[n / 2U] / cs[n / 2U]);
     (void)sink;
     free(tc);
     free(ts);
+    free(cc);
+    free(cs);
+    free(evict);
     free(u8);
     free(f32);
     return 0;
