@@ -641,9 +641,16 @@ cdef class _TrackerCore:
     def tracks(self):
         """The lane cache, oldest first, as a list of Lane (extent = own points)."""
         cdef roneld_lane_t l
+        cdef roneld_status_t st
         self._enter("tracks")
         try:
             n = roneld_tracker_track_count(&self._t)
+            if n == 0:
+                # the count is 0 for a bad tracker too; the copy checks the state before
+                # the index, so a tracker that was never initialised says so
+                st = roneld_tracker_track(&self._t, 0, &l)
+                if st != RONELD_ERR_ARG:
+                    _check(st, "tracks")
             out = []
             for i in range(n):
                 _check(roneld_tracker_track(&self._t, i, &l), "tracks")

@@ -151,6 +151,9 @@ def test_uninitialised_tracker_is_a_state_error() -> None:
         t.update(_good())
     with pytest.raises(pyroneld.StateError):
         t.reset()
+    with pytest.raises(pyroneld.StateError, match="not initialised"):
+        t.tracks  # noqa: B018 (the property's read is the call under test)
+    assert pyroneld.Tracker().tracks == []  # an initialised tracker with an empty cache
 
 
 def test_stage_errors_buffer_and_arguments() -> None:
