@@ -3,20 +3,19 @@
 ``make dist-check`` runs this with the repository's .venv (which has build, twine and
 check-manifest from the ``test`` extra):
 
-1. ``python -m build --sdist``: the source release;
+1. ``python -m build``: the source release (sdist), then the wheel built from it, as a
+   release would make them;
 2. ``check-manifest``: every file git tracks is in the sdist or deliberately left out
    (``[tool.check-manifest]`` in pyproject.toml);
 3. the contents: the sdist has every source the extension is built from (each
    ``libroneld/src/*.c``, the headers, the .pyx/.pxd/.pyi, ``ldw.dbc``) and none of the C
    files Cython generates from each .pyx; the wheel has every compiled extension module (one
    per .pyx) with its stub, ``ldw.dbc``, and no C or Cython source;
-4. a fresh venv in a temporary directory outside the repository: the sdist is installed as
-   ``pip install`` does it, in two visible steps (``pip wheel`` of the sdist, the wheel that
-   step 3 checks, then ``pip install`` of that wheel; timed; only numpy is pulled in), so
-   the extension is compiled once; then from that directory: import, a Tracker on one
-   synthetic frame finds both ego lanes, a module of an extra names the extra it needs, and
-   ``pyroneld.metrics.culane_f1`` scores with numpy alone;
-   then the ``ldw`` extra is added and ``pyroneld --version`` and ``ldw-demo --help`` run;
+4. a fresh venv in a temporary directory outside the repository: ``pip install`` of the
+   sdist (timed; only numpy is pulled in); then from that directory: import, a Tracker on
+   one synthetic frame finds both ego lanes, a module of an extra names the extra it needs,
+   and ``pyroneld.metrics.culane_f1`` scores with numpy alone; then the ``ldw`` extra is
+   added and ``pyroneld --version`` and ``ldw-demo --help`` run;
 5. ``twine check --strict`` of the sdist and the wheel.
 
 Exit status 0 when every step passes; the first failure is reported and ends the run.
@@ -101,15 +100,18 @@ def say(message: str) -> None:
     print(f"dist-check: {message}", flush=True)
 
 
-def build_sdist(outdir: Path) -> Path:
+def build_release(outdir: Path) -> tuple[Path, Path]:
+    """``python -m build``: the sdist, then the wheel built from it; returns both."""
     for old in outdir.glob("pyroneld-*"):
         old.unlink()
-    run([sys.executable, "-m", "build", "--sdist", "--outdir", str(outdir), str(ROOT)], quiet=True)
+    run([sys.executable, "-m", "build", "--outdir", str(outdir), str(ROOT)], quiet=True)
     sdists = sorted(outdir.glob("pyroneld-*.tar.gz"))
-    if len(sdists) != 1:
-        raise CheckError(f"expected one sdist in {outdir}, got {sdists}")
-    say(f"built {sdists[0].name} ({sdists[0].stat().st_size / 1024:.0f} KiB)")
-    return sdists[0]
+    wheels = sorted(outdir.glob("pyroneld-*.whl"))
+    if len(sdists) != 1 or len(wheels) != 1:
+        raise CheckError(f"expected one sdist and one wheel in {outdir}, got {sdists + wheels}")
+    for artefact in (sdists[0], wheels[0]):
+        say(f"built {artefact.name} ({artefact.stat().st_size / 1024:.0f} KiB)")
+    return sdists[0], wheels[0]
 
 
 def check_sdist(sdist: Path) -> None:
@@ -185,9 +187,9 @@ def check_wheel(wheel: Path) -> None:
     )
 
 
-def fresh_venv(sdist: Path, wheel_dir: Path) -> Path:
-    """Install ``sdist`` into a fresh venv outside the repository and smoke-test it there;
-    returns the wheel built from the sdist (left in ``wheel_dir``)."""
+def fresh_venv(sdist: Path, wheel_dir: Path) -> None:
+    """Install ``sdist`` into a fresh venv outside the repository and smoke-test it there
+    (the ``ldw`` extra resolved against the wheel in ``wheel_dir``)."""
     version = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
     with tempfile.TemporaryDirectory(prefix="roneld-dist-") as tmp:
         home = Path(tmp)
@@ -197,17 +199,8 @@ def fresh_venv(sdist: Path, wheel_dir: Path) -> Path:
         run([sys.executable, "-m", "venv", str(venv)], cwd=home)
         python, pip = venv / "bin" / "python", [str(venv / "bin" / "python"), "-m", "pip", "-q"]
         start = time.monotonic()
-        run([*pip, "wheel", "--no-deps", "--wheel-dir", str(wheel_dir), str(sdist)], cwd=home)
-        wheels = sorted(wheel_dir.glob("pyroneld-*.whl"))
-        if len(wheels) != 1:
-            raise CheckError(f"expected one wheel built from {sdist.name}, got {wheels}")
-        wheel = wheels[0]
-        run([*pip, "install", str(wheel)], cwd=home)
-        say(
-            f"fresh venv: {sdist.name} built into {wheel.name} "
-            f"({wheel.stat().st_size / 1024:.0f} KiB) and installed in "
-            f"{time.monotonic() - start:.1f} s"
-        )
+        run([*pip, "install", str(sdist)], cwd=home)
+        say(f"fresh venv: {sdist.name} built and installed in {time.monotonic() - start:.1f} s")
         installed = run([*pip, "list", "--format=freeze"], cwd=home, quiet=True).split()
         extra = sorted(
             p.split("==")[0]
@@ -229,7 +222,6 @@ def fresh_venv(sdist: Path, wheel_dir: Path) -> Path:
         if "usage: ldw-demo" not in helptext:
             raise CheckError(f"ldw-demo --help printed no usage:\n{helptext}")
         say(f"fresh venv: `pyroneld --version` -> {out!r}; `ldw-demo --help` prints its usage")
-    return wheel
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -244,12 +236,12 @@ def main(argv: list[str] | None = None) -> int:
     outdir = args.outdir if args.outdir.is_absolute() else ROOT / args.outdir
     outdir.mkdir(parents=True, exist_ok=True)
     try:
-        sdist = build_sdist(outdir)
+        sdist, wheel = build_release(outdir)
         run([sys.executable, "-m", "check_manifest", "--no-build-isolation", str(ROOT)], quiet=True)
         say("check-manifest: the sdist holds every tracked file it should")
         check_sdist(sdist)
-        wheel = fresh_venv(sdist, outdir)
         check_wheel(wheel)
+        fresh_venv(sdist, outdir)
         run(
             [sys.executable, "-m", "twine", "check", "--strict", str(sdist), str(wheel)], quiet=True
         )
