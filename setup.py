@@ -34,6 +34,16 @@ MODULES = {
     "_bench": ["pyroneld/_floor.c"],
     "_testhooks": [],
 }
+# The LDW's per-cycle kernels, one per .pyx of ldw_demo/ (they use no libroneld): _packing (a
+# message's bytes, counter and CRC), _ground_fit (a lane's points on the road and its fit) and
+# _lane_filter (the Kalman filter of the lane position, its gates and start rules).
+LDW_MODULES = ["_packing", "_ground_fit", "_lane_filter"]
+# They repeat the Python reference's double arithmetic operation for operation, so that every
+# float and every CAN byte is the same: no fused multiply-add (contracting a * b + c rounds
+# once instead of twice), no fast-math, and the C library's pow, sin, cos, asin and sqrt
+# called as Python's math and ** call them (as builtins the compiler turns pow(x, 2.0) into
+# x * x, which the library's pow does not always round alike).
+LDW_CFLAGS = ["-O3", "-ffp-contract=off", "-fno-builtin"]
 extensions = [
     Extension(
         f"pyroneld.{name}",
@@ -42,6 +52,9 @@ extensions = [
         extra_compile_args=["-O3"],
     )
     for name, extra in MODULES.items()
+] + [
+    Extension(f"ldw_demo.{name}", sources=[f"ldw_demo/{name}.pyx"], extra_compile_args=LDW_CFLAGS)
+    for name in LDW_MODULES
 ]
 
 setup(
