@@ -29,25 +29,17 @@ every named scenario (or those named), seeds 0..N-1, pooled per family.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Callable, Sequence
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
-from pyroneld import Lane, Result, Tracker, TrackerConfig
-from pyroneld.clip import ClipReader
-from pyroneld.culane import ImageSize
-from pyroneld.culane_f1 import CulaneF1
-from pyroneld.image_lanes import map_to_image
-from pyroneld.metrics import LaneMetric
-from pyroneld.synth import make_scenario, scenario_names
+from pyroneld import Lane, Result
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # tools/, run as a script
-from synth.measure_lanes import scenario_family  # noqa: E402
-
-DEFAULT_CLIP = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "culane-sample"
+from synth import replay  # noqa: E402
 
 #: One frame's update of a track's top row: (the row so far or None, the own top) -> row.
 TopUpdate = Callable[[float | None, float], float]
@@ -112,87 +104,19 @@ class TopReplay:
         return out
 
 
-def run_sample(clip: Path) -> list[str]:
-    tracker = Tracker(config=TrackerConfig.preset("roneldv2"))
-    replays = {label: TopReplay(update) for label, update in RULES}
-    metric = {label: LaneMetric() for label, _ in RULES}
-    f1 = {label: CulaneF1() for label, _ in RULES}
-    for item in ClipReader(clip):
-        res = tracker.update(item.maps)
-        cam = item.frame.camera_size
-        for label, _ in RULES:
-            ego = replays[label].drawn(res)
-            metric[label].add_frame(item.frame.lanes, ego, camera_size=cam, map_size=item.map_size)
-            f1[label].add_frame(
-                map_to_image(ego, map_size=item.map_size, image_size=cam), item.frame.lanes
-            )
-    out = [
-        "| rule | acc@0.3 / 0.4 / 0.5 | prec@0.3 / 0.4 / 0.5 | ego-pair F1 (TP / FP / FN) |",
-        "|---|---|---|---|",
-    ]
-    for label, _ in RULES:
-        m, f = metric[label], f1[label]
-        acc = " / ".join(f"{m.accuracy(t):.3f}" for t in (0.3, 0.4, 0.5))
-        prec = " / ".join(f"{m.precision(t):.3f}" for t in (0.3, 0.4, 0.5))
-        out.append(f"| {label} | {acc} | {prec} | {f.f1:.3f} ({f.tp} / {f.fp} / {f.fn}) |")
-    return out
+def _drawer(update: TopUpdate | None) -> replay.Drawer:
+    return TopReplay(update).drawn
 
 
-def run_synth(names: Sequence[str], seeds: Sequence[int]) -> list[str]:
-    families: dict[str, list[dict[str, LaneMetric]]] = {}
-    for name in names:
-        for seed in seeds:
-            sc = make_scenario(name, seed=seed)
-            camera, size = ImageSize(sc.camera.width, sc.camera.height), ImageSize(*sc.map_size)
-            tracker = Tracker(config=TrackerConfig.preset("roneldv2"))
-            replays = {label: TopReplay(update) for label, update in RULES}
-            metric = {label: LaneMetric() for label, _ in RULES}
-            for fr in sc.frames():
-                res = tracker.update(fr.maps)
-                truth = [t for t in fr.truth.ego_lanes if len(t) >= 2]
-                for label, _ in RULES:
-                    ego = replays[label].drawn(res)
-                    metric[label].add_frame(truth, ego, camera_size=camera, map_size=size)
-            families.setdefault(scenario_family(name), []).append(metric)
-    head = " | ".join(label for label, _ in RULES)
-    out = [
-        f"| family (acc@0.3 / 0.5; prec@0.3 / 0.5) | {head} |",
-        "| --- |" + " --- |" * len(RULES),
-    ]
-    for family, runs in families.items():
-        cells = []
-        for label, _ in RULES:
-            m = LaneMetric.merged(r[label] for r in runs)
-            cells.append(
-                f"{m.accuracy(0.3):.3f} / {m.accuracy(0.5):.3f}; "
-                f"{m.precision(0.3):.3f} / {m.precision(0.5):.3f}"
-            )
-        out.append(f"| {family} | " + " | ".join(cells) + " |")
-    return out
+#: The rules as the replay takes them (a fresh set of top rows per clip).
+REPLAY_RULES: tuple[replay.Rule, ...] = tuple(
+    (label, partial(_drawer, update)) for label, update in RULES
+)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="measure_top.py", description=__doc__.split("\n")[0])
-    sub = ap.add_subparsers(dest="what", required=True)
-    sp = sub.add_parser("sample", help="the CULane sample (or another clip)")
-    sp.add_argument("clip", nargs="?", type=Path, default=DEFAULT_CLIP)
-    sy = sub.add_parser("synth", help="the named synthetic scenarios")
-    sy.add_argument("names", nargs="*", help="scenarios (default: every named one)")
-    sy.add_argument("--seeds", type=int, default=2, help="seeds 0..N-1 (default %(default)s)")
-    args = ap.parse_args(argv)
-    if args.what == "sample":
-        if not args.clip.is_dir():
-            ap.error(f"no clip folder at {args.clip}")
-        print("\n".join(run_sample(args.clip)))
-        return 0
-    known = scenario_names()
-    unknown = [n for n in args.names if n not in known]
-    if unknown:
-        ap.error(f"unknown scenarios {unknown}; known: {', '.join(known)}")
-    if args.seeds < 1:
-        ap.error("--seeds must be at least 1")
-    print("\n".join(run_synth(args.names or known, range(args.seeds))))
-    return 0
+    description = (__doc__ or "").split("\n")[0]
+    return replay.main(argv, prog="measure_top.py", description=description, rules=REPLAY_RULES)
 
 
 if __name__ == "__main__":
