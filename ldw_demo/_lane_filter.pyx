@@ -73,6 +73,18 @@ cdef struct Obs:
     double heading
 
 
+cdef inline void last_per_side(const Obs *obs, int n, int *i_left, int *i_right) noexcept:
+    """Index of the last observation of each side among obs[0..n-1], -1 where none."""
+    i_left[0] = -1
+    i_right[0] = -1
+    cdef int k
+    for k in range(n):
+        if obs[k].side == LEFT:
+            i_left[0] = k
+        else:
+            i_right[0] = k
+
+
 cdef class LaneFilterCore:
     """:class:`ldw_demo.motion.LaneFilter` (see there): ``update`` and ``reset`` of the same
     filter. ``constants``: ldw_demo.motion's constants by name; ``types``: its
@@ -255,12 +267,9 @@ cdef class LaneFilterCore:
                 o.heading = fit.heading
                 self.obs[self.n_obs] = o
                 self.n_obs += 1
-        cdef bint det_left = False, det_right = False
-        for k in range(self.n_obs):
-            if self.obs[k].side == LEFT:
-                det_left = True
-            else:
-                det_right = True
+        cdef int i_left, i_right
+        last_per_side(self.obs, self.n_obs, &i_left, &i_right)
+        cdef bint det_left = i_left >= 0, det_right = i_right >= 0
         self._tick(t)
         if not self.started:
             self.t_last = t
@@ -281,12 +290,8 @@ cdef class LaneFilterCore:
         self._predict(dt)
         cdef double rate_predicted = self.x[1]
         self._associate(has_speed, spd, dt)
-        cdef bint kept_left = False, kept_right = False
-        for k in range(self.n_kept):
-            if self.kept[k].side == LEFT:
-                kept_left = True
-            else:
-                kept_right = True
+        last_per_side(self.kept, self.n_kept, &i_left, &i_right)
+        cdef bint kept_left = i_left >= 0, kept_right = i_right >= 0
         if det_left:
             self.rejected[LEFT] = 0 if kept_left else self.rejected[LEFT] + 1
         if det_right:
@@ -334,12 +339,8 @@ cdef class LaneFilterCore:
     cdef bint _try_start(self, bint one_sided, bint has_speed, double spd) except -1:
         cdef double lo = self.width_lo, hi = self.width_hi
         cdef long n_confirm = self._frames(self.start_confirm_s, self.min_confirm_frames)
-        cdef int i_left = -1, i_right = -1, k
-        for k in range(self.n_obs):
-            if self.obs[k].side == LEFT:
-                i_left = k
-            else:
-                i_right = k
+        cdef int i_left, i_right, k
+        last_per_side(self.obs, self.n_obs, &i_left, &i_right)
         cdef double d_left, d_right, width, h_left, h_right, rate
         cdef bint parallel, known
         if i_left >= 0 and i_right >= 0:
