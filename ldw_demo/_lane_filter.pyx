@@ -85,6 +85,19 @@ cdef inline void last_per_side(const Obs *obs, int n, int *i_left, int *i_right)
             i_right[0] = k
 
 
+cdef inline void last_ego_pair(const Obs *obs, int n, int *i_left, int *i_right) noexcept:
+    """Index of the last observation on each ego grid marking among obs[0..n-1], -1 where
+    none (the markings the tracker's sides were matched to, which a lane change moves)."""
+    i_left[0] = -1
+    i_right[0] = -1
+    cdef int k
+    for k in range(n):
+        if obs[k].grid == EGO_LEFT:
+            i_left[0] = k
+        elif obs[k].grid == EGO_RIGHT:
+            i_right[0] = k
+
+
 cdef class LaneFilterCore:
     """:class:`ldw_demo.motion.LaneFilter` (see there): ``update`` and ``reset`` of the same
     filter. ``constants``: ldw_demo.motion's constants by name; ``types``: its
@@ -428,12 +441,8 @@ cdef class LaneFilterCore:
         self.n_cand -= n
 
     cdef int _remember_width(self, double dt) except -1:
-        cdef int k, i_left = -1, i_right = -1
-        for k in range(self.n_kept):
-            if self.kept[k].grid == EGO_LEFT:
-                i_left = k
-            elif self.kept[k].grid == EGO_RIGHT:
-                i_right = k
+        cdef int i_left, i_right
+        last_ego_pair(self.kept, self.n_kept, &i_left, &i_right)
         cdef double width, gain
         if i_left >= 0 and i_right >= 0:
             width = self.kept[i_left].distance - self.kept[i_right].distance
@@ -448,12 +457,8 @@ cdef class LaneFilterCore:
     cdef int _learn_heading_noise(self, bint has_speed, double spd, double dt) except -1:
         if self.n_kept == 0:
             return 0
-        cdef int k, i_left = -1, i_right = -1
-        for k in range(self.n_kept):
-            if self.kept[k].grid == EGO_LEFT:
-                i_left = k
-            elif self.kept[k].grid == EGO_RIGHT:
-                i_right = k
+        cdef int i_left, i_right
+        last_ego_pair(self.kept, self.n_kept, &i_left, &i_right)
         cdef double var = 0.0, predicted, err, total, gain
         if i_left >= 0 and i_right >= 0:
             var = py_pow(-self.kept[i_left].heading - -self.kept[i_right].heading, 2.0) / 2.0
