@@ -38,6 +38,8 @@ def time_core(_TrackerCore tracker, maps, str layout="chw", int repeats=1, *, sc
     tracking it) and returns a float64 array of the wall time of each call,
     without any Python in the timed region. ``scale`` and ``offset`` as for
     Tracker.update (the lanes moved to image pixels inside the timed call).
+    Takes the tracker's guard as Tracker.update does: ConcurrentUseError while
+    another call runs on it.
     """
     cdef _Maps mp = _make_maps(maps, layout)
     if scale is not None or offset is not None:
@@ -47,13 +49,17 @@ def time_core(_TrackerCore tracker, maps, str layout="chw", int repeats=1, *, sc
     cdef int i
     cdef double t0
     cdef roneld_status_t st = RONELD_OK
-    with nogil:
-        for i in range(repeats):
-            t0 = _now()
-            st = roneld_process(&tracker._t, &mp.m, &res)
-            out[i] = _now() - t0
-            if st != RONELD_OK:
-                break
+    tracker._enter("time_core")  # the tracker's guard: no other call while this one runs
+    try:
+        with nogil:
+            for i in range(repeats):
+                t0 = _now()
+                st = roneld_process(&tracker._t, &mp.m, &res)
+                out[i] = _now() - t0
+                if st != RONELD_OK:
+                    break
+    finally:
+        tracker._busy = False
     _check(st, "time_core")
     return np.asarray(out)
 

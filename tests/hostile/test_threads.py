@@ -16,8 +16,9 @@ from pathlib import Path
 from types import ModuleType
 
 import numpy as np
+import pytest
 
-from pyroneld import ConcurrentUseError, StateError, Tracker
+from pyroneld import ConcurrentUseError, GeometryError, StateError, Tracker, _bench
 
 
 def run_python(
@@ -38,7 +39,7 @@ def run_python(
 HAMMER = """
 import sys, threading
 import numpy as np
-from pyroneld import ConcurrentUseError, Tracker
+from pyroneld import ConcurrentUseError, Tracker, _bench
 maps = np.load("maps.npy")
 fmaps = maps.astype(np.float32) / 255.0
 t = Tracker()
@@ -53,6 +54,9 @@ def work(k):
                 continue
             if i % 7 == 3:
                 t.tracks
+                continue
+            if i % 11 == 5:  # the benchmark's timer runs the core under the same guard
+                _bench.time_core(t, maps, repeats=3)
                 continue
             t.update(fmaps if (i + k) % 2 else maps)
             ok[k] += 1
@@ -166,3 +170,15 @@ def test_maps_changed_by_another_thread_during_update_let_no_nan_in(
     assert proc.returncode == 0, proc.stderr
     n_ok, n_bad = (int(v) for v in proc.stdout.split())
     assert n_ok + n_bad == 300
+
+
+def test_the_benchmark_timer_releases_the_tracker(kit: ModuleType) -> None:
+    """``_bench.time_core`` takes the tracker's guard and gives it back, also when the core
+    refuses the frame, so the tracker stays usable."""
+    tracker, maps = Tracker(), kit.ridge_maps()
+    assert len(_bench.time_core(tracker, maps, repeats=2)) == 2
+    assert tracker.update(maps).frame == 3  # not refused: the guard was given back
+    other = np.ascontiguousarray(maps[:, : maps.shape[1] // 2])  # not the clip's geometry
+    with pytest.raises(GeometryError):
+        _bench.time_core(tracker, other, repeats=1)
+    assert tracker.update(maps).frame == 4
