@@ -131,33 +131,27 @@ class _GroundProjection:
         )
 
 
-# The last camera's projection: a run uses one camera for thousands of frames.
-_projection: tuple[CameraModel, _GroundProjection] | None = None
 _EPS = float(np.finfo(np.float64).eps)
 
 
-def _projection_of(camera: CameraModel) -> _GroundProjection:
-    global _projection
-    last = _projection
-    if last is not None and last[0] is camera:
-        return last[1]
+class _CameraCache(NamedTuple):
+    """What is made once per camera: its projection's doubles and the compiled fit."""
+
+    camera: CameraModel
+    projection: _GroundProjection
+    kernel: GroundFit
+
+
+# The last camera's cache: a run uses one camera for thousands of frames.
+_last_camera: _CameraCache | None = None
+
+
+def _cached(camera: CameraModel) -> _CameraCache:
+    global _last_camera
+    last = _last_camera
+    if last is not None and last.camera is camera:
+        return last
     proj = _GroundProjection.of(camera)
-    _projection = (camera, proj)
-    return proj
-
-
-# The last camera's compiled fit (see _kernel_of).
-_kernel: tuple[CameraModel, GroundFit] | None = None
-
-
-def _kernel_of(camera: CameraModel) -> GroundFit:
-    """The compiled per-cycle fit (:class:`ldw_demo._ground_fit.GroundFit`) of ``camera``:
-    its projection's doubles and this module's limits, made once per camera."""
-    global _kernel
-    last = _kernel
-    if last is not None and last[0] is camera:
-        return last[1]
-    proj = _projection_of(camera)
     limits = (
         MIN_FIT_RANGE_M,
         MIN_POINT_SIGMA_PX,
@@ -178,8 +172,19 @@ def _kernel_of(camera: CameraModel) -> GroundFit:
         proj.lateral,
         limits,
     )
-    _kernel = (camera, kernel)
-    return kernel
+    entry = _CameraCache(camera, proj, kernel)
+    _last_camera = entry
+    return entry
+
+
+def _projection_of(camera: CameraModel) -> _GroundProjection:
+    return _cached(camera).projection
+
+
+def _kernel_of(camera: CameraModel) -> GroundFit:
+    """The compiled per-cycle fit (:class:`ldw_demo._ground_fit.GroundFit`) of ``camera``:
+    its projection's doubles and this module's limits."""
+    return _cached(camera).kernel
 
 
 # A closed-form fit (fit_lanes with ``rounding``) is within about 1e-11 (relative) of polyfit's;
@@ -472,28 +477,18 @@ def fit_lanes(
         )
     kernel = _kernel_of(camera)
     out: list[MarkingFit | None] = []
-    reference: list[int] = []
+    reference: list[tuple[int, LaneLike]] = []
     for k, lane in enumerate(lanes):
         fit = None if lane is None else _compiled_lane_fit(kernel, lane, rounding)
-        if fit is _REFERENCE_FIT:
-            reference.append(k)
+        if fit is _REFERENCE_FIT and lane is not None:
+            reference.append((k, lane))
             fit = None
         out.append(fit)
     if reference:
         # the lanes the closed form does not decide, as the Python reference fits them
-        jobs = [_lane_samples(lane, camera) for lane in _present(lanes, reference)]
-        for k, fit in zip(reference, _fit_all(jobs, rounding), strict=True):
+        jobs = [_lane_samples(lane, camera) for _, lane in reference]
+        for (k, _), fit in zip(reference, _fit_all(jobs, rounding), strict=True):
             out[k] = fit
-    return out
-
-
-def _present(lanes: Sequence[LaneLike | None], indices: Sequence[int]) -> list[LaneLike]:
-    """The lanes at ``indices``, none of which is None."""
-    out = []
-    for k in indices:
-        lane = lanes[k]
-        assert lane is not None
-        out.append(lane)
     return out
 
 
