@@ -44,7 +44,7 @@ from cantools.database.utils import create_encode_decode_formats
 
 from ldw_demo import e2e
 from ldw_demo._packing import FramePacker
-from ldw_demo.packing import frame_packer
+from ldw_demo.packing import NOT_AVAILABLE, frame_packer
 from ldw_demo.rules import SystemState
 
 DBC_NAME = "ldw.dbc"
@@ -52,8 +52,6 @@ STATUS_MESSAGE = "LDW_Status"
 LANE_MESSAGES = {"left": "LDW_LaneLeft", "right": "LDW_LaneRight"}
 # The DBC's name of the TLC value meaning "no crossing predicted" (VAL_ of the TLC signals).
 NO_CROSSING = "NoCrossing"
-# The DBC's name of every physical signal's reserved raw value: no estimate.
-NOT_AVAILABLE = "NotAvailable"
 # The quality level of an unavailable side (VAL_ of the Quality signals).
 QUALITY_UNAVAILABLE = 0
 # The signals the codec fills, by short name, in the order it hands their values to the packer

@@ -27,7 +27,8 @@ from cantools.database.conversion import BaseConversion, IdentityConversion, Lin
 from ldw_demo import e2e
 from ldw_demo._packing import KIND_IDENTITY, KIND_LINEAR, FramePacker
 
-# The DBC's name of every physical signal's reserved raw value (as ldw_demo.codec).
+# The DBC's name of every physical signal's reserved raw value: no estimate (ldw_demo.codec
+# sends it for every None).
 NOT_AVAILABLE = "NotAvailable"
 # A classic CAN frame's payload (bytes): the compiled packer's limit.
 MAX_PAYLOAD_BYTES = 8
