@@ -12,7 +12,11 @@
  * uint32 (frames N, maps K, rows H, columns W), then N*K*H*W uint8 values,
  * each frame in CHW order.
  *
- * usage: roneld_bench FILE [REPEATS] [f32]   (REPEATS: the hot repeats per frame)
+ * usage: roneld_bench FILE [REPEATS] [f32] [cold=WALKS]
+ *   REPEATS: the hot repeats per frame (default 10); f32: the maps as float32;
+ *   cold=WALKS: walks of the cold measurement (default BENCH_COLD_WALKS; 0 for
+ *   none, e.g. under callgrind, where each frame's eviction read costs ~1e8
+ *   instructions).
  */
 #define _POSIX_C_SOURCE 199309L
 #include <stdint.h>
@@ -129,11 +133,26 @@ static int bench_cold(const bench_clip_t *clip, int walks, const uint8_t *evict,
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        fprintf(stderr, "usage: %s FILE [REPEATS] [f32]\n", argv[0]);
+        fprintf(stderr, "usage: %s FILE [REPEATS] [f32] [cold=WALKS]\n", argv[0]);
         return 2;
     }
     int repeats = argc > 2 ? atoi(argv[2]) : 10;
-    int use_f32 = argc > 3 && strcmp(argv[3], "f32") == 0;
+    int use_f32 = 0;
+    int walks = BENCH_COLD_WALKS;
+    for (int a = 3; a < argc; ++a) {
+        if (strcmp(argv[a], "f32") == 0) {
+            use_f32 = 1;
+        } else if (strncmp(argv[a], "cold=", 5U) == 0) {
+            walks = atoi(argv[a] + 5);
+        } else {
+            fprintf(stderr, "unknown argument %s\n", argv[a]);
+            return 2;
+        }
+    }
+    if (repeats < 1 || walks < 0) {
+        fprintf(stderr, "REPEATS must be >= 1 and WALKS >= 0\n");
+        return 2;
+    }
     FILE *f = fopen(argv[1], "rb");
     uint32_t hdr[4];
     if (f == NULL || fread(hdr, sizeof(uint32_t), 4U, f) != 4U) {
@@ -164,9 +183,9 @@ int main(int argc, char **argv)
     double *cc = malloc((size_t)hdr[0] * sizeof(double));
     double *cs = malloc((size_t)hdr[0] * sizeof(double));
     size_t bytes = total * (use_f32 ? sizeof(float) : 1U);
-    uint8_t *evict = bytes < BENCH_EVICT_BYTES ? malloc(BENCH_EVICT_BYTES) : NULL;
-    if (tc == NULL || ts == NULL || cc == NULL || cs == NULL ||
-        (bytes < BENCH_EVICT_BYTES && evict == NULL)) {
+    int need_evict = walks > 0 && bytes < BENCH_EVICT_BYTES;
+    uint8_t *evict = need_evict ? malloc(BENCH_EVICT_BYTES) : NULL;
+    if (tc == NULL || ts == NULL || cc == NULL || cs == NULL || (need_evict && evict == NULL)) {
         fprintf(stderr, "out of memory\n");
         return 2;
     }
@@ -196,7 +215,7 @@ int main(int argc, char **argv)
             ts[k] = bench_now() - t0;
         }
     }
-    if (bench_cold(&clip, BENCH_COLD_WALKS, evict, cc, cs) != 0) {
+    if (walks > 0 && bench_cold(&clip, walks, evict, cc, cs) != 0) {
         return 1;
     }
     qsort(tc, runs, sizeof(double), bench_cmp);
@@ -207,12 +226,21 @@ int main(int argc, char **argv)
            (unsigned)hdr[3], 1e6 * tc[runs / 2U], 1e6 * tc[(runs * 95U) / 100U],
            1e6 * ts[runs / 2U], tc[runs / 2U] / ts[runs / 2U]);
     size_t n = hdr[0];
+    if (walks == 0) {
+        free(tc);
+        free(ts);
+        free(cc);
+        free(cs);
+        free(u8);
+        free(f32);
+        return 0;
+    }
     qsort(cc, n, sizeof(double), bench_cmp);
     qsort(cs, n, sizeof(double), bench_cmp);
     printf("%s cold (%d walks%s): core median %.1f us p95 %.1f us, stream median %.1f us, "
            "ratio %.2f\n",
-           use_f32 ? "f32" : "u8", BENCH_COLD_WALKS, evict != NULL ? ", eviction read" : "",
-           1e6 * cc[n / 2U], 1e6 * cc[(n * 95U) / 100U], 1e6 * cs[n / 2U], cc[n / 2U] / cs[n / 2U]);
+           use_f32 ? "f32" : "u8", walks, evict != NULL ? ", eviction read" : "", 1e6 * cc[n / 2U],
+           1e6 * cc[(n * 95U) / 100U], 1e6 * cs[n / 2U], cc[n / 2U] / cs[n / 2U]);
     (void)sink;
     free(tc);
     free(ts);
