@@ -225,22 +225,16 @@ int main(int argc, char **argv)
            use_f32 ? "f32" : "u8", (unsigned)hdr[0], (unsigned)hdr[1], (unsigned)hdr[2],
            (unsigned)hdr[3], 1e6 * tc[runs / 2U], 1e6 * tc[(runs * 95U) / 100U],
            1e6 * ts[runs / 2U], tc[runs / 2U] / ts[runs / 2U]);
-    size_t n = hdr[0];
-    if (walks == 0) {
-        free(tc);
-        free(ts);
-        free(cc);
-        free(cs);
-        free(u8);
-        free(f32);
-        return 0;
+    if (walks > 0) {
+        size_t n = hdr[0];
+        qsort(cc, n, sizeof(double), bench_cmp);
+        qsort(cs, n, sizeof(double), bench_cmp);
+        printf("%s cold (%d walks%s): core median %.1f us p95 %.1f us, stream median %.1f us, "
+               "ratio %.2f\n",
+               use_f32 ? "f32" : "u8", walks, evict != NULL ? ", eviction read" : "",
+               1e6 * cc[n / 2U], 1e6 * cc[(n * 95U) / 100U], 1e6 * cs[n / 2U],
+               cc[n / 2U] / cs[n / 2U]);
     }
-    qsort(cc, n, sizeof(double), bench_cmp);
-    qsort(cs, n, sizeof(double), bench_cmp);
-    printf("%s cold (%d walks%s): core median %.1f us p95 %.1f us, stream median %.1f us, "
-           "ratio %.2f\n",
-           use_f32 ? "f32" : "u8", walks, evict != NULL ? ", eviction read" : "", 1e6 * cc[n / 2U],
-           1e6 * cc[(n * 95U) / 100U], 1e6 * cs[n / 2U], cc[n / 2U] / cs[n / 2U]);
     (void)sink;
     free(tc);
     free(ts);
