@@ -188,3 +188,105 @@ cdef class FramePacker:
         crc = self.table[crc ^ self.data_ids[payload[COUNTER_BYTE] & COUNTER_MASK]]
         payload[CRC_BYTE] = crc ^ self.crc_xor
         return (<char *>payload)[:self.length]
+
+
+cdef class CyclePacker:
+    """The three frames of one LDW cycle in one call: ``LDW_Status`` and the two lane
+    messages, each exactly as :meth:`ldw_demo.codec.LdwCodec.status_frame` and
+    :meth:`~ldw_demo.codec.LdwCodec.lane_frame` build it (the same Python operations on the
+    values, in the same order: the unavailable side's estimates dropped, a TLC beyond its
+    signal's last step sent as ``no_crossing``, a negative one as 0), with the next E2E counter
+    of each message (``counters``, the codec's own dict, +1 per frame built) and its
+    :class:`FramePacker`; a payload the packer hands back comes from ``reference(frame_id,
+    values, counter)``, which raises where the codec always has. What it saves is the
+    interpreter's steps between them: a cycle's frames are most of its Python.
+
+    ``ids``: the frame ids of the status, left and right messages; ``packers``: their
+    FramePackers (called through ``pack``, so a timing proxy of one will do, as
+    tools/ldw/profile_cycle.py makes); ``tlc_limits``: the largest TLC (s) of TLCLeft and TLCRight sent as a
+    number; ``message``: what makes a frame (``can.Message``).
+    """
+
+    cdef tuple ids
+    cdef tuple packers
+    cdef object tlc_left
+    cdef object tlc_right
+    cdef object no_crossing
+    cdef int quality_unavailable
+    cdef dict counters
+    cdef int modulo
+    cdef object reference
+    cdef object message
+
+    def __init__(self, tuple ids, tuple packers, tuple tlc_limits, no_crossing,
+                 int quality_unavailable, dict counters, int modulo, reference, message):
+        if len(ids) != 3 or len(packers) != 3 or len(tlc_limits) != 2:
+            raise ValueError("three frame ids and packers, two TLC limits")
+        if modulo < 1:
+            raise ValueError("the counter modulo must be positive")
+        self.ids = ids
+        self.packers = packers
+        self.tlc_left, self.tlc_right = tlc_limits
+        self.no_crossing = no_crossing
+        self.quality_unavailable = quality_unavailable
+        self.counters = counters
+        self.modulo = modulo
+        self.reference = reference
+        self.message = message
+
+    cdef object _estimate(self, value, available):
+        # ldw_demo.codec._estimate
+        return float(value) if value is not None and available else None
+
+    cdef object _tlc(self, tlc, limit):
+        # LdwCodec._tlc: max(float(tlc), 0.0) keeps the first of equals, as max does
+        if tlc is None or tlc > limit:
+            return self.no_crossing
+        d = float(tlc)
+        return 0.0 if 0.0 > d else d
+
+    cdef object _frame(self, int k, tuple values):
+        # LdwCodec._frame
+        frame_id = self.ids[k]
+        counter = self.counters[frame_id]
+        self.counters[frame_id] = (counter + 1) % self.modulo
+        payload = self.packers[k].pack(values, counter)
+        if payload is None:
+            payload = self.reference(frame_id, values, counter)
+        return self.message(arbitration_id=frame_id, data=payload, is_extended_id=False)
+
+    cdef tuple _lane_values(self, v):
+        # LdwCodec.lane_frame
+        available = v.quality != self.quality_unavailable
+        return (
+            int(v.quality),
+            int(v.seen),
+            self._estimate(v.c0, available),
+            self._estimate(v.c1, available),
+            self._estimate(v.c2, available),
+            self._estimate(v.view_range, available),
+        )
+
+    def frames(self, status, left, right):
+        """The cycle's three frames (status, left, right) from a StatusValues and two
+        LaneValues; each frame's counter is taken as it is built, as the codec's own calls
+        one after the other do."""
+        s_left = status.quality_left != self.quality_unavailable
+        s_right = status.quality_right != self.quality_unavailable
+        s_any = s_left or s_right
+        values = (
+            int(status.state),
+            int(status.warning_left),
+            int(status.warning_right),
+            int(status.quality_left),
+            int(status.quality_right),
+            self._estimate(status.dlc_left, s_left),
+            self._estimate(status.dlc_right, s_right),
+            self._tlc(status.tlc_left, self.tlc_left) if s_left else None,
+            self._tlc(status.tlc_right, self.tlc_right) if s_right else None,
+            self._estimate(status.lateral_offset, s_any),
+            self._estimate(status.lane_width, s_any),
+        )
+        first = self._frame(0, values)
+        second = self._frame(1, self._lane_values(left))
+        return first, second, self._frame(2, self._lane_values(right))

@@ -25,7 +25,10 @@ Per cycle a frame is packed and protected in one call of the compiled packer
 (:func:`ldw_demo.packing.frame_packer`: the same saturation, scaling and rounding in C doubles,
 the same bit layout and CRC); the two above are its reference, and they pack any frame the
 compiled packer hands back (a NaN, a value-table name it does not know, a value out of range),
-so their checks and errors are the codec's as before.
+so their checks and errors are the codec's as before. :meth:`LdwCodec.cycle_frames` builds the
+cycle's three frames in one compiled call (:class:`ldw_demo._packing.CyclePacker`: the values
+of :meth:`LdwCodec.status_frame` and :meth:`LdwCodec.lane_frame` by the same Python operations,
+then the packers), the frames and counters of those two called one after the other.
 """
 
 from __future__ import annotations
@@ -43,7 +46,7 @@ from cantools.database.errors import EncodeError
 from cantools.database.utils import create_encode_decode_formats
 
 from ldw_demo import e2e
-from ldw_demo._packing import FramePacker
+from ldw_demo._packing import CyclePacker, FramePacker
 from ldw_demo.packing import NOT_AVAILABLE, frame_packer
 from ldw_demo.rules import SystemState
 
@@ -245,6 +248,23 @@ class LdwCodec:
             else None
             for frame_id, order in self._orders.items()
         }
+        ids = (self.status.frame_id, self.lanes["left"].frame_id, self.lanes["right"].frame_id)
+        status_packer, left_packer, right_packer = (self._compiled[i] for i in ids)
+        self._cycle: CyclePacker | None = (
+            CyclePacker(
+                ids,
+                (status_packer, left_packer, right_packer),
+                (self._tlc_limits["TLCLeft"], self._tlc_limits["TLCRight"]),
+                NO_CROSSING,
+                QUALITY_UNAVAILABLE,
+                self._counters,
+                e2e.COUNTER_MODULO,
+                self._reference_payload,
+                can.Message,
+            )
+            if status_packer is not None and left_packer is not None and right_packer is not None
+            else None
+        )
 
     @property
     def lane_steps(self) -> tuple[float, float, float]:
@@ -338,6 +358,20 @@ class LdwCodec:
                 _estimate(v.c2, available),
                 _estimate(v.view_range, available),
             ),
+        )
+
+    def cycle_frames(
+        self, status: StatusValues, left: LaneValues, right: LaneValues
+    ) -> tuple[can.Message, can.Message, can.Message]:
+        """The cycle's three frames: :meth:`status_frame`, then :meth:`lane_frame` of each
+        side, the same frames and counters, in one compiled call where the packers are
+        compiled (:class:`ldw_demo._packing.CyclePacker`)."""
+        if self._cycle is not None:
+            return self._cycle.frames(status, left, right)
+        return (
+            self.status_frame(status),
+            self.lane_frame("left", left),
+            self.lane_frame("right", right),
         )
 
     # ------------------------------------------------------------------ decoding

@@ -165,12 +165,11 @@ class LdwPipeline:
             lateral_offset=None if both is None else both.offset,
             lane_width=None if both is None else both.lane_width,
         )
-        frames = [self.codec.status_frame(status)]
-        for k, side in enumerate(SIDES):
+        lanes = []
+        for k in range(len(SIDES)):
             fit = fits[k]
             if fit is None or not valid[k]:
-                values = LaneValues(None, None, None, quality[k], False, None)
+                lanes.append(LaneValues(None, None, None, quality[k], False, None))
             else:
-                values = LaneValues(fit.c0, fit.c1, fit.c2, quality[k], fit.seen, fit.x_max)
-            frames.append(self.codec.lane_frame(side, values))
-        return tuple(frames)
+                lanes.append(LaneValues(fit.c0, fit.c1, fit.c2, quality[k], fit.seen, fit.x_max))
+        return self.codec.cycle_frames(status, lanes[0], lanes[1])

@@ -12,6 +12,7 @@ import math
 from typing import Any
 
 import cantools
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -193,6 +194,101 @@ def test_the_codec_sends_the_reference_frames(
     fast, slow = LdwCodec(), LdwCodec(compiled=False)
     for cycle in cycles:
         assert _frames(fast, cycle) == _frames(slow, cycle)
+
+
+def _one_by_one(codec: LdwCodec, cycle: tuple[StatusValues, LaneValues, LaneValues]) -> Any:
+    """The cycle's frames as the pipeline built them before cycle_frames: status, then each
+    side, stopping at the first error (whose frame's counter has run on, as the codec's)."""
+    status, left, right = cycle
+    out: list[Any] = []
+    try:
+        for build in (
+            lambda: codec.status_frame(status),
+            lambda: codec.lane_frame("left", left),
+            lambda: codec.lane_frame("right", right),
+        ):
+            frame = build()
+            out.append((frame.arbitration_id, bytes(frame.data), frame.is_extended_id))
+    except Exception as error:  # noqa: BLE001 - the error is what is compared
+        out.append(type(error).__name__)
+    return out
+
+
+def _in_one_call(codec: LdwCodec, cycle: tuple[StatusValues, LaneValues, LaneValues]) -> Any:
+    try:
+        frames = codec.cycle_frames(*cycle)
+    except Exception as error:  # noqa: BLE001 - the error is what is compared
+        return ["error", type(error).__name__]
+    return [(f.arbitration_id, bytes(f.data), f.is_extended_id) for f in frames]
+
+
+@st.composite
+def _odd_cycles(draw: st.DrawFn) -> list[tuple[StatusValues, LaneValues, LaneValues]]:
+    """Cycles whose values are also of other types than the pipeline's: integers, numpy
+    floats, booleans, strings (float() refuses them in both codecs alike)."""
+    value = st.one_of(
+        st.none(),
+        st.floats(-50.0, 50.0),
+        st.sampled_from([math.nan, math.inf, -math.inf, -0.0]),
+        st.integers(-5, 5),
+        st.booleans(),
+        st.floats(-5.0, 5.0).map(np.float64),
+        st.sampled_from(["1.5", "x"]),
+    )
+    cycles = []
+    for _ in range(draw(st.integers(1, 8))):
+        status = StatusValues(
+            draw(st.sampled_from(list(SystemState))),
+            draw(st.booleans()),
+            draw(st.booleans()),
+            draw(st.integers(0, 3)),
+            draw(st.integers(0, 3)),
+            *(draw(value) for _ in range(6)),
+        )
+        lanes = [
+            LaneValues(
+                draw(value),
+                draw(value),
+                draw(value),
+                draw(st.integers(0, 3)),
+                draw(st.booleans()),
+                draw(value),
+            )
+            for _ in range(2)
+        ]
+        cycles.append((status, lanes[0], lanes[1]))
+    return cycles
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.one_of(_cycles(), _odd_cycles()))
+def test_cycle_frames_are_the_frames_one_by_one(
+    cycles: list[tuple[StatusValues, LaneValues, LaneValues]],
+) -> None:
+    """The compiled cycle (CyclePacker) sends what status_frame and the two lane_frame calls
+    send one after the other, from the reference codec: the same bytes, the same counters
+    running on from cycle to cycle, the same error where one is raised."""
+    fast, slow = LdwCodec(), LdwCodec(compiled=False)
+    assert fast._cycle is not None and slow._cycle is None
+    for cycle in cycles:
+        want = _one_by_one(slow, cycle)
+        got = _in_one_call(fast, cycle)
+        if isinstance(want[-1], str):  # an error: cycle_frames raises it, no frames
+            assert got == ["error", want[-1]]
+        else:
+            assert got == want
+    assert fast._counters == slow._counters
+
+
+def test_cycle_frames_without_the_compiled_packers_is_the_codec_calls() -> None:
+    slow, reference = LdwCodec(compiled=False), LdwCodec(compiled=False)
+    cycle = (
+        StatusValues(SystemState.ACTIVE, True, False, 3, 2, 0.4, 0.9, 1.2, None, 0.05, 3.5),
+        LaneValues(1.7, 0.01, 0.001, 3, True, 40.0),
+        LaneValues(None, None, None, 0, False, None),
+    )
+    for _ in range(3):
+        assert _in_one_call(slow, cycle) == _one_by_one(reference, cycle)
 
 
 def test_a_tlc_beyond_the_signal_is_no_crossing_in_both() -> None:
