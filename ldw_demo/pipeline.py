@@ -22,7 +22,7 @@ from ldw_demo.codec import LaneValues, LdwCodec, StatusValues
 from ldw_demo.gating import MeasurementGate
 from ldw_demo.geometry import MarkingFit, fit_lanes
 from ldw_demo.motion import LaneFilterLike, LaneState, compiled_lane_filter
-from ldw_demo.rules import SIDES, RuleConfig, RuleOutput, SideInput, WarningRules
+from ldw_demo.rules import RuleConfig, RuleOutput, SideInput, WarningRules
 from ldw_demo.sources import FrameInput
 from pyroneld import Lane, RoneldError, Tracker
 from pyroneld.camera import CameraModel
@@ -165,11 +165,10 @@ class LdwPipeline:
             lateral_offset=None if both is None else both.offset,
             lane_width=None if both is None else both.lane_width,
         )
-        lanes = []
-        for k in range(len(SIDES)):
-            fit = fits[k]
-            if fit is None or not valid[k]:
-                lanes.append(LaneValues(None, None, None, quality[k], False, None))
-            else:
-                lanes.append(LaneValues(fit.c0, fit.c1, fit.c2, quality[k], fit.seen, fit.x_max))
-        return self.codec.cycle_frames(status, lanes[0], lanes[1])
+        left_lane, right_lane = (
+            LaneValues(None, None, None, q, False, None)
+            if fit is None or not ok
+            else LaneValues(fit.c0, fit.c1, fit.c2, q, fit.seen, fit.x_max)
+            for fit, ok, q in zip(fits, valid, quality, strict=True)
+        )
+        return self.codec.cycle_frames(status, left_lane, right_lane)
