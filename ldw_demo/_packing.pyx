@@ -42,9 +42,9 @@ cdef class FramePacker:
     and integers checked against (-inf / inf where the DBC gives none), the raw value sent for
     None (or None where the signal has no NotAvailable) and the value-table names -> raw
     numbers. ``counter``: the E2E counter's bit field (start, length), inside byte 1 (the
-    CRC goes into byte 0, as Profile 2 lays them out); ``data_ids``: the 16 data IDs by counter; ``crc_table``: the
-    CRC-8H2F register after each byte value (256 entries), ``crc_start`` and ``crc_xor``
-    its start and final XOR values.
+    CRC goes into byte 0, as Profile 2 lays them out); ``data_ids``: the 16 data IDs by
+    counter; ``crc_table``: the CRC-8H2F register after each byte value (256 entries),
+    ``crc_start`` and ``crc_xor`` its start and final XOR values.
     """
 
     cdef int n
@@ -203,8 +203,8 @@ cdef class CyclePacker:
 
     ``ids``: the frame ids of the status, left and right messages; ``packers``: their
     FramePackers (called through ``pack``, so a timing proxy of one will do, as
-    tools/ldw/profile_cycle.py makes); ``tlc_limits``: the largest TLC (s) of TLCLeft and TLCRight sent as a
-    number; ``message``: what makes a frame (``can.Message``).
+    tools/ldw/profile_cycle.py makes); ``tlc_limits``: the largest TLC (s) of TLCLeft and
+    TLCRight sent as a number; ``message``: what makes a frame (``can.Message``).
     """
 
     cdef tuple ids
