@@ -131,10 +131,33 @@ static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
     return f > m ? f : m;
 }
 #else
-/* Largest of n contiguous bytes (0 for n == 0). */
+/* Bytes per step of the host loop: one 256-bit vector (AVX2), which the
+ * compiler makes of the fixed inner loop below. */
+#define RONELD_HOST_U8_STEP 32U
+
+/* Largest of n contiguous bytes: whole steps into a step-wide accumulator,
+ * then the last step's worth of bytes again, overlapping the steps already
+ * read (a maximum may see a byte twice), so that no scalar tail loop runs for
+ * the n % 32 bytes left over; n below one step takes the reference loop.
+ * Equals roneld_rowmax_u8_ref. */
 static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
 {
-    return roneld_rowmax_u8_ref(p, n);
+    if (n < RONELD_HOST_U8_STEP) {
+        return roneld_rowmax_u8_ref(p, n);
+    }
+    uint8_t acc[RONELD_HOST_U8_STEP] = {0U};
+    uint32_t steps = n / RONELD_HOST_U8_STEP;
+    for (uint32_t s = 0U; s < steps; ++s) {
+        const uint8_t *q = p + (size_t)s * RONELD_HOST_U8_STEP;
+        for (uint32_t j = 0U; j < RONELD_HOST_U8_STEP; ++j) {
+            acc[j] = q[j] > acc[j] ? q[j] : acc[j];
+        }
+    }
+    const uint8_t *tail = p + (n - RONELD_HOST_U8_STEP);
+    for (uint32_t j = 0U; j < RONELD_HOST_U8_STEP; ++j) {
+        acc[j] = tail[j] > acc[j] ? tail[j] : acc[j];
+    }
+    return roneld_rowmax_u8_ref(acc, RONELD_HOST_U8_STEP);
 }
 #endif
 
@@ -230,9 +253,37 @@ static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32
     return t > m ? t : m;
 }
 #else
+/* Floats per step of the host loop: one 256-bit vector (AVX2). */
+#define RONELD_HOST_F32_STEP 8U
+
+/* roneld_rowmax_f32_bits_ref, with the overlapping last step of
+ * roneld_rowmax_u8 instead of a scalar tail loop. */
 static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32_t mask)
 {
-    return roneld_rowmax_f32_bits_ref(p, n, mask);
+    if (n < RONELD_HOST_F32_STEP) {
+        return roneld_rowmax_f32_bits_ref(p, n, mask);
+    }
+    uint32_t acc[RONELD_HOST_F32_STEP] = {0U};
+    uint32_t steps = n / RONELD_HOST_F32_STEP;
+    for (uint32_t s = 0U; s < steps; ++s) {
+        for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
+            uint32_t u;
+            (void)memcpy(&u, &p[(size_t)s * RONELD_HOST_F32_STEP + j], sizeof(u));
+            u &= mask;
+            acc[j] = u > acc[j] ? u : acc[j];
+        }
+    }
+    for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
+        uint32_t u;
+        (void)memcpy(&u, &p[(n - RONELD_HOST_F32_STEP) + j], sizeof(u));
+        u &= mask;
+        acc[j] = u > acc[j] ? u : acc[j];
+    }
+    uint32_t m = 0U;
+    for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
+        m = acc[j] > m ? acc[j] : m;
+    }
+    return m;
 }
 #endif
 

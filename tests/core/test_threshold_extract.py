@@ -94,3 +94,25 @@ def test_extraction_never_exceeds_twenty_points() -> None:
     for h in (20, 39, 40, 59, 351, 384):
         m = rng.integers(200, 256, size=(1, h, 16), dtype=np.uint8)
         assert len(stages.extract_points(m, 0, 1)) <= 20
+
+
+# Row widths around the host scan's vector steps (32 bytes, 8 floats): below one step, whole
+# steps, and whole steps plus a remainder, which the scan reads as an overlapping last step.
+_SCAN_WIDTHS = (1, 7, 8, 9, 31, 32, 33, 40, 63, 64, 65, 100, 257)
+
+
+@pytest.mark.parametrize("dtype", [np.uint8, np.float32])
+@pytest.mark.parametrize("width", _SCAN_WIDTHS)
+def test_the_maximum_is_found_in_every_column(dtype: type, width: int) -> None:
+    """The pass's maximum (2.1) and the extraction's row and block maxima (2.2) see every
+    element of a row, whatever its width and wherever the maximum sits in it."""
+    rng = np.random.default_rng(width)
+    peak = 200
+    for col in range(width):
+        m = rng.integers(0, peak // 3, size=(1, 3, width)).astype(np.uint8)
+        m[0, 1, col] = peak  # the only value >= T = peak // 3: the lane point is here
+        maps = m if dtype == np.uint8 else m.astype(np.float32) / np.float32(255)
+        norm, raw = stages.threshold(maps)
+        assert norm == pytest.approx(float(peak // 3) / 255, abs=1e-6)
+        pts = stages.extract_points(maps, 0, raw)
+        np.testing.assert_array_equal(pts[:, :2], [[col, 1]])
