@@ -18,10 +18,18 @@ float32 maps (``maps.astype(np.float32) / 255``):
 Then **cold**, as a camera delivers a clip: the frames, decoded beforehand, are walked in
 order, each read once per round by the C core (one tracker tracking the clip) or by the C
 streaming pass, in alternating rounds, so that each frame comes from memory rather than
-from the cache its previous reading filled (the clip's frames together are larger than
-any last-level cache; a clip smaller than :data:`COLD_EVICT_BYTES` gets an untimed read of
-an eviction buffer that size before each frame). The per-frame cold figure is the median
-over ``cold_rounds`` rounds.
+from the cache its previous reading filled. A clip smaller than :data:`COLD_EVICT_BYTES` is
+walked as that many bytes of fresh copies of itself, one after the other (each copy a new
+clip for the tracker), so that the rest of the walk evicts every frame before it comes round
+again, as a longer stream would. Between two frames only the walk itself runs, so the
+tracker's code stays cached, as it does in a camera loop.
+
+Then **evicted**: the same walk over the clip once, with an untimed read of an eviction
+buffer of :data:`COLD_EVICT_BYTES` before each frame, so that the tracker's code, its state
+and the page tables are cold as well: a frame after other work has flushed every cache.
+
+The per-frame cold and evicted figures are medians over ``cold_rounds`` rounds (and over
+the copies).
 
 The report gives the median and 95th percentile over frames of the per-frame figures and
 the ratio of each median to the floor's median. Timing lives here, never in the tests.
@@ -75,9 +83,9 @@ DTYPES = ("uint8", "float32")
 _UINT8_FULL_SCALE = 255.0
 #: Rounds of the cold walk (each round reads every frame once; 0: no cold walk).
 DEFAULT_COLD_ROUNDS = 5
-#: A clip whose frames together are smaller than this is not cold by its walk alone: each
-#: frame is then preceded by an untimed read of a buffer this size. 256 MiB is larger than
-#: the last-level cache of any desktop or server processor we know of (AMD's 3D V-Cache
+#: Bytes the cold walk reads between two readings of one frame (a smaller clip is walked as
+#: copies of itself), and the size of the evicted walk's eviction buffer. 256 MiB is larger
+#: than the last-level cache of any desktop or server processor we know of (AMD's 3D V-Cache
 #: parts: 96-128 MiB of L3 per socket in 2024).
 COLD_EVICT_BYTES = 256 * 1024 * 1024
 #: The percentile reported next to the median.
@@ -93,6 +101,8 @@ DECODE = "PNG decoding (load_maps)"
 #: The two cold measures (keys of :attr:`BenchResult.cold`).
 COLD_CORE = "C core, cold"
 COLD_STREAM = "floor: C streaming pass, cold"
+#: How the report prints the two measures of the evicted walk.
+EVICTED_LABELS = {COLD_CORE: "C core, evicted", COLD_STREAM: "floor: C streaming pass, evicted"}
 
 
 @dataclass(frozen=True)
@@ -133,7 +143,10 @@ class BenchResult:
         Rounds of the cold walk (0: none was made).
     cold : dict
         dtype name -> :data:`COLD_CORE` / :data:`COLD_STREAM` -> :class:`Stat`, the clip
-        walked cold; empty without a cold walk.
+        walked cold as a stream; empty without a cold walk.
+    evicted : dict
+        The same for the walk with every cache evicted before each frame; empty without a
+        cold walk.
     issues : list of str
         Frames skipped for a bad file.
     """
@@ -148,6 +161,7 @@ class BenchResult:
     floor: dict[str, str] = field(default_factory=dict)
     cold_rounds: int = 0
     cold: dict[str, dict[str, Stat]] = field(default_factory=dict)
+    evicted: dict[str, dict[str, Stat]] = field(default_factory=dict)
     issues: list[str] = field(default_factory=list)
 
     def floor_us(self, dtype: str) -> float:
@@ -160,8 +174,11 @@ class BenchResult:
 
     def cold_ratio(self, dtype: str) -> float:
         """The cold C core's median over the cold streaming pass's median."""
-        cold = self.cold[dtype]
-        return cold[COLD_CORE].median_us / cold[COLD_STREAM].median_us
+        return _walk_ratio(self.cold[dtype])
+
+    def evicted_ratio(self, dtype: str) -> float:
+        """The same for the walk with every cache evicted before each frame."""
+        return _walk_ratio(self.evicted[dtype])
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-friendly form (microseconds)."""
@@ -185,8 +202,18 @@ class BenchResult:
                 for dtype, measures in self.cold.items()
             },
             "core_to_floor_cold": {dtype: self.cold_ratio(dtype) for dtype in self.cold},
+            "evicted": {
+                dtype: {name: vars(stat) for name, stat in measures.items()}
+                for dtype, measures in self.evicted.items()
+            },
+            "core_to_floor_evicted": {dtype: self.evicted_ratio(dtype) for dtype in self.evicted},
             "issues": self.issues,
         }
+
+
+def _walk_ratio(measures: dict[str, Stat]) -> float:
+    """A walk's C core median over its streaming pass's median."""
+    return measures[COLD_CORE].median_us / measures[COLD_STREAM].median_us
 
 
 def _median_seconds(fn: Callable[[], object], repeats: int) -> float:
@@ -301,37 +328,56 @@ def run_bench(
     )
     _add_stats(result, figures, decode)
     for dtype in dtypes if cold_rounds else ():
-        result.cold[dtype] = _cold_walk(inputs[dtype], preset, cold_rounds)
+        result.cold[dtype] = _cold_walk(_stream_copies(inputs[dtype]), preset, cold_rounds)
+        result.evicted[dtype] = _cold_walk([inputs[dtype]], preset, cold_rounds, evict=True)
     return result
 
 
-def _cold_walk(
-    frames: Sequence[npt.NDArray[np.generic]], preset: Preset, rounds: int
-) -> dict[str, Stat]:
-    """The clip walked as a stream: per frame, the median over rounds of one cold reading.
-
-    Rounds alternate: the core tracks the whole clip once (a reset tracker each round), then
-    the streaming pass reads it once, so each timed reading finds its frame evicted by the
-    rest of the clip (or, for a small clip, by the eviction buffer).
-    """
+def _stream_copies(
+    frames: list[npt.NDArray[np.generic]],
+) -> list[list[npt.NDArray[np.generic]]]:
+    """The clip and, when it is under :data:`COLD_EVICT_BYTES`, fresh copies of it, enough
+    for the walk to read that many bytes between two readings of a frame."""
     clip_bytes = sum(f.nbytes for f in frames)
-    evict = np.ones(COLD_EVICT_BYTES, dtype=np.uint8) if clip_bytes < COLD_EVICT_BYTES else None
-    core = np.empty((rounds, len(frames)), dtype=np.float64)
+    copies = max(1, -(-COLD_EVICT_BYTES // max(clip_bytes, 1)))
+    return [frames] + [[f.copy() for f in frames] for _ in range(copies - 1)]
+
+
+def _cold_walk(
+    clips: Sequence[Sequence[npt.NDArray[np.generic]]],
+    preset: Preset,
+    rounds: int,
+    *,
+    evict: bool = False,
+) -> dict[str, Stat]:
+    """Clips of the same frames walked as a stream: per frame, the median over rounds and
+    clips of one cold reading.
+
+    Rounds alternate: the core tracks every clip once (a reset tracker for each), then the
+    streaming pass reads them once, so each timed reading finds its frame evicted by the rest
+    of the walk; with ``evict``, an untimed read of an eviction buffer before each frame
+    evicts everything else as well.
+    """
+    buffer = np.ones(COLD_EVICT_BYTES, dtype=np.uint8) if evict else None
+    n = len(clips[0])
+    core = np.empty((rounds, len(clips), n), dtype=np.float64)
     stream = np.empty_like(core)
     tracker = Tracker(preset=preset)
     for r in range(rounds):
-        tracker.reset()
-        for i, maps in enumerate(frames):
-            if evict is not None:
-                evict.max()
-            core[r, i] = float(_bench.time_core(tracker, maps, repeats=1)[0])
-        for i, maps in enumerate(frames):
-            if evict is not None:
-                evict.max()
-            stream[r, i] = float(_bench.time_stream(maps, repeats=1)[0])
+        for c, frames in enumerate(clips):
+            tracker.reset()
+            for i, maps in enumerate(frames):
+                if buffer is not None:
+                    buffer.max()
+                core[r, c, i] = float(_bench.time_core(tracker, maps, repeats=1)[0])
+        for c, frames in enumerate(clips):
+            for i, maps in enumerate(frames):
+                if buffer is not None:
+                    buffer.max()
+                stream[r, c, i] = float(_bench.time_stream(maps, repeats=1)[0])
     return {
-        COLD_CORE: Stat.of(np.median(core, axis=0)),
-        COLD_STREAM: Stat.of(np.median(stream, axis=0)),
+        COLD_CORE: Stat.of(np.median(core.reshape(-1, n), axis=0)),
+        COLD_STREAM: Stat.of(np.median(stream.reshape(-1, n), axis=0)),
     }
 
 
@@ -374,7 +420,7 @@ def format_bench(result: BenchResult) -> str:
         f"{result.frames} frames of {k}x{h}x{w} maps from {result.clip}, preset "
         f"{result.preset}; per frame: median of {result.repeats} warm-cache repeats "
         f"(decoding: {result.decode_repeats}); cold: median of {result.cold_rounds} walks",
-        f"{'input':<8}  {'measure':<30}  {'median us':>10}  {'p95 us':>10}  {'x floor':>8}",
+        f"{'input':<8}  {'measure':<32}  {'median us':>10}  {'p95 us':>10}  {'x floor':>8}",
     ]
     for dtype in result.floor:
         floor = result.floor_us(dtype)
@@ -382,18 +428,20 @@ def format_bench(result: BenchResult) -> str:
             mark = " *" if name == result.floor[dtype] else ""
             ratio = f"{stat.median_us / floor:8.2f}" if name != OVERHEAD else f"{'':>8}"
             lines.append(
-                f"{dtype:<8}  {name + mark:<30}  {stat.median_us:10.1f}  {stat.p95_us:10.1f}  "
+                f"{dtype:<8}  {name + mark:<32}  {stat.median_us:10.1f}  {stat.p95_us:10.1f}  "
                 f"{ratio}"
             )
-    for dtype, measures in result.cold.items():
-        floor = measures[COLD_STREAM].median_us
-        for name, stat in measures.items():
-            lines.append(
-                f"{dtype:<8}  {name:<30}  {stat.median_us:10.1f}  {stat.p95_us:10.1f}  "
-                f"{stat.median_us / floor:8.2f}"
-            )
+    for walk, walks in (("cold", result.cold), ("evicted", result.evicted)):
+        for dtype, measures in walks.items():
+            floor = measures[COLD_STREAM].median_us
+            for name, stat in measures.items():
+                label = name if walk == "cold" else EVICTED_LABELS[name]
+                lines.append(
+                    f"{dtype:<8}  {label:<32}  {stat.median_us:10.1f}  {stat.p95_us:10.1f}  "
+                    f"{stat.median_us / floor:8.2f}"
+                )
     decode = result.stats["png"][DECODE]
-    lines.append(f"{'png':<8}  {DECODE:<30}  {decode.median_us:10.1f}  {decode.p95_us:10.1f}")
+    lines.append(f"{'png':<8}  {DECODE:<32}  {decode.median_us:10.1f}  {decode.p95_us:10.1f}")
     lines.append("* the floor: the faster of the two streaming passes")
     for dtype in result.floor:
         lines.append(
@@ -404,6 +452,11 @@ def format_bench(result: BenchResult) -> str:
         lines.append(
             f"{dtype} cold (the clip walked once per round, {result.cold_rounds} rounds): "
             f"C core / floor = {result.cold_ratio(dtype):.2f}"
+        )
+    for dtype in result.evicted:
+        lines.append(
+            f"{dtype} evicted (every cache evicted before each frame, {result.cold_rounds} "
+            f"rounds): C core / floor = {result.evicted_ratio(dtype):.2f}"
         )
     return "\n".join(lines)
 

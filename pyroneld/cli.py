@@ -239,7 +239,8 @@ def _add_bench_parser(
         "--cold-rounds",
         type=int_in(0, MAX_REPEATS),
         default=bench.DEFAULT_COLD_ROUNDS,
-        help=f"walks of the clip cold, each frame read once per walk, 0..{MAX_REPEATS} "
+        help=f"rounds of the two cold walks (the clip as a stream; every cache evicted before "
+        f"each frame), each frame read once per round, 0..{MAX_REPEATS} "
         "(%(default)s; 0: no cold walk)",
     )
     be.add_argument("--preset", choices=presets, default="roneldv2", help="tracker preset")

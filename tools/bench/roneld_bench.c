@@ -2,11 +2,16 @@
  * roneld_bench.c - host benchmark and profiling driver for libroneld: runs the
  * tracker over frames stored raw in a file and prints the median time per
  * frame of roneld_process and of one streaming pass over the same maps, twice:
- * hot, with the frame already in cache (an untimed pass first), and cold, the
- * clip walked as a camera delivers it (each frame read once per walk, walks of
- * the core and of the pass alternating; a clip smaller than BENCH_EVICT_BYTES
- * gets an untimed read of an eviction buffer that size before each frame).
- * Made for `valgrind --tool=callgrind` and perf (see docs/BENCHMARKS.md).
+ * hot, with the frame already in cache (an untimed pass first); cold, the clip
+ * walked as a camera delivers it (each frame read once per walk, walks of the
+ * core and of the pass alternating; a clip smaller than BENCH_EVICT_BYTES is
+ * walked as that many bytes of copies of itself, each a new clip for the
+ * tracker, so that the rest of the walk evicts a frame before it comes round
+ * again); and evicted, the clip walked once per walk with an untimed read of
+ * an eviction buffer of BENCH_EVICT_BYTES before each frame, so that the
+ * tracker's code, state and page tables are cold too. The three walks are
+ * those of pyroneld bench. Made for `valgrind --tool=callgrind` and perf (see
+ * docs/BENCHMARKS.md).
  *
  * File format (written by tools/bench/dump_frames.py): four little-endian
  * uint32 (frames N, maps K, rows H, columns W), then N*K*H*W uint8 values,
@@ -14,9 +19,9 @@
  *
  * usage: roneld_bench FILE [REPEATS] [f32] [cold=WALKS]
  *   REPEATS: the hot repeats per frame (default 10); f32: the maps as float32;
- *   cold=WALKS: walks of the cold measurement (default BENCH_COLD_WALKS; 0 for
- *   none, e.g. under callgrind, where each frame's eviction read costs ~1e8
- *   instructions).
+ *   cold=WALKS: walks of the cold and evicted measurements (default
+ *   BENCH_COLD_WALKS; 0 for none, e.g. under callgrind, where each frame's
+ *   eviction read costs ~1e8 instructions).
  */
 #define _POSIX_C_SOURCE 199309L
 #include <stdint.h>
@@ -42,21 +47,25 @@ static int bench_cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* The cold walk's eviction buffer: larger than any last-level cache we know of
- * (AMD's 3D V-Cache parts: 96-128 MiB of L3), as COLD_EVICT_BYTES in pyroneld/bench.py. */
+/* Bytes the cold walk reads between two readings of one frame, and the evicted
+ * walk's eviction buffer: larger than any last-level cache we know of (AMD's 3D
+ * V-Cache parts: 96-128 MiB of L3), as COLD_EVICT_BYTES in pyroneld/bench.py. */
 #define BENCH_EVICT_BYTES ((size_t)256U * 1024U * 1024U)
 /* Walks of the cold measurement (pyroneld bench's --cold-rounds default). */
 #define BENCH_COLD_WALKS 5
 
 static roneld_tracker_t bench_tracker;
 
+/* frames x K x H x W maps, 8-bit or (f32 != NULL) float, in `copies` copies
+ * one after the other (frame i of copy c is frame c * frames + i). */
 typedef struct {
     const uint8_t *u8;
     const float *f32;
     uint32_t frames, count, height, width;
+    size_t copies;
 } bench_clip_t;
 
-static void bench_frame(const bench_clip_t *clip, uint32_t i, roneld_maps_t *maps)
+static void bench_frame(const bench_clip_t *clip, size_t i, roneld_maps_t *maps)
 {
     size_t frame = (size_t)clip->count * clip->height * clip->width;
     const void *data = clip->f32 != NULL ? (const void *)(clip->f32 + i * frame)
@@ -81,53 +90,107 @@ static void bench_evict(const uint8_t *evict)
     }
 }
 
-/* The cold walk: per frame, the median over `walks` walks of one cold reading by the
- * core (tc) and by the streaming pass (ts). Returns 0, or 1 when the core fails. */
+/* A cold walk: per frame, the median over `walks` walks and the clip's copies of
+ * one cold reading by the core (tc) and by the streaming pass (ts), an untimed
+ * read of `evict` (NULL: none) before each. Returns 0, or 1 when the core fails. */
 static int bench_cold(const bench_clip_t *clip, int walks, const uint8_t *evict, double *tc,
                       double *ts)
 {
     size_t n = clip->frames;
+    size_t per_frame = (size_t)walks * clip->copies;
     volatile float sink = 0.0f;
-    double *core = malloc((size_t)walks * n * sizeof(double));
-    double *pass = malloc((size_t)walks * n * sizeof(double));
+    double *core = malloc(per_frame * n * sizeof(double));
+    double *pass = malloc(per_frame * n * sizeof(double));
     if (core == NULL || pass == NULL) {
         fprintf(stderr, "out of memory\n");
         return 1;
     }
     for (int r = 0; r < walks; ++r) {
-        roneld_reset(&bench_tracker);
-        for (uint32_t i = 0U; i < clip->frames; ++i) {
-            roneld_maps_t maps;
-            roneld_result_t res;
-            bench_frame(clip, i, &maps);
-            bench_evict(evict);
-            double t0 = bench_now();
-            roneld_status_t st = roneld_process(&bench_tracker, &maps, &res);
-            core[(size_t)i * (size_t)walks + (size_t)r] = bench_now() - t0;
-            if (st != RONELD_OK) {
-                fprintf(stderr, "frame %u: %s\n", (unsigned)i, roneld_status_str(st));
-                return 1;
+        for (size_t c = 0U; c < clip->copies; ++c) {
+            roneld_reset(&bench_tracker); /* each copy a new clip */
+            for (size_t i = 0U; i < n; ++i) {
+                roneld_maps_t maps;
+                roneld_result_t res;
+                bench_frame(clip, c * n + i, &maps);
+                bench_evict(evict);
+                double t0 = bench_now();
+                roneld_status_t st = roneld_process(&bench_tracker, &maps, &res);
+                core[i * per_frame + (size_t)r * clip->copies + c] = bench_now() - t0;
+                if (st != RONELD_OK) {
+                    fprintf(stderr, "frame %u: %s\n", (unsigned)i, roneld_status_str(st));
+                    return 1;
+                }
             }
         }
-        for (uint32_t i = 0U; i < clip->frames; ++i) {
-            roneld_maps_t maps;
-            bench_frame(clip, i, &maps);
-            bench_evict(evict);
-            double t0 = bench_now();
-            sink = pyroneld_floor_pass(&maps);
-            pass[(size_t)i * (size_t)walks + (size_t)r] = bench_now() - t0;
+        for (size_t c = 0U; c < clip->copies; ++c) {
+            for (size_t i = 0U; i < n; ++i) {
+                roneld_maps_t maps;
+                bench_frame(clip, c * n + i, &maps);
+                bench_evict(evict);
+                double t0 = bench_now();
+                sink = pyroneld_floor_pass(&maps);
+                pass[i * per_frame + (size_t)r * clip->copies + c] = bench_now() - t0;
+            }
         }
     }
-    for (size_t i = 0U; i < n; ++i) { /* each frame's median over the walks */
-        qsort(core + i * (size_t)walks, (size_t)walks, sizeof(double), bench_cmp);
-        qsort(pass + i * (size_t)walks, (size_t)walks, sizeof(double), bench_cmp);
-        tc[i] = core[i * (size_t)walks + (size_t)walks / 2U];
-        ts[i] = pass[i * (size_t)walks + (size_t)walks / 2U];
+    for (size_t i = 0U; i < n; ++i) { /* each frame's median over the walks and copies */
+        qsort(core + i * per_frame, per_frame, sizeof(double), bench_cmp);
+        qsort(pass + i * per_frame, per_frame, sizeof(double), bench_cmp);
+        tc[i] = core[i * per_frame + per_frame / 2U];
+        ts[i] = pass[i * per_frame + per_frame / 2U];
     }
     (void)sink;
     free(core);
     free(pass);
     return 0;
+}
+
+/* The clip in enough copies to read BENCH_EVICT_BYTES between two readings of a
+ * frame (`bytes` its size); *walk_u8 / *walk_f32 own what was allocated (NULL
+ * when one copy is enough). Returns 0, or 1 when out of memory. */
+static int bench_stream_clip(const bench_clip_t *clip, size_t bytes, bench_clip_t *stream,
+                             uint8_t **walk_u8, float **walk_f32)
+{
+    *stream = *clip;
+    *walk_u8 = NULL;
+    *walk_f32 = NULL;
+    size_t copies = bytes < BENCH_EVICT_BYTES ? (BENCH_EVICT_BYTES + bytes - 1U) / bytes : 1U;
+    if (copies == 1U) {
+        return 0;
+    }
+    size_t elems = (size_t)clip->frames * clip->count * clip->height * clip->width;
+    if (clip->f32 != NULL) {
+        *walk_f32 = malloc(copies * elems * sizeof(float));
+        if (*walk_f32 == NULL) {
+            return 1;
+        }
+        for (size_t c = 0U; c < copies; ++c) {
+            memcpy(*walk_f32 + c * elems, clip->f32, elems * sizeof(float));
+        }
+        stream->f32 = *walk_f32;
+    } else {
+        *walk_u8 = malloc(copies * elems);
+        if (*walk_u8 == NULL) {
+            return 1;
+        }
+        for (size_t c = 0U; c < copies; ++c) {
+            memcpy(*walk_u8 + c * elems, clip->u8, elems);
+        }
+        stream->u8 = *walk_u8;
+    }
+    stream->copies = copies;
+    return 0;
+}
+
+/* One line of the cold or evicted figures. */
+static void bench_print_walk(const char *dtype, const char *walk, const char *how, size_t n,
+                             double *tc, double *ts)
+{
+    qsort(tc, n, sizeof(double), bench_cmp);
+    qsort(ts, n, sizeof(double), bench_cmp);
+    printf("%s %s (%s): core median %.1f us p95 %.1f us, stream median %.1f us, ratio %.2f\n",
+           dtype, walk, how, 1e6 * tc[n / 2U], 1e6 * tc[(n * 95U) / 100U], 1e6 * ts[n / 2U],
+           tc[n / 2U] / ts[n / 2U]);
 }
 
 int main(int argc, char **argv)
@@ -176,16 +239,19 @@ int main(int argc, char **argv)
     roneld_config_t cfg;
     roneld_config_default(&cfg, RONELD_PRESET_RONELDV2);
     roneld_init(&bench_tracker, &cfg);
-    const bench_clip_t clip = {u8, f32, hdr[0], hdr[1], hdr[2], hdr[3]};
+    const bench_clip_t clip = {u8, f32, hdr[0], hdr[1], hdr[2], hdr[3], 1U};
     size_t runs = (size_t)hdr[0] * (size_t)repeats;
     double *tc = malloc(runs * sizeof(double));
     double *ts = malloc(runs * sizeof(double));
     double *cc = malloc((size_t)hdr[0] * sizeof(double));
     double *cs = malloc((size_t)hdr[0] * sizeof(double));
     size_t bytes = total * (use_f32 ? sizeof(float) : 1U);
-    int need_evict = walks > 0 && bytes < BENCH_EVICT_BYTES;
-    uint8_t *evict = need_evict ? malloc(BENCH_EVICT_BYTES) : NULL;
-    if (tc == NULL || ts == NULL || cc == NULL || cs == NULL || (need_evict && evict == NULL)) {
+    uint8_t *evict = walks > 0 ? malloc(BENCH_EVICT_BYTES) : NULL;
+    bench_clip_t stream = clip;
+    uint8_t *walk_u8 = NULL;
+    float *walk_f32 = NULL;
+    if (tc == NULL || ts == NULL || cc == NULL || cs == NULL || (walks > 0 && evict == NULL) ||
+        (walks > 0 && bench_stream_clip(&clip, bytes, &stream, &walk_u8, &walk_f32) != 0)) {
         fprintf(stderr, "out of memory\n");
         return 2;
     }
@@ -215,9 +281,6 @@ int main(int argc, char **argv)
             ts[k] = bench_now() - t0;
         }
     }
-    if (walks > 0 && bench_cold(&clip, walks, evict, cc, cs) != 0) {
-        return 1;
-    }
     qsort(tc, runs, sizeof(double), bench_cmp);
     qsort(ts, runs, sizeof(double), bench_cmp);
     printf("%s frames=%u K=%u H=%u W=%u: core median %.1f us p95 %.1f us, stream median %.1f us, "
@@ -226,14 +289,21 @@ int main(int argc, char **argv)
            (unsigned)hdr[3], 1e6 * tc[runs / 2U], 1e6 * tc[(runs * 95U) / 100U],
            1e6 * ts[runs / 2U], tc[runs / 2U] / ts[runs / 2U]);
     if (walks > 0) {
-        size_t n = hdr[0];
-        qsort(cc, n, sizeof(double), bench_cmp);
-        qsort(cs, n, sizeof(double), bench_cmp);
-        printf("%s cold (%d walks%s): core median %.1f us p95 %.1f us, stream median %.1f us, "
-               "ratio %.2f\n",
-               use_f32 ? "f32" : "u8", walks, evict != NULL ? ", eviction read" : "",
-               1e6 * cc[n / 2U], 1e6 * cc[(n * 95U) / 100U], 1e6 * cs[n / 2U],
-               cc[n / 2U] / cs[n / 2U]);
+        const char *dtype = use_f32 ? "f32" : "u8";
+        char how[64];
+        if (bench_cold(&stream, walks, NULL, cc, cs) != 0) {
+            return 1;
+        }
+        (void)snprintf(how, sizeof(how), "%d walks of %zu cop%s", walks, stream.copies,
+                       stream.copies == 1U ? "y" : "ies");
+        bench_print_walk(dtype, "cold", how, hdr[0], cc, cs);
+        if (bench_cold(&clip, walks, evict, cc, cs) != 0) {
+            return 1;
+        }
+        (void)snprintf(how, sizeof(how), "%d walks, eviction read", walks);
+        bench_print_walk(dtype, "evicted", how, hdr[0], cc, cs);
+        free(walk_u8);
+        free(walk_f32);
     }
     (void)sink;
     free(tc);
