@@ -24,10 +24,10 @@ RONELD_KERNEL static uint8_t threshold_row_u8(const uint8_t *row, uint32_t width
     return roneld_rowmax_u8(row, width);
 }
 
+#if RONELD_USE_DSP
 /* Maxima of `n` consecutive segments of `len` bytes (pairs of contiguous rows)
  * into out[0..n-1]; returns the largest. One call per map. */
-RONELD_KERNEL static uint8_t threshold_segments_u8(const uint8_t *p, uint32_t n, uint32_t len,
-                                                   uint8_t *out)
+static uint8_t threshold_segments_u8(const uint8_t *p, uint32_t n, uint32_t len, uint8_t *out)
 {
     uint8_t best = 0U;
     for (uint32_t j = 0U; j < n; ++j) {
@@ -37,6 +37,7 @@ RONELD_KERNEL static uint8_t threshold_segments_u8(const uint8_t *p, uint32_t n,
     }
     return best;
 }
+#endif
 
 /* Largest bit pattern of a contiguous float row, read as unsigned integers
  * with the sign bit kept (so that a negative value is above 1.0f). */
@@ -158,29 +159,94 @@ static uint8_t threshold_pair(const roneld_maps_t *maps, uint32_t k, uint32_t r,
     return m;
 }
 
+#if !RONELD_USE_DSP
+/* Bytes of a map the host pass reads at most before turning to the next map:
+ * the K maps are read together, a chunk of each in turn, so that K streams of
+ * memory are in flight instead of one; a pair of rows longer than this is
+ * read in equal chunks. A cold 4 x 351 x 976 uint8 frame (pairs of 1952 B) is
+ * read 12-16 % faster so than map after map on the benchmark machine; chunks
+ * of more than about 2 KB were slower than one stream (docs/BENCHMARKS.md,
+ * "Reading the maps together"). */
+#define THRESHOLD_CHUNK_BYTES 2048U
+
+/* Host: every whole pair of rows of contiguous (CHW) maps, the K maps read
+ * together, a chunk of each in turn, with the same results as threshold_pair()
+ * map by map (a maximum of maxima). Returns the rows done. */
+static uint32_t threshold_pass_together(const roneld_maps_t *maps, uint8_t *rowmax,
+                                        uint32_t *max_u8, float *max_f, int *bad)
+{
+    int u8 = maps->dtype == RONELD_DTYPE_U8;
+    uint32_t pairs = maps->height / RONELD_ROWMAX_ROWS;
+    uint32_t len = RONELD_ROWMAX_ROWS * maps->width; /* elements of a pair */
+    size_t bytes = (size_t)len * (u8 ? sizeof(uint8_t) : sizeof(float));
+    uint32_t chunks = (uint32_t)((bytes + THRESHOLD_CHUNK_BYTES - 1U) / THRESHOLD_CHUNK_BYTES);
+    uint32_t part = (len + chunks - 1U) / chunks; /* elements of a chunk */
+    for (uint32_t j = 0U; j < pairs; ++j) {
+        size_t off = roneld_map_offset(maps, 0U, j * RONELD_ROWMAX_ROWS, 0U);
+        uint32_t best[RONELD_MAX_MAPS] = {0U}; /* U8: the maximum; F32: its bits */
+        for (uint32_t c = 0U; c < len; c += part) {
+            uint32_t n = len - c < part ? len - c : part;
+            for (uint32_t k = 0U; k < maps->count; ++k) {
+                size_t at = off + (size_t)k * maps->map_stride + c;
+                uint32_t m = u8 ? threshold_row_u8((const uint8_t *)maps->data + at, n)
+                                : threshold_row_f32((const float *)maps->data + at, n);
+                best[k] = m > best[k] ? m : best[k];
+            }
+        }
+        for (uint32_t k = 0U; k < maps->count; ++k) {
+            uint8_t bound;
+            if (u8) {
+                bound = (uint8_t)best[k];
+                *max_u8 = best[k] > *max_u8 ? best[k] : *max_u8;
+            } else {
+                const float *pair = (const float *)maps->data + off + (size_t)k * maps->map_stride;
+                float m;
+                if (best[k] <= THRESHOLD_ONE_BITS) {
+                    (void)memcpy(&m, &best[k], sizeof(m));
+                } else {
+                    m = threshold_row_f32_checked(pair, len, 1U, bad);
+                }
+                *max_f = m > *max_f ? m : *max_f;
+                bound = threshold_bound_u8(m);
+            }
+            rowmax[(size_t)k * RONELD_ROWMAX_LEN + j] = bound;
+        }
+    }
+    return pairs * RONELD_ROWMAX_ROWS;
+}
+#endif
+
 /* The one pass over every element of every map: the largest value (*max_u8
  * for U8, *max_f for F32), *bad for an invalid float, and (when rowmax is not
- * NULL) the 8-bit bound of every pair of rows. */
+ * NULL) the 8-bit bound of every pair of rows. On the host, contiguous maps
+ * are read together (threshold_pass_together); on Cortex-M, which has no
+ * memory streams to overlap, and for strided maps, one map after the other. */
 static void threshold_pass(const roneld_maps_t *maps, uint8_t *rowmax, uint32_t *max_u8,
                            float *max_f, int *bad)
 {
+    int contiguous = maps->col_stride == 1U && maps->row_stride == maps->width && rowmax != NULL;
+    uint32_t done = 0U; /* rows of every map read together */
+#if !RONELD_USE_DSP
+    if (contiguous) {
+        done = threshold_pass_together(maps, rowmax, max_u8, max_f, bad);
+    }
+#endif
     /* maps in reverse order: the extraction then starts with the maps read
      * last, which are still in cache */
-    int contiguous = maps->col_stride == 1U && maps->row_stride == maps->width && rowmax != NULL;
     for (uint32_t kk = maps->count; kk > 0U; --kk) {
         uint32_t k = kk - 1U;
-        uint32_t r0 = 0U;
+        uint32_t r0 = done;
+#if RONELD_USE_DSP
         if (contiguous && maps->dtype == RONELD_DTYPE_U8) {
-            /* whole pairs of rows of a CHW map in one vectorised call */
+            /* whole pairs of rows of a CHW map in one call */
             const uint8_t *p = (const uint8_t *)maps->data + roneld_map_offset(maps, k, 0U, 0U);
             uint32_t pairs = maps->height / RONELD_ROWMAX_ROWS;
             uint8_t m = threshold_segments_u8(p, pairs, RONELD_ROWMAX_ROWS * maps->width,
                                               rowmax + (size_t)k * RONELD_ROWMAX_LEN);
             *max_u8 = m > *max_u8 ? m : *max_u8;
             r0 = pairs * RONELD_ROWMAX_ROWS;
-        } else {
-            /* float or strided maps: pair by pair below */
         }
+#endif
         for (uint32_t r = r0; r < maps->height; r += RONELD_ROWMAX_ROWS) {
             uint8_t m = threshold_pair(maps, k, r, max_u8, max_f, bad);
             if (rowmax != NULL) {

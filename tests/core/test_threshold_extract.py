@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pyroneld import stages
+from pyroneld import RoneldError, Tracker, stages
 
 
 def test_threshold_is_max_over_all_maps_integer_divided_by_3() -> None:
@@ -116,3 +116,40 @@ def test_the_maximum_is_found_in_every_column(dtype: type, width: int) -> None:
         assert norm == pytest.approx(float(peak // 3) / 255, abs=1e-6)
         pts = stages.extract_points(maps, 0, raw)
         np.testing.assert_array_equal(pts[:, :2], [[col, 1]])
+
+
+# The tracker's pass (roneld_process) reads the maps together, a chunk of each in turn, a pair
+# of rows longer than 2 KiB in equal chunks: a pair of these rows is 2200 bytes of uint8 (two
+# chunks of 1100) and 8800 bytes of float32 (five of 440). H = 5: pairs 0-1 and 2-3, then row 4,
+# which the pass reads alone.
+_WIDE = 1100
+_CHUNK_EDGES = (0, 1, 439, 440, 659, 660, 1099)
+_ROWS = (0, 1, 3, 4)
+
+
+@pytest.mark.parametrize("dtype", [np.uint8, np.float32])
+def test_the_tracker_pass_reads_every_chunk_of_every_map(dtype: type) -> None:
+    """Wherever the one pixel of a frame sits, the pass finds it (T = 201 // 3) and its pair's
+    bound lets the extraction find it as the only point."""
+    for k in range(3):
+        for row in _ROWS:
+            for col in _CHUNK_EDGES:
+                m = np.zeros((3, 5, _WIDE), np.uint8)
+                m[k, row, col] = 201
+                maps = m if dtype == np.uint8 else m.astype(np.float32) / np.float32(255)
+                res = Tracker().update(maps)
+                assert res.threshold == pytest.approx(67 / 255, abs=1e-6), (k, row, col)
+                assert res.n_points[k] == 1 and sum(res.n_points) == 1, (k, row, col)
+
+
+@pytest.mark.parametrize("bad", [np.nan, -0.25, 1.5, np.inf])
+def test_the_tracker_pass_checks_every_chunk_of_float_maps(bad: float) -> None:
+    """An invalid float anywhere is found, whichever chunk of which map it falls in."""
+    tracker = Tracker()
+    for k in range(3):
+        for row in _ROWS:
+            for col in _CHUNK_EDGES:
+                maps = np.full((3, 5, _WIDE), 0.5, np.float32)
+                maps[k, row, col] = bad
+                with pytest.raises(RoneldError, match="value"):
+                    tracker.update(maps)
