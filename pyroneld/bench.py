@@ -16,17 +16,19 @@ float32 maps (``maps.astype(np.float32) / 255``):
 - **PNG decoding**: :func:`pyroneld.culane.load_maps` (the same for both inputs).
 
 Then **cold**, as a camera delivers a clip: the frames, decoded beforehand, are walked in
-order, each read once per round by the C core (one tracker tracking the clip) or by the C
-streaming pass, in alternating rounds, so that each frame comes from memory rather than
-from the cache its previous reading filled. A clip smaller than :data:`COLD_EVICT_BYTES` is
-walked as that many bytes of fresh copies of itself, one after the other (each copy a new
-clip for the tracker), so that the rest of the walk evicts every frame before it comes round
-again, as a longer stream would. Between two frames only the walk itself runs, so the
-tracker's code stays cached, as it does in a camera loop.
+order, each read once per round by the C core (one tracker tracking the clip) and once by
+the C streaming pass, so that each frame comes from memory rather than from the cache its
+previous reading filled. A clip smaller than twice :data:`COLD_EVICT_BYTES` is walked as
+fresh copies of itself, enough for half of them to be that many bytes (each copy a new clip
+for the tracker). The core and the pass take turns copy by copy, the pass half the walk
+behind, so that both see the machine as it is at the time and only one of them runs through
+a copy: between two frames only the walk itself runs, and the tracker's code stays cached, as
+it does in a camera loop.
 
-Then **evicted**: the same walk over the clip once, with an untimed read of an eviction
-buffer of :data:`COLD_EVICT_BYTES` before each frame, so that the tracker's code, its state
-and the page tables are cold as well: a frame after other work has flushed every cache.
+Then **evicted**: the clip once per round, the core and the pass taking turns frame by frame,
+each reading after an untimed read of an eviction buffer of :data:`COLD_EVICT_BYTES`, so
+that the tracker's code, its state and the page tables are cold as well: a frame after other
+work has flushed every cache.
 
 The per-frame cold and evicted figures are medians over ``cold_rounds`` rounds (and over
 the copies).
@@ -83,10 +85,10 @@ DTYPES = ("uint8", "float32")
 _UINT8_FULL_SCALE = 255.0
 #: Rounds of the cold walk (each round reads every frame once; 0: no cold walk).
 DEFAULT_COLD_ROUNDS = 5
-#: Bytes the cold walk reads between two readings of one frame (a smaller clip is walked as
-#: copies of itself), and the size of the evicted walk's eviction buffer. 256 MiB is larger
-#: than the last-level cache of any desktop or server processor we know of (AMD's 3D V-Cache
-#: parts: 96-128 MiB of L3 per socket in 2024).
+#: Bytes the cold walk reads at least between two readings of one frame (a smaller clip is
+#: walked as copies of itself), and the size of the evicted walk's eviction buffer. 256 MiB
+#: is larger than the last-level cache of any desktop or server processor we know of (AMD's
+#: 3D V-Cache parts: 96-128 MiB of L3 per socket in 2024).
 COLD_EVICT_BYTES = 256 * 1024 * 1024
 #: The percentile reported next to the median.
 TAIL_PERCENTILE = 95.0
@@ -336,10 +338,10 @@ def run_bench(
 def _stream_copies(
     frames: list[npt.NDArray[np.generic]],
 ) -> list[list[npt.NDArray[np.generic]]]:
-    """The clip and, when it is under :data:`COLD_EVICT_BYTES`, fresh copies of it, enough
-    for the walk to read that many bytes between two readings of a frame."""
+    """The clip and, when it is under twice :data:`COLD_EVICT_BYTES`, fresh copies of it,
+    enough for half of them to be that many bytes."""
     clip_bytes = sum(f.nbytes for f in frames)
-    copies = max(1, -(-COLD_EVICT_BYTES // max(clip_bytes, 1)))
+    copies = max(1, -(-2 * COLD_EVICT_BYTES // max(clip_bytes, 1)))
     return [frames] + [[f.copy() for f in frames] for _ in range(copies - 1)]
 
 
@@ -350,12 +352,14 @@ def _cold_walk(
     *,
     evict: bool = False,
 ) -> dict[str, Stat]:
-    """Clips of the same frames walked as a stream: per frame, the median over rounds and
-    clips of one cold reading.
+    """Clips of the same frames walked cold: per frame, the median over rounds and clips of
+    one cold reading by the C core and by the streaming pass.
 
-    Rounds alternate: the core tracks every clip once (a reset tracker for each), then the
-    streaming pass reads them once, so each timed reading finds its frame evicted by the rest
-    of the walk; with ``evict``, an untimed read of an eviction buffer before each frame
+    The two take turns often, so that both see the machine as it is at the time. Without
+    ``evict``, clip by clip: the core tracks clip ``c`` (a reset tracker), then the pass
+    reads clip ``c + len(clips) // 2``, half the walk away, so that only one of them runs
+    through a clip and each reading finds its frame evicted by the rest of the walk. With
+    ``evict``, frame by frame, each reading after an untimed read of an eviction buffer that
     evicts everything else as well.
     """
     buffer = np.ones(COLD_EVICT_BYTES, dtype=np.uint8) if evict else None
@@ -363,18 +367,27 @@ def _cold_walk(
     core = np.empty((rounds, len(clips), n), dtype=np.float64)
     stream = np.empty_like(core)
     tracker = Tracker(preset=preset)
+
+    def read_core(r: int, c: int, i: int) -> None:
+        if buffer is not None:
+            buffer.max()
+        core[r, c, i] = float(_bench.time_core(tracker, clips[c][i], repeats=1)[0])
+
+    def read_stream(r: int, c: int, i: int) -> None:
+        if buffer is not None:
+            buffer.max()
+        stream[r, c, i] = float(_bench.time_stream(clips[c][i], repeats=1)[0])
+
     for r in range(rounds):
-        for c, frames in enumerate(clips):
+        for c in range(len(clips)):
+            other = c if evict else (c + len(clips) // 2) % len(clips)
             tracker.reset()
-            for i, maps in enumerate(frames):
-                if buffer is not None:
-                    buffer.max()
-                core[r, c, i] = float(_bench.time_core(tracker, maps, repeats=1)[0])
-        for c, frames in enumerate(clips):
-            for i, maps in enumerate(frames):
-                if buffer is not None:
-                    buffer.max()
-                stream[r, c, i] = float(_bench.time_stream(maps, repeats=1)[0])
+            for i in range(n):
+                read_core(r, c, i)
+                if evict:
+                    read_stream(r, other, i)
+            for i in range(n if not evict else 0):
+                read_stream(r, other, i)
     return {
         COLD_CORE: Stat.of(np.median(core.reshape(-1, n), axis=0)),
         COLD_STREAM: Stat.of(np.median(stream.reshape(-1, n), axis=0)),

@@ -97,9 +97,9 @@ def test_bench_options_and_errors(
 
 
 def test_cold_walk_of_a_small_clip_reads_fresh_copies(monkeypatch: pytest.MonkeyPatch) -> None:
-    """A clip under COLD_EVICT_BYTES is walked with copies of itself in memory of their own,
-    enough to read that many bytes between two readings of a frame; a larger one alone."""
-    monkeypatch.setattr(bench, "COLD_EVICT_BYTES", 10_000)
+    """A clip under twice COLD_EVICT_BYTES is walked with copies of itself in memory of their
+    own, enough for half of them to be that many bytes; a larger one alone."""
+    monkeypatch.setattr(bench, "COLD_EVICT_BYTES", 5_000)
     frames = [np.full((4, 10, 30), i, np.uint8) for i in range(3)]  # 3 x 1200 bytes
     clips = bench._stream_copies(frames)
     assert len(clips) == 3  # ceil(10 000 / 3600)

@@ -4,13 +4,13 @@
  * frame of roneld_process and of one streaming pass over the same maps, twice:
  * hot, with the frame already in cache (an untimed pass first); cold, the clip
  * walked as a camera delivers it (each frame read once per walk, walks of the
- * core and of the pass alternating; a clip smaller than BENCH_EVICT_BYTES is
- * walked as that many bytes of copies of itself, each a new clip for the
- * tracker, so that the rest of the walk evicts a frame before it comes round
- * again); and evicted, the clip walked once per walk with an untimed read of
- * an eviction buffer of BENCH_EVICT_BYTES before each frame, so that the
- * tracker's code, state and page tables are cold too. The three walks are
- * those of pyroneld bench. Made for `valgrind --tool=callgrind` and perf (see
+ * core and of the pass taking turns; a clip smaller than twice
+ * BENCH_EVICT_BYTES is walked as that many bytes of copies of itself, each a
+ * new clip for the tracker, so that the rest of the walk evicts a frame before
+ * it comes round again); and evicted, the clip walked once per walk with an
+ * untimed read of an eviction buffer of BENCH_EVICT_BYTES before each reading,
+ * so that the tracker's code, state and page tables are cold too. The three
+ * walks are those of pyroneld bench. Made for `valgrind --tool=callgrind` and perf (see
  * docs/BENCHMARKS.md).
  *
  * File format (written by tools/bench/dump_frames.py): four little-endian
@@ -51,8 +51,10 @@ static int bench_cmp(const void *a, const void *b)
  * walk's eviction buffer: larger than any last-level cache we know of (AMD's 3D
  * V-Cache parts: 96-128 MiB of L3), as COLD_EVICT_BYTES in pyroneld/bench.py. */
 #define BENCH_EVICT_BYTES ((size_t)256U * 1024U * 1024U)
-/* Walks of the cold measurement (pyroneld bench's --cold-rounds default). */
+/* Walks of the cold measurement (pyroneld bench's --cold-rounds default), and
+ * the most that cold=WALKS may ask for. */
 #define BENCH_COLD_WALKS 5
+#define BENCH_MAX_WALKS  100
 
 static roneld_tracker_t bench_tracker;
 
@@ -90,71 +92,98 @@ static void bench_evict(const uint8_t *evict)
     }
 }
 
+/* One timed reading of frame t (of all the copies) by the core (core != NULL:
+ * the tracker reset at the start of each copy) or by the streaming pass, an
+ * untimed read of `evict` (NULL: none) first; stored at the frame's slot for
+ * walk r. Returns 0, or 1 when the core fails. */
+static int bench_read(const bench_clip_t *clip, size_t t, int r, const uint8_t *evict, double *core,
+                      double *pass)
+{
+    size_t n = clip->frames;
+    size_t slot =
+        (t % n) * (size_t)BENCH_MAX_WALKS * clip->copies + (size_t)r * clip->copies + t / n;
+    roneld_maps_t maps;
+    bench_frame(clip, t, &maps);
+    if (core != NULL && t % n == 0U) {
+        roneld_reset(&bench_tracker); /* each copy a new clip */
+    }
+    bench_evict(evict);
+    double t0 = bench_now();
+    if (core == NULL) {
+        volatile float sink = pyroneld_floor_pass(&maps);
+        pass[slot] = bench_now() - t0;
+        (void)sink;
+        return 0;
+    }
+    roneld_result_t res;
+    roneld_status_t st = roneld_process(&bench_tracker, &maps, &res);
+    core[slot] = bench_now() - t0;
+    if (st != RONELD_OK) {
+        fprintf(stderr, "frame %u: %s\n", (unsigned)(t % n), roneld_status_str(st));
+        return 1;
+    }
+    return 0;
+}
+
 /* A cold walk: per frame, the median over `walks` walks and the clip's copies of
- * one cold reading by the core (tc) and by the streaming pass (ts), an untimed
- * read of `evict` (NULL: none) before each. Returns 0, or 1 when the core fails. */
+ * one cold reading by the core (tc) and by the streaming pass (ts), the two
+ * taking turns often, so that both see the machine as it is at the time. With
+ * `evict` (not NULL) each reads each frame after an untimed read of the
+ * eviction buffer, in turn frame by frame. Without, they take turns copy by
+ * copy, so that only one of them runs through a copy (the core's code stays
+ * cached, as in a camera loop): the core tracks copy c while the pass reads
+ * copy c + copies / 2, half the walk away (the clip is in enough copies for
+ * that to be BENCH_EVICT_BYTES). Returns 0, or 1 when the core fails. */
 static int bench_cold(const bench_clip_t *clip, int walks, const uint8_t *evict, double *tc,
                       double *ts)
 {
     size_t n = clip->frames;
-    size_t per_frame = (size_t)walks * clip->copies;
-    volatile float sink = 0.0f;
+    size_t c_all = clip->copies;
+    size_t per_frame = (size_t)BENCH_MAX_WALKS * c_all;
     double *core = malloc(per_frame * n * sizeof(double));
     double *pass = malloc(per_frame * n * sizeof(double));
     if (core == NULL || pass == NULL) {
         fprintf(stderr, "out of memory\n");
         return 1;
     }
-    for (int r = 0; r < walks; ++r) {
-        for (size_t c = 0U; c < clip->copies; ++c) {
-            roneld_reset(&bench_tracker); /* each copy a new clip */
-            for (size_t i = 0U; i < n; ++i) {
-                roneld_maps_t maps;
-                roneld_result_t res;
-                bench_frame(clip, c * n + i, &maps);
-                bench_evict(evict);
-                double t0 = bench_now();
-                roneld_status_t st = roneld_process(&bench_tracker, &maps, &res);
-                core[i * per_frame + (size_t)r * clip->copies + c] = bench_now() - t0;
-                if (st != RONELD_OK) {
-                    fprintf(stderr, "frame %u: %s\n", (unsigned)i, roneld_status_str(st));
-                    return 1;
+    int failed = 0;
+    for (int r = 0; r < walks && !failed; ++r) {
+        for (size_t c = 0U; c < c_all && !failed; ++c) {
+            size_t other = evict != NULL ? c : (c + c_all / 2U) % c_all;
+            for (size_t i = 0U; i < n && !failed; ++i) {
+                failed = bench_read(clip, c * n + i, r, evict, core, NULL);
+                if (evict != NULL) { /* frame by frame */
+                    (void)bench_read(clip, other * n + i, r, evict, NULL, pass);
                 }
             }
-        }
-        for (size_t c = 0U; c < clip->copies; ++c) {
-            for (size_t i = 0U; i < n; ++i) {
-                roneld_maps_t maps;
-                bench_frame(clip, c * n + i, &maps);
-                bench_evict(evict);
-                double t0 = bench_now();
-                sink = pyroneld_floor_pass(&maps);
-                pass[i * per_frame + (size_t)r * clip->copies + c] = bench_now() - t0;
+            for (size_t i = 0U; i < n && evict == NULL; ++i) { /* copy by copy */
+                (void)bench_read(clip, other * n + i, r, evict, NULL, pass);
             }
         }
     }
-    for (size_t i = 0U; i < n; ++i) { /* each frame's median over the walks and copies */
-        qsort(core + i * per_frame, per_frame, sizeof(double), bench_cmp);
-        qsort(pass + i * per_frame, per_frame, sizeof(double), bench_cmp);
-        tc[i] = core[i * per_frame + per_frame / 2U];
-        ts[i] = pass[i * per_frame + per_frame / 2U];
+    size_t used = (size_t)walks * c_all; /* each frame's median over the walks and copies */
+    for (size_t i = 0U; i < n && !failed; ++i) {
+        qsort(core + i * per_frame, used, sizeof(double), bench_cmp);
+        qsort(pass + i * per_frame, used, sizeof(double), bench_cmp);
+        tc[i] = core[i * per_frame + used / 2U];
+        ts[i] = pass[i * per_frame + used / 2U];
     }
-    (void)sink;
     free(core);
     free(pass);
-    return 0;
+    return failed;
 }
 
-/* The clip in enough copies to read BENCH_EVICT_BYTES between two readings of a
- * frame (`bytes` its size); *walk_u8 / *walk_f32 own what was allocated (NULL
- * when one copy is enough). Returns 0, or 1 when out of memory. */
+/* The clip in enough copies for half of them to be BENCH_EVICT_BYTES (`bytes`
+ * the clip's size); *walk_u8 / *walk_f32 own what was allocated (NULL when one
+ * copy is enough). Returns 0, or 1 when out of memory. */
 static int bench_stream_clip(const bench_clip_t *clip, size_t bytes, bench_clip_t *stream,
                              uint8_t **walk_u8, float **walk_f32)
 {
     *stream = *clip;
     *walk_u8 = NULL;
     *walk_f32 = NULL;
-    size_t copies = bytes < BENCH_EVICT_BYTES ? (BENCH_EVICT_BYTES + bytes - 1U) / bytes : 1U;
+    size_t walk = 2U * BENCH_EVICT_BYTES;
+    size_t copies = bytes < walk ? (walk + bytes - 1U) / bytes : 1U;
     if (copies == 1U) {
         return 0;
     }
@@ -212,8 +241,8 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if (repeats < 1 || walks < 0) {
-        fprintf(stderr, "REPEATS must be >= 1 and WALKS >= 0\n");
+    if (repeats < 1 || walks < 0 || walks > BENCH_MAX_WALKS) {
+        fprintf(stderr, "REPEATS must be >= 1 and WALKS 0..%d\n", BENCH_MAX_WALKS);
         return 2;
     }
     FILE *f = fopen(argv[1], "rb");
