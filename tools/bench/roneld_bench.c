@@ -92,32 +92,67 @@ static void bench_evict(const uint8_t *evict)
     }
 }
 
-/* One timed reading of frame t (of all the copies) by the core (core != NULL:
- * the tracker reset at the start of each copy) or by the streaming pass, an
- * untimed read of `evict` (NULL: none) first; stored at the frame's slot for
- * walk r. Returns 0, or 1 when the core fails. */
-static int bench_read(const bench_clip_t *clip, size_t t, int r, const uint8_t *evict, double *core,
-                      double *pass)
+/* What a timed reading runs: the tracker, the floor, or the floor's reading in
+ * the order of libroneld's host pass. */
+typedef enum { BENCH_CORE, BENCH_FLOOR, BENCH_TOGETHER } bench_reader_t;
+
+/* Bytes of a map libroneld's host pass reads before the next map's
+ * (THRESHOLD_CHUNK_BYTES in libroneld/src/roneld_threshold.c). */
+#define BENCH_CHUNK_BYTES 2048U
+
+/* The floor's reading (the largest value) in the order of libroneld's host pass
+ * over CHW maps: a pair of rows of each map in turn, a pair longer than
+ * BENCH_CHUNK_BYTES in equal chunks, then each map's last row of an odd height. */
+static float bench_together_pass(const roneld_maps_t *m)
+{
+    size_t es = m->dtype == RONELD_DTYPE_U8 ? 1U : sizeof(float);
+    uint32_t len = 2U * m->width;
+    uint32_t chunks = (uint32_t)(((size_t)len * es + BENCH_CHUNK_BYTES - 1U) / BENCH_CHUNK_BYTES);
+    uint32_t part = (len + chunks - 1U) / chunks;
+    float best = 0.0f;
+    for (uint32_t r = 0U; r < m->height; r += 2U) {
+        uint32_t n_row = r + 1U < m->height ? len : m->width;
+        for (uint32_t c = 0U; c < n_row; c += part) {
+            for (uint32_t k = 0U; k < m->count; ++k) {
+                roneld_maps_t piece;
+                size_t at = (size_t)k * m->map_stride + (size_t)r * m->width + c;
+                roneld_maps_chw(&piece, m->dtype, (const uint8_t *)m->data + at * es, 1U, 1U,
+                                n_row - c < part ? n_row - c : part);
+                float v = pyroneld_floor_pass(&piece);
+                best = v > best ? v : best;
+            }
+        }
+    }
+    return best;
+}
+
+/* One timed reading of frame t (of all the copies) by `who` (the tracker reset
+ * at the start of each copy), an untimed read of `evict` (NULL: none) first,
+ * stored in out at the frame's slot for walk r. Returns 0, or 1 when the core
+ * fails. */
+static int bench_read(const bench_clip_t *clip, size_t t, int r, const uint8_t *evict,
+                      bench_reader_t who, double *out)
 {
     size_t n = clip->frames;
     size_t slot =
         (t % n) * (size_t)BENCH_MAX_WALKS * clip->copies + (size_t)r * clip->copies + t / n;
     roneld_maps_t maps;
     bench_frame(clip, t, &maps);
-    if (core != NULL && t % n == 0U) {
+    if (who == BENCH_CORE && t % n == 0U) {
         roneld_reset(&bench_tracker); /* each copy a new clip */
     }
     bench_evict(evict);
     double t0 = bench_now();
-    if (core == NULL) {
-        volatile float sink = pyroneld_floor_pass(&maps);
-        pass[slot] = bench_now() - t0;
+    if (who != BENCH_CORE) {
+        volatile float sink =
+            who == BENCH_FLOOR ? pyroneld_floor_pass(&maps) : bench_together_pass(&maps);
+        out[slot] = bench_now() - t0;
         (void)sink;
         return 0;
     }
     roneld_result_t res;
     roneld_status_t st = roneld_process(&bench_tracker, &maps, &res);
-    core[slot] = bench_now() - t0;
+    out[slot] = bench_now() - t0;
     if (st != RONELD_OK) {
         fprintf(stderr, "frame %u: %s\n", (unsigned)(t % n), roneld_status_str(st));
         return 1;
@@ -126,23 +161,23 @@ static int bench_read(const bench_clip_t *clip, size_t t, int r, const uint8_t *
 }
 
 /* A cold walk: per frame, the median over `walks` walks and the clip's copies of
- * one cold reading by the core (tc) and by the streaming pass (ts), the two
- * taking turns often, so that both see the machine as it is at the time. With
- * `evict` (not NULL) each reads each frame after an untimed read of the
- * eviction buffer, in turn frame by frame. Without, they take turns copy by
- * copy, so that only one of them runs through a copy (the core's code stays
- * cached, as in a camera loop): the core tracks copy c while the pass reads
- * copy c + copies / 2, half the walk away (the clip is in enough copies for
- * that to be BENCH_EVICT_BYTES). Returns 0, or 1 when the core fails. */
-static int bench_cold(const bench_clip_t *clip, int walks, const uint8_t *evict, double *tc,
-                      double *ts)
+ * one cold reading by `first` (t1) and by the floor (ts), the two taking turns
+ * often, so that both see the machine as it is at the time. With `evict` (not
+ * NULL) each reads each frame after an untimed read of the eviction buffer, in
+ * turn frame by frame. Without, they take turns copy by copy, so that only one
+ * of them runs through a copy (the core's code stays cached, as in a camera
+ * loop): `first` reads copy c, then the floor copy c + copies / 2, half the
+ * walk away (the clip is in enough copies for that to be BENCH_EVICT_BYTES).
+ * Returns 0, or 1 when the core fails. */
+static int bench_cold(const bench_clip_t *clip, int walks, const uint8_t *evict,
+                      bench_reader_t first, double *t1, double *ts)
 {
     size_t n = clip->frames;
     size_t c_all = clip->copies;
     size_t per_frame = (size_t)BENCH_MAX_WALKS * c_all;
-    double *core = malloc(per_frame * n * sizeof(double));
-    double *pass = malloc(per_frame * n * sizeof(double));
-    if (core == NULL || pass == NULL) {
+    double *a = malloc(per_frame * n * sizeof(double));
+    double *b = malloc(per_frame * n * sizeof(double));
+    if (a == NULL || b == NULL) {
         fprintf(stderr, "out of memory\n");
         return 1;
     }
@@ -151,25 +186,25 @@ static int bench_cold(const bench_clip_t *clip, int walks, const uint8_t *evict,
         for (size_t c = 0U; c < c_all && !failed; ++c) {
             size_t other = evict != NULL ? c : (c + c_all / 2U) % c_all;
             for (size_t i = 0U; i < n && !failed; ++i) {
-                failed = bench_read(clip, c * n + i, r, evict, core, NULL);
+                failed = bench_read(clip, c * n + i, r, evict, first, a);
                 if (evict != NULL) { /* frame by frame */
-                    (void)bench_read(clip, other * n + i, r, evict, NULL, pass);
+                    (void)bench_read(clip, other * n + i, r, evict, BENCH_FLOOR, b);
                 }
             }
             for (size_t i = 0U; i < n && evict == NULL; ++i) { /* copy by copy */
-                (void)bench_read(clip, other * n + i, r, evict, NULL, pass);
+                (void)bench_read(clip, other * n + i, r, evict, BENCH_FLOOR, b);
             }
         }
     }
     size_t used = (size_t)walks * c_all; /* each frame's median over the walks and copies */
     for (size_t i = 0U; i < n && !failed; ++i) {
-        qsort(core + i * per_frame, used, sizeof(double), bench_cmp);
-        qsort(pass + i * per_frame, used, sizeof(double), bench_cmp);
-        tc[i] = core[i * per_frame + used / 2U];
-        ts[i] = pass[i * per_frame + used / 2U];
+        qsort(a + i * per_frame, used, sizeof(double), bench_cmp);
+        qsort(b + i * per_frame, used, sizeof(double), bench_cmp);
+        t1[i] = a[i * per_frame + used / 2U];
+        ts[i] = b[i * per_frame + used / 2U];
     }
-    free(core);
-    free(pass);
+    free(a);
+    free(b);
     return failed;
 }
 
@@ -319,18 +354,23 @@ int main(int argc, char **argv)
            1e6 * ts[runs / 2U], tc[runs / 2U] / ts[runs / 2U]);
     if (walks > 0) {
         const char *dtype = use_f32 ? "f32" : "u8";
-        char how[64];
-        if (bench_cold(&stream, walks, NULL, cc, cs) != 0) {
+        char how[96];
+        if (bench_cold(&stream, walks, NULL, BENCH_CORE, cc, cs) != 0) {
             return 1;
         }
         (void)snprintf(how, sizeof(how), "%d walks of %zu cop%s", walks, stream.copies,
                        stream.copies == 1U ? "y" : "ies");
         bench_print_walk(dtype, "cold", how, hdr[0], cc, cs);
-        if (bench_cold(&clip, walks, evict, cc, cs) != 0) {
+        if (bench_cold(&clip, walks, evict, BENCH_CORE, cc, cs) != 0) {
             return 1;
         }
         (void)snprintf(how, sizeof(how), "%d walks, eviction read", walks);
         bench_print_walk(dtype, "evicted", how, hdr[0], cc, cs);
+        /* the floor's reading in the order of the library's host pass, against the floor */
+        (void)bench_cold(&stream, walks, NULL, BENCH_TOGETHER, cc, cs);
+        (void)snprintf(how, sizeof(how), "%d walks of %zu cop%s; 'core' = the maps read together",
+                       walks, stream.copies, stream.copies == 1U ? "y" : "ies");
+        bench_print_walk(dtype, "cold", how, hdr[0], cc, cs);
         free(walk_u8);
         free(walk_f32);
     }
