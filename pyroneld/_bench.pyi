@@ -1,5 +1,7 @@
 """Type stubs of the compiled extension pyroneld._bench (see _bench.pyx)."""
 
+from collections.abc import Sequence
+
 import numpy as np
 import numpy.typing as npt
 
@@ -18,4 +20,10 @@ def time_core(
 ) -> npt.NDArray[np.float64]: ...
 def time_stream(
     maps: npt.ArrayLike, layout: Layout = "chw", repeats: int = 1
+) -> npt.NDArray[np.float64]: ...
+def time_core_walk(
+    tracker: _TrackerCore, frames: Sequence[npt.ArrayLike], layout: Layout = "chw"
+) -> npt.NDArray[np.float64]: ...
+def time_stream_walk(
+    frames: Sequence[npt.ArrayLike], layout: Layout = "chw"
 ) -> npt.NDArray[np.float64]: ...

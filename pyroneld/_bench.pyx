@@ -4,6 +4,7 @@
 # through _core.pxd).
 # cython: language_level=3
 
+from cpython.mem cimport PyMem_Free, PyMem_Malloc
 from posix.time cimport clock_gettime, timespec, CLOCK_MONOTONIC
 
 from pyroneld._roneld cimport *
@@ -80,4 +81,73 @@ def time_stream(maps, str layout="chw", int repeats=1):
             t0 = _now()
             sink = pyroneld_floor_pass(&mp.m)
             out[i] = _now() - t0
+    return np.asarray(out)
+
+
+cdef roneld_maps_t *_descriptors(list keep) except NULL:
+    """The descriptors of the _Maps in `keep` as one C array (PyMem_Free it)."""
+    cdef Py_ssize_t n = len(keep)
+    cdef roneld_maps_t *descs = <roneld_maps_t *>PyMem_Malloc(max(n, 1) * sizeof(roneld_maps_t))
+    if descs == NULL:
+        raise MemoryError()
+    cdef Py_ssize_t i
+    cdef _Maps mp
+    for i in range(n):
+        mp = keep[i]
+        descs[i] = mp.m
+    return descs
+
+
+def time_core_walk(_TrackerCore tracker, frames, str layout="chw"):
+    """Benchmark helper: seconds per roneld_process call, one call per frame of `frames` in
+    order (the tracker tracks them as a clip), timed in C.
+
+    The whole walk runs in C: no Python runs between two frames, as in a camera loop, so
+    nothing but the walk itself evicts the tracker's code and state. Returns a float64
+    array, one time per frame. The tracker's guard as for time_core.
+    """
+    cdef list keep = [_make_maps(f, layout) for f in frames]
+    cdef Py_ssize_t n = len(keep)
+    cdef double[::1] out = np.empty(n, dtype=np.float64)
+    cdef roneld_maps_t *descs = _descriptors(keep)
+    cdef roneld_result_t res
+    cdef roneld_status_t st = RONELD_OK
+    cdef Py_ssize_t i
+    cdef double t0
+    try:
+        tracker._enter("time_core_walk")
+        try:
+            with nogil:
+                for i in range(n):
+                    t0 = _now()
+                    st = roneld_process(&tracker._t, &descs[i], &res)
+                    out[i] = _now() - t0
+                    if st != RONELD_OK:
+                        break
+        finally:
+            tracker._busy = False
+    finally:
+        PyMem_Free(descs)
+    _check(st, "time_core_walk")
+    return np.asarray(out)
+
+
+def time_stream_walk(frames, str layout="chw"):
+    """Benchmark helper: seconds per streaming pass (stream_max), one pass per frame of
+    `frames` in order, the whole walk in C as in time_core_walk."""
+    cdef list keep = [_make_maps(f, layout) for f in frames]
+    cdef Py_ssize_t n = len(keep)
+    cdef double[::1] out = np.empty(n, dtype=np.float64)
+    cdef roneld_maps_t *descs = _descriptors(keep)
+    cdef Py_ssize_t i
+    cdef double t0
+    cdef volatile float sink = 0
+    try:
+        with nogil:
+            for i in range(n):
+                t0 = _now()
+                sink = pyroneld_floor_pass(&descs[i])
+                out[i] = _now() - t0
+    finally:
+        PyMem_Free(descs)
     return np.asarray(out)

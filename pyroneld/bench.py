@@ -382,11 +382,12 @@ def _cold_walk(
         for c in range(len(clips)):
             other = c if evict else (c + len(clips) // 2) % len(clips)
             tracker.reset()
+            if not evict:  # each clip walked in C: no Python between two frames
+                core[r, c] = _bench.time_core_walk(tracker, clips[c])
+                stream[r, other] = _bench.time_stream_walk(clips[other])
+                continue
             for i in range(n):
                 read_core(r, c, i)
-                if evict:
-                    read_stream(r, other, i)
-            for i in range(n if not evict else 0):
                 read_stream(r, other, i)
     return {
         COLD_CORE: Stat.of(np.median(core.reshape(-1, n), axis=0)),

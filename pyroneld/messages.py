@@ -41,6 +41,7 @@ CONTEXTS: dict[str, str] = {
     "lane_build": "map {0}, threshold {1}",
     "weight_next": "weight_next({0}, {1}, {2})",
     "time_core": "time_core",
+    "time_core_walk": "time_core_walk",
 }
 
 #: Errors the extension raises itself, with no C call's status behind them: the exception

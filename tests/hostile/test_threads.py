@@ -182,3 +182,19 @@ def test_the_benchmark_timer_releases_the_tracker(kit: ModuleType) -> None:
     with pytest.raises(GeometryError):
         _bench.time_core(tracker, other, repeats=1)
     assert tracker.update(maps).frame == 4
+
+
+def test_the_walk_timers_track_the_frames_and_release_the_tracker(kit: ModuleType) -> None:
+    """``_bench.time_core_walk`` tracks the frames as a clip, one time per frame, and gives
+    the guard back also when a frame is refused (the frames after it are not tracked);
+    ``time_stream_walk`` times one pass per frame."""
+    tracker, maps = Tracker(), kit.ridge_maps()
+    times = _bench.time_core_walk(tracker, [maps, maps, maps])
+    assert times.shape == (3,) and bool(np.all(times > 0))
+    assert tracker.update(maps).frame == 4  # the three were tracked, the guard given back
+    other = np.ascontiguousarray(maps[:, : maps.shape[1] // 2])  # not the clip's geometry
+    with pytest.raises(GeometryError):
+        _bench.time_core_walk(tracker, [maps, other, maps])
+    assert tracker.update(maps).frame == 6  # the frame before the refused one was tracked
+    assert _bench.time_core_walk(tracker, []).shape == (0,)
+    assert _bench.time_stream_walk([maps, other]).shape == (2,)
