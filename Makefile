@@ -162,6 +162,8 @@ bench: venv
 	$(CC) -std=c99 -O2 $(LIB_CPPFLAGS) -I$(TESTSUPPORT) tools/bench/bench_lanes_in.c \
 	  $(TESTSUPPORT)/synth_lanes.c $(LIB_SRCS) -o build/bench/bench_lanes_in -lm
 	build/bench/bench_lanes_in
+	$(CC) -std=c99 -O3 tools/bench/streams.c -o build/bench/streams
+	build/bench/streams
 
 # Every C file of the repository, in one style (.clang-format).
 C_FORMAT_FILES = $(wildcard libroneld/include/*.h libroneld/src/*.[ch] firmware/*.[ch] fuzz/*.c \
