@@ -145,7 +145,8 @@ static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
     if (n < RONELD_HOST_U8_STEP) {
         return roneld_rowmax_u8_ref(p, n);
     }
-    uint8_t acc[RONELD_HOST_U8_STEP] = {0U};
+    uint8_t acc[RONELD_HOST_U8_STEP];
+    (void)memset(acc, 0, sizeof(acc));
     uint32_t steps = n / RONELD_HOST_U8_STEP;
     for (uint32_t s = 0U; s < steps; ++s) {
         const uint8_t *q = p + (size_t)s * RONELD_HOST_U8_STEP;
@@ -263,7 +264,8 @@ static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32
     if (n < RONELD_HOST_F32_STEP) {
         return roneld_rowmax_f32_bits_ref(p, n, mask);
     }
-    uint32_t acc[RONELD_HOST_F32_STEP] = {0U};
+    uint32_t acc[RONELD_HOST_F32_STEP];
+    (void)memset(acc, 0, sizeof(acc));
     uint32_t steps = n / RONELD_HOST_F32_STEP;
     for (uint32_t s = 0U; s < steps; ++s) {
         for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {

@@ -169,47 +169,65 @@ static uint8_t threshold_pair(const roneld_maps_t *maps, uint32_t k, uint32_t r,
  * "Reading the maps together"). */
 #define THRESHOLD_CHUNK_BYTES 2048U
 
+/* Host: best[k] = the maximum (U8) or the largest bit pattern, sign kept
+ * (F32), of the `len` elements from element `off` of every map k (a pair of
+ * rows), read a chunk of `part` elements of each map in turn. */
+static void threshold_pair_maxima(const roneld_maps_t *maps, size_t off, uint32_t len,
+                                  uint32_t part, uint32_t *best)
+{
+    (void)memset(best, 0, RONELD_MAX_MAPS * sizeof(best[0]));
+    for (uint32_t c = 0U; c < len; c += part) {
+        uint32_t n = len - c < part ? len - c : part;
+        for (uint32_t k = 0U; k < maps->count; ++k) {
+            size_t at = off + (size_t)k * maps->map_stride + c;
+            uint32_t m = maps->dtype == RONELD_DTYPE_U8
+                             ? threshold_row_u8((const uint8_t *)maps->data + at, n)
+                             : threshold_row_f32((const float *)maps->data + at, n);
+            best[k] = m > best[k] ? m : best[k];
+        }
+    }
+}
+
+/* Host: the 8-bit bound of a pair of rows (`len` elements from element `at`)
+ * whose maximum (U8) or largest bit pattern (F32) is `best`, with *max_u8 /
+ * *max_f and *bad updated as threshold_pair() does. */
+static uint8_t threshold_pair_bound(const roneld_maps_t *maps, size_t at, uint32_t len,
+                                    uint32_t best, uint32_t *max_u8, float *max_f, int *bad)
+{
+    if (maps->dtype == RONELD_DTYPE_U8) {
+        *max_u8 = best > *max_u8 ? best : *max_u8;
+        return (uint8_t)best;
+    }
+    float m;
+    if (best <= THRESHOLD_ONE_BITS) {
+        (void)memcpy(&m, &best, sizeof(m));
+    } else {
+        m = threshold_row_f32_checked((const float *)maps->data + at, len, 1U, bad);
+    }
+    *max_f = m > *max_f ? m : *max_f;
+    return threshold_bound_u8(m);
+}
+
 /* Host: every whole pair of rows of contiguous (CHW) maps, the K maps read
- * together, a chunk of each in turn, with the same results as threshold_pair()
+ * together (threshold_pair_maxima), with the same results as threshold_pair()
  * map by map (a maximum of maxima). Returns the rows done. */
 static uint32_t threshold_pass_together(const roneld_maps_t *maps, uint8_t *rowmax,
                                         uint32_t *max_u8, float *max_f, int *bad)
 {
-    int u8 = maps->dtype == RONELD_DTYPE_U8;
     uint32_t pairs = maps->height / RONELD_ROWMAX_ROWS;
     uint32_t len = RONELD_ROWMAX_ROWS * maps->width; /* elements of a pair */
-    size_t bytes = (size_t)len * (u8 ? sizeof(uint8_t) : sizeof(float));
-    uint32_t chunks = (uint32_t)((bytes + THRESHOLD_CHUNK_BYTES - 1U) / THRESHOLD_CHUNK_BYTES);
+    size_t element = maps->dtype == RONELD_DTYPE_U8 ? sizeof(uint8_t) : sizeof(float);
+    uint32_t chunks =
+        (uint32_t)(((size_t)len * element + THRESHOLD_CHUNK_BYTES - 1U) / THRESHOLD_CHUNK_BYTES);
     uint32_t part = (len + chunks - 1U) / chunks; /* elements of a chunk */
     for (uint32_t j = 0U; j < pairs; ++j) {
         size_t off = roneld_map_offset(maps, 0U, j * RONELD_ROWMAX_ROWS, 0U);
-        uint32_t best[RONELD_MAX_MAPS] = {0U}; /* U8: the maximum; F32: its bits */
-        for (uint32_t c = 0U; c < len; c += part) {
-            uint32_t n = len - c < part ? len - c : part;
-            for (uint32_t k = 0U; k < maps->count; ++k) {
-                size_t at = off + (size_t)k * maps->map_stride + c;
-                uint32_t m = u8 ? threshold_row_u8((const uint8_t *)maps->data + at, n)
-                                : threshold_row_f32((const float *)maps->data + at, n);
-                best[k] = m > best[k] ? m : best[k];
-            }
-        }
+        uint32_t best[RONELD_MAX_MAPS]; /* U8: the maximum; F32: its bits */
+        threshold_pair_maxima(maps, off, len, part, best);
         for (uint32_t k = 0U; k < maps->count; ++k) {
-            uint8_t bound;
-            if (u8) {
-                bound = (uint8_t)best[k];
-                *max_u8 = best[k] > *max_u8 ? best[k] : *max_u8;
-            } else {
-                const float *pair = (const float *)maps->data + off + (size_t)k * maps->map_stride;
-                float m;
-                if (best[k] <= THRESHOLD_ONE_BITS) {
-                    (void)memcpy(&m, &best[k], sizeof(m));
-                } else {
-                    m = threshold_row_f32_checked(pair, len, 1U, bad);
-                }
-                *max_f = m > *max_f ? m : *max_f;
-                bound = threshold_bound_u8(m);
-            }
-            rowmax[(size_t)k * RONELD_ROWMAX_LEN + j] = bound;
+            size_t at = off + (size_t)k * maps->map_stride;
+            rowmax[(size_t)k * RONELD_ROWMAX_LEN + j] =
+                threshold_pair_bound(maps, at, len, best[k], max_u8, max_f, bad);
         }
     }
     return pairs * RONELD_ROWMAX_ROWS;
