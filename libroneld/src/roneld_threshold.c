@@ -163,10 +163,11 @@ static uint8_t threshold_pair(const roneld_maps_t *maps, uint32_t k, uint32_t r,
 /* Bytes of a map the host pass reads at most before turning to the next map:
  * the K maps are read together, a chunk of each in turn, so that K streams of
  * memory are in flight instead of one; a pair of rows longer than this is
- * read in equal chunks. A cold 4 x 351 x 976 uint8 frame (pairs of 1952 B) is
- * read 12-16 % faster so than map after map on the benchmark machine; chunks
- * of more than about 2 KB were slower than one stream (docs/BENCHMARKS.md,
- * "Reading the maps together"). */
+ * read in equal chunks. On the benchmark machine a cold 4 x 351 x 976 uint8
+ * frame (pairs of 1952 B) is read so in 0.91-0.94 of the time map after map
+ * takes (the C driver), and in tools/bench/streams.c 2 KiB chunks took 0.83
+ * of one stream's time, 4 KiB and 8 KiB chunks longer than one stream
+ * (docs/BENCHMARKS.md, "Reading the maps together"). */
 #define THRESHOLD_CHUNK_BYTES 2048U
 
 /* Host: best[k] = the maximum (U8) or the largest bit pattern, sign kept
