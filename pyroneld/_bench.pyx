@@ -31,57 +31,44 @@ cdef inline double _now() noexcept nogil:
     return ts.tv_sec + 1e-9 * ts.tv_nsec
 
 
-def time_core(_TrackerCore tracker, maps, str layout="chw", int repeats=1, *, scale=None,
-              offset=None):
-    """Benchmark helper: seconds per roneld_process call on `maps`, timed in C.
-
-    Calls the C core `repeats` times on the same frame (the tracker keeps
-    tracking it) and returns a float64 array of the wall time of each call,
-    without any Python in the timed region. ``scale`` and ``offset`` as for
-    Tracker.update (the lanes moved to image pixels inside the timed call).
-    Takes the tracker's guard as Tracker.update does: ConcurrentUseError while
-    another call runs on it.
-    """
-    cdef _Maps mp = _make_maps(maps, layout)
-    if scale is not None or offset is not None:
-        _map_to_image(&mp.m, scale, offset)
+cdef object _core_times(_TrackerCore tracker, const roneld_maps_t *descs, Py_ssize_t n,
+                        Py_ssize_t step, str what):
+    """The wall time of n roneld_process calls on descs[0], descs[step], ..., (step 0: the
+    same frame each time), in C with nothing between two calls, under the tracker's guard
+    (ConcurrentUseError while another call runs on it); stops at the first refused frame and
+    raises its status."""
+    cdef double[::1] out = np.empty(max(n, 0), dtype=np.float64)
     cdef roneld_result_t res
-    cdef double[::1] out = np.empty(max(repeats, 0), dtype=np.float64)
-    cdef int i
-    cdef double t0
     cdef roneld_status_t st = RONELD_OK
-    tracker._enter("time_core")  # the tracker's guard: no other call while this one runs
+    cdef Py_ssize_t i
+    cdef double t0
+    tracker._enter(what)
     try:
         with nogil:
-            for i in range(repeats):
+            for i in range(n):
                 t0 = _now()
-                st = roneld_process(&tracker._t, &mp.m, &res)
+                st = roneld_process(&tracker._t, &descs[i * step], &res)
                 out[i] = _now() - t0
                 if st != RONELD_OK:
                     break
     finally:
         tracker._busy = False
-    _check(st, "time_core")
+    _check(st, what)
     return np.asarray(out)
 
 
-def time_stream(maps, str layout="chw", int repeats=1):
-    """Benchmark helper: seconds per streaming pass (stream_max) over `maps`, timed in C.
-
-    One pass that reads every element once through the same strides: the
-    least any method that looks at every pixel can cost.
-    """
-    cdef _Maps mp = _make_maps(maps, layout)
-    cdef double[::1] out = np.empty(max(repeats, 0), dtype=np.float64)
-    cdef int i
+cdef object _stream_times(const roneld_maps_t *descs, Py_ssize_t n, Py_ssize_t step):
+    """The wall time of n streaming passes over descs[0], descs[step], ..., in C."""
+    cdef double[::1] out = np.empty(max(n, 0), dtype=np.float64)
+    cdef Py_ssize_t i
     cdef double t0
     cdef volatile float sink = 0
     with nogil:
-        for i in range(repeats):
+        for i in range(n):
             t0 = _now()
-            sink = pyroneld_floor_pass(&mp.m)
+            sink = pyroneld_floor_pass(&descs[i * step])
             out[i] = _now() - t0
-    return np.asarray(out)
+    return out
 
 
 cdef roneld_maps_t *_descriptors(list keep) except NULL:
@@ -98,6 +85,33 @@ cdef roneld_maps_t *_descriptors(list keep) except NULL:
     return descs
 
 
+def time_core(_TrackerCore tracker, maps, str layout="chw", int repeats=1, *, scale=None,
+              offset=None):
+    """Benchmark helper: seconds per roneld_process call on `maps`, timed in C.
+
+    Calls the C core `repeats` times on the same frame (the tracker keeps
+    tracking it) and returns a float64 array of the wall time of each call,
+    without any Python in the timed region. ``scale`` and ``offset`` as for
+    Tracker.update (the lanes moved to image pixels inside the timed call).
+    Takes the tracker's guard as Tracker.update does: ConcurrentUseError while
+    another call runs on it.
+    """
+    cdef _Maps mp = _make_maps(maps, layout)
+    if scale is not None or offset is not None:
+        _map_to_image(&mp.m, scale, offset)
+    return _core_times(tracker, &mp.m, repeats, 0, "time_core")
+
+
+def time_stream(maps, str layout="chw", int repeats=1):
+    """Benchmark helper: seconds per streaming pass (stream_max) over `maps`, timed in C.
+
+    One pass that reads every element once through the same strides: the
+    least any method that looks at every pixel can cost.
+    """
+    cdef _Maps mp = _make_maps(maps, layout)
+    return np.asarray(_stream_times(&mp.m, repeats, 0))
+
+
 def time_core_walk(_TrackerCore tracker, frames, str layout="chw"):
     """Benchmark helper: seconds per roneld_process call, one call per frame of `frames` in
     order (the tracker tracks them as a clip), timed in C.
@@ -107,47 +121,19 @@ def time_core_walk(_TrackerCore tracker, frames, str layout="chw"):
     array, one time per frame. The tracker's guard as for time_core.
     """
     cdef list keep = [_make_maps(f, layout) for f in frames]
-    cdef Py_ssize_t n = len(keep)
-    cdef double[::1] out = np.empty(n, dtype=np.float64)
     cdef roneld_maps_t *descs = _descriptors(keep)
-    cdef roneld_result_t res
-    cdef roneld_status_t st = RONELD_OK
-    cdef Py_ssize_t i
-    cdef double t0
     try:
-        tracker._enter("time_core_walk")
-        try:
-            with nogil:
-                for i in range(n):
-                    t0 = _now()
-                    st = roneld_process(&tracker._t, &descs[i], &res)
-                    out[i] = _now() - t0
-                    if st != RONELD_OK:
-                        break
-        finally:
-            tracker._busy = False
+        return _core_times(tracker, descs, len(keep), 1, "time_core_walk")
     finally:
         PyMem_Free(descs)
-    _check(st, "time_core_walk")
-    return np.asarray(out)
 
 
 def time_stream_walk(frames, str layout="chw"):
     """Benchmark helper: seconds per streaming pass (stream_max), one pass per frame of
     `frames` in order, the whole walk in C as in time_core_walk."""
     cdef list keep = [_make_maps(f, layout) for f in frames]
-    cdef Py_ssize_t n = len(keep)
-    cdef double[::1] out = np.empty(n, dtype=np.float64)
     cdef roneld_maps_t *descs = _descriptors(keep)
-    cdef Py_ssize_t i
-    cdef double t0
-    cdef volatile float sink = 0
     try:
-        with nogil:
-            for i in range(n):
-                t0 = _now()
-                sink = pyroneld_floor_pass(&descs[i])
-                out[i] = _now() - t0
+        return np.asarray(_stream_times(descs, len(keep), 1))
     finally:
         PyMem_Free(descs)
-    return np.asarray(out)

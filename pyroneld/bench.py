@@ -367,28 +367,19 @@ def _cold_walk(
     core = np.empty((rounds, len(clips), n), dtype=np.float64)
     stream = np.empty_like(core)
     tracker = Tracker(preset=preset)
-
-    def read_core(r: int, c: int, i: int) -> None:
-        if buffer is not None:
-            buffer.max()
-        core[r, c, i] = float(_bench.time_core(tracker, clips[c][i], repeats=1)[0])
-
-    def read_stream(r: int, c: int, i: int) -> None:
-        if buffer is not None:
-            buffer.max()
-        stream[r, c, i] = float(_bench.time_stream(clips[c][i], repeats=1)[0])
-
     for r in range(rounds):
-        for c in range(len(clips)):
-            other = c if evict else (c + len(clips) // 2) % len(clips)
+        for c, frames in enumerate(clips):
             tracker.reset()
-            if not evict:  # each clip walked in C: no Python between two frames
-                core[r, c] = _bench.time_core_walk(tracker, clips[c])
+            if buffer is None:  # clip by clip, each walked in C: no Python between frames
+                other = (c + len(clips) // 2) % len(clips)
+                core[r, c] = _bench.time_core_walk(tracker, frames)
                 stream[r, other] = _bench.time_stream_walk(clips[other])
                 continue
-            for i in range(n):
-                read_core(r, c, i)
-                read_stream(r, other, i)
+            for i, maps in enumerate(frames):  # frame by frame, each after the eviction read
+                buffer.max()
+                core[r, c, i] = _bench.time_core_walk(tracker, [maps])[0]
+                buffer.max()
+                stream[r, c, i] = _bench.time_stream_walk([maps])[0]
     return {
         COLD_CORE: Stat.of(np.median(core.reshape(-1, n), axis=0)),
         COLD_STREAM: Stat.of(np.median(stream.reshape(-1, n), axis=0)),
