@@ -167,7 +167,7 @@ bench: venv
 
 # Every C file of the repository, in one style (.clang-format).
 C_FORMAT_FILES = $(wildcard libroneld/include/*.h libroneld/src/*.[ch] firmware/*.[ch] fuzz/*.c \
-	tools/*.c tools/embedded/*.c tools/testsupport/*.[ch] tools/bench/*.c pyroneld/_floor.[ch])
+	tools/*.c tools/embedded/*.c tools/testsupport/*.[ch] tools/bench/*.[ch] pyroneld/_floor.[ch])
 
 format:
 	clang-format -i $(C_FORMAT_FILES)

@@ -12,21 +12,14 @@
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
+#include "bench_clock.h"
 #include "roneld.h"
 #include "synth_lanes.h"
 
 /* frames before the lanes' quarter-pixel drift starts again */
 #define BENCH_SHIFT_PERIOD 200UL
 #define BENCH_SHIFT_PX     0.25f
-
-static double bench_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 int main(int argc, char **argv)
 {

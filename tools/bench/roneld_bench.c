@@ -28,24 +28,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "_floor.h" /* the floor pass of pyroneld bench, pyroneld/_floor.c */
+#include "bench_clock.h"
 #include "roneld.h"
-
-static double bench_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int bench_cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a;
-    double y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* Bytes the cold walk reads between two readings of one frame, and the evicted
  * walk's eviction buffer: larger than any last-level cache we know of (AMD's 3D

@@ -18,7 +18,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
+
+#include "bench_clock.h"
 
 /* Bytes walked: each frame is read again only after this many others. */
 #define STREAMS_WALK_BYTES ((size_t)512U * 1024U * 1024U)
@@ -33,20 +34,6 @@ static const size_t streams_chunks[] = {0U, 512U, 1024U, 2048U, 4096U, 8192U};
 #else
 #define STREAMS_KERNEL
 #endif
-
-static double streams_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int streams_cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a;
-    double y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* Largest of n bytes (the loop of pyroneld/_floor.c). */
 STREAMS_KERNEL static uint8_t streams_max(const uint8_t *p, size_t n)
@@ -115,9 +102,9 @@ int main(int argc, char **argv)
                  * readings of a frame, the whole walk is read */
                 size_t at = (f + c * (frames / STREAMS_READERS)) % frames;
                 const uint8_t *p = data + at * frame;
-                double t0 = streams_now();
+                double t0 = bench_now();
                 sink = streams_read(p, k, map, streams_chunks[c]);
-                t[(c * STREAMS_WALKS + r) * frames + f] = streams_now() - t0;
+                t[(c * STREAMS_WALKS + r) * frames + f] = bench_now() - t0;
             }
         }
     }
@@ -125,7 +112,7 @@ int main(int argc, char **argv)
            k, h, w, frame, frames, STREAMS_WALKS);
     for (size_t c = 0U; c < STREAMS_READERS; ++c) {
         double *tc = t + c * STREAMS_WALKS * frames;
-        qsort(tc, STREAMS_WALKS * frames, sizeof(double), streams_cmp);
+        qsort(tc, STREAMS_WALKS * frames, sizeof(double), bench_cmp);
         double med = tc[STREAMS_WALKS * frames / 2U];
         if (streams_chunks[c] == 0U) {
             printf("  one stream (map after map)   %8.1f\n", 1e6 * med);
