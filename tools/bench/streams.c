@@ -35,7 +35,9 @@ static const size_t streams_chunks[] = {0U, 512U, 1024U, 2048U, 4096U, 8192U};
 #define STREAMS_KERNEL
 #endif
 
-/* Largest of n bytes (the loop of pyroneld/_floor.c). */
+/* Largest of n bytes: the loop of pyroneld/_floor.c, copied rather than called
+ * through pyroneld_floor_pass(), whose descriptor and checks per call would
+ * weigh on the 512 B chunks and blur what is measured (the memory's). */
 STREAMS_KERNEL static uint8_t streams_max(const uint8_t *p, size_t n)
 {
     uint8_t m = 0U;
