@@ -287,6 +287,41 @@ static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32
     }
     return m;
 }
+
+/* Runs read together by roneld_rowmax4_u8. */
+#define RONELD_HOST_STREAMS  4U
+
+/* out[k] = roneld_rowmax_u8 of the n contiguous bytes at p + k * stride, for
+ * the RONELD_HOST_STREAMS runs k, read a step of each run in turn into an
+ * accumulator per run: that many memory streams at once, the accumulators in
+ * registers (kept across calls in memory, they stalled on store forwarding). */
+static inline void roneld_rowmax4_u8(const uint8_t *p, size_t stride, uint32_t n, uint32_t *out)
+{
+    const uint8_t *q[RONELD_HOST_STREAMS] = {p, p + stride, p + 2U * stride, p + 3U * stride};
+    if (n < RONELD_HOST_U8_STEP) {
+        for (uint32_t k = 0U; k < RONELD_HOST_STREAMS; ++k) {
+            out[k] = roneld_rowmax_u8_ref(q[k], n);
+        }
+        return;
+    }
+    uint8_t acc[RONELD_HOST_STREAMS][RONELD_HOST_U8_STEP];
+    (void)memset(acc, 0, sizeof(acc));
+    uint32_t steps = n / RONELD_HOST_U8_STEP;
+    for (uint32_t s = 0U; s <= steps; ++s) {
+        /* step `steps`: the last step's worth of bytes again, overlapping */
+        size_t o = s < steps ? (size_t)s * RONELD_HOST_U8_STEP : (size_t)n - RONELD_HOST_U8_STEP;
+        for (uint32_t k = 0U; k < RONELD_HOST_STREAMS; ++k) {
+            for (uint32_t j = 0U; j < RONELD_HOST_U8_STEP; ++j) {
+                uint8_t v = q[k][o + j];
+                acc[k][j] = v > acc[k][j] ? v : acc[k][j];
+            }
+        }
+    }
+    for (uint32_t k = 0U; k < RONELD_HOST_STREAMS; ++k) {
+        out[k] = roneld_rowmax_u8_ref(acc[k], RONELD_HOST_U8_STEP);
+    }
+}
+
 #endif
 
 #endif /* RONELD_ROWMAX_H */

@@ -164,22 +164,40 @@ static uint8_t threshold_pair(const roneld_maps_t *maps, uint32_t k, uint32_t r,
  * the K maps are read together, a chunk of each in turn, so that K streams of
  * memory are in flight instead of one; a pair of rows longer than this is
  * read in equal chunks. On the benchmark machine a cold 4 x 351 x 976 uint8
- * frame (pairs of 1952 B) is read so in 0.91-0.94 of the time map after map
+ * frame (pairs of 1952 B) was read so in 0.91-0.94 of the time map after map
  * takes (the C driver), and in tools/bench/streams.c 2 KiB chunks took 0.83
  * of one stream's time, 4 KiB and 8 KiB chunks longer than one stream
- * (docs/BENCHMARKS.md, "Reading the maps together"). */
+ * (docs/BENCHMARKS.md, "Reading the maps together"). Groups of four 8-bit
+ * maps are read a 32-byte step of each in turn instead (threshold_pairs4_u8):
+ * no call per chunk, and each map's maximum stays in a register. */
 #define THRESHOLD_CHUNK_BYTES 2048U
+
+/* Host: the maxima of the n bytes at p + k * stride of four 8-bit maps k,
+ * read a 32-byte step of each in turn (the dispatched copy of the loop). */
+RONELD_KERNEL static void threshold_pairs4_u8(const uint8_t *p, size_t stride, uint32_t n,
+                                              uint32_t *out)
+{
+    roneld_rowmax4_u8(p, stride, n, out);
+}
 
 /* Host: best[k] = the maximum (U8) or the largest bit pattern, sign kept
  * (F32), of the `len` elements from element `off` of every map k (a pair of
- * rows), read a chunk of `part` elements of each map in turn. */
+ * rows). 8-bit maps four at a time by threshold_pairs4_u8; the rest (float
+ * maps, and 8-bit maps beyond a multiple of four) a chunk of `part` elements
+ * of each map in turn. */
 static void threshold_pair_maxima(const roneld_maps_t *maps, size_t off, uint32_t len,
                                   uint32_t part, uint32_t *best)
 {
     (void)memset(best, 0, RONELD_MAX_MAPS * sizeof(best[0]));
-    for (uint32_t c = 0U; c < len; c += part) {
+    uint32_t k0 = 0U;
+    for (; maps->dtype == RONELD_DTYPE_U8 && k0 + RONELD_HOST_STREAMS <= maps->count;
+         k0 += RONELD_HOST_STREAMS) {
+        size_t at = off + (size_t)k0 * maps->map_stride;
+        threshold_pairs4_u8((const uint8_t *)maps->data + at, maps->map_stride, len, &best[k0]);
+    }
+    for (uint32_t c = 0U; c < len && k0 < maps->count; c += part) {
         uint32_t n = len - c < part ? len - c : part;
-        for (uint32_t k = 0U; k < maps->count; ++k) {
+        for (uint32_t k = k0; k < maps->count; ++k) {
             size_t at = off + (size_t)k * maps->map_stride + c;
             uint32_t m = maps->dtype == RONELD_DTYPE_U8
                              ? threshold_row_u8((const uint8_t *)maps->data + at, n)

@@ -142,6 +142,29 @@ def test_the_tracker_pass_reads_every_chunk_of_every_map(dtype: type) -> None:
                 assert res.n_points[k] == 1 and sum(res.n_points) == 1, (k, row, col)
 
 
+# Four uint8 maps are read in one loop, a 32-byte step of each map's pair of rows in turn, then
+# each pair's last step again (overlapping): pairs of 2 x 10 bytes (below one step), 2 x 100
+# (six steps and an overlapping seventh) and 2 x 976 (the sample's maps).
+_FOUR_WIDTHS = (10, 100, 976)
+
+
+@pytest.mark.parametrize("width", _FOUR_WIDTHS)
+def test_the_tracker_pass_reads_four_maps_together(width: int) -> None:
+    """With four maps, the one pixel of a frame is found wherever it sits and counted for its
+    own map only (each map has its own running maximum)."""
+    cols = sorted(
+        {c for c in (0, 1, 31, 32, width // 2, width - 33, width - 2, width - 1) if 0 <= c < width}
+    )
+    for k in range(4):
+        for row in _ROWS:
+            for col in cols:
+                m = np.zeros((4, 5, width), np.uint8)
+                m[k, row, col] = 201
+                res = Tracker().update(m)
+                assert res.threshold == pytest.approx(67 / 255, abs=1e-6), (k, row, col)
+                assert res.n_points[k] == 1 and sum(res.n_points) == 1, (k, row, col)
+
+
 @pytest.mark.parametrize("bad", [np.nan, -0.25, 1.5, np.inf])
 def test_the_tracker_pass_checks_every_chunk_of_float_maps(bad: float) -> None:
     """An invalid float anywhere is found, whichever chunk of which map it falls in."""
