@@ -146,8 +146,11 @@ static void extract_block_max(const roneld_maps_t *maps, uint32_t k, const uint8
 {
     float best = first_max; /* row r0 was read already by the row test */
     uint32_t y = r0;
-    for (uint32_t r = r0 + 1U; r < r1; ++r) {
+    uint32_t r = r0 + 1U;
+    while (r < r1) {
         if (bounds != NULL && best >= 0.0f && extract_bound_below(maps, bounds, r, best)) {
+            /* the rest of the pair shares the bound: on to the next pair */
+            r = (r / RONELD_ROWMAX_ROWS + 1U) * RONELD_ROWMAX_ROWS;
             continue;
         }
         float m = extract_seg_max(maps, k, r, left, right);
@@ -155,6 +158,7 @@ static void extract_block_max(const roneld_maps_t *maps, uint32_t k, const uint8
             best = m;
             y = r;
         }
+        ++r;
     }
     *by = y;
     *bx = extract_seg_find(maps, k, y, left, right, best);
