@@ -126,7 +126,7 @@ static uint32_t extract_seg_find(const roneld_maps_t *maps, uint32_t k, uint32_t
 }
 
 /* 1 if the bound of row r's pair says no value there can exceed `best`
- * (U8: bounds are exact maxima; F32: bounds are >= 255 x the maximum). */
+ * (U8: bounds are exact maxima; F32: bound / 255.0f >= the maximum). */
 static int extract_bound_below(const roneld_maps_t *maps, const uint8_t *bounds, uint32_t r,
                                float best)
 {
@@ -135,7 +135,7 @@ static int extract_bound_below(const roneld_maps_t *maps, const uint8_t *bounds,
     if (maps->dtype == RONELD_DTYPE_U8) {
         return b <= best;
     }
-    return b / RONELD_U8_MAX_F < best;
+    return b / RONELD_U8_MAX_F <= best;
 }
 
 /* Highest pixel of rows [r0, r1) x columns [left, right) (ties: the first in

@@ -73,7 +73,9 @@ static float threshold_row_f32_checked(const float *row, uint32_t width, size_t 
     return m;
 }
 
-/* An 8-bit-scale upper bound of float value v in [0, 1]: >= 255 v. (Values
+/* The 8-bit-scale bound of float value v in [0, 1]: the least b with
+ * b / 255.0f >= v, as the extraction compares it (so a map of 8-bit values
+ * divided by 255 gets the 8-bit maxima themselves, exact bounds). (Values
  * outside [0, 1] only occur in frames that are then rejected; they are kept
  * in range so the conversion below is always defined.) */
 static uint8_t threshold_bound_u8(float v)
@@ -84,9 +86,13 @@ static uint8_t threshold_bound_u8(float v)
     if (!(v < 1.0f)) {
         return (uint8_t)RONELD_U8_MAX;
     }
-    float q = v * RONELD_U8_MAX_F;
-    uint32_t b = (uint32_t)q + 1U; /* floor + 1 covers the rounding of the product */
-    return b > RONELD_U8_MAX ? (uint8_t)RONELD_U8_MAX : (uint8_t)b;
+    /* the floor of the rounded product, then up while below v: at most two
+     * steps, and 255 / 255.0f = 1 > v ends it */
+    uint32_t b = (uint32_t)(v * RONELD_U8_MAX_F);
+    while ((float)b / RONELD_U8_MAX_F < v) {
+        ++b;
+    }
+    return (uint8_t)b;
 }
 
 /* T on the 8-bit scale: max(1, max / 3) with integer division (spec 2.1). */

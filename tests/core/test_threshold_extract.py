@@ -176,3 +176,38 @@ def test_the_tracker_pass_checks_every_chunk_of_float_maps(bad: float) -> None:
                 maps[k, row, col] = bad
                 with pytest.raises(RoneldError, match="value"):
                     tracker.update(maps)
+
+
+def _ulp_ridges(seed: int) -> np.ndarray:
+    """Two float maps, each a slanted ridge whose peak per row is k / 255 nudged by one ulp up
+    or down (or not): the rows of a block differ in the last bit only, so an 8-bit bound that
+    fell one ulp short of a row's maximum would let the extraction skip that row."""
+    rng = np.random.default_rng(seed)
+    h, w = 100, 64
+    maps = np.zeros((2, h, w), np.float32)
+    for k in range(2):
+        level = np.float32(rng.integers(120, 250)) / np.float32(255)
+        for r in range(h):
+            c = 10 + 20 * k + r // 10
+            nudge = rng.integers(-1, 2)
+            v = level
+            if nudge:
+                v = np.nextafter(level, np.float32(nudge * 2), dtype=np.float32)
+            maps[k, r, c] = v
+            maps[k, r, c - 1] = maps[k, r, c + 1] = v * np.float32(0.5)
+    return maps
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_float_row_bounds_never_skip_a_row_that_holds_the_maximum(seed: int) -> None:
+    """The tracker's extraction, which skips rows by the pass's 8-bit bounds, finds the same
+    points as the stage function, which reads every row (2.2 on float maps)."""
+    maps = _ulp_ridges(seed)
+    tracker = Tracker()
+    tracker.update(maps)
+    _, raw = stages.threshold(maps)
+    assert len(tracker.tracks) == 2
+    for lane in tracker.tracks:
+        det = stages.lane_build(maps, lane.map_index, raw, tracker.config)
+        assert det is not None
+        np.testing.assert_allclose(lane.points, det.points, atol=1 / 32)
