@@ -71,10 +71,15 @@ def _fpbspl(t: list[float], k: int, x: float, span: int) -> list[float]:
 def _givens(piv: float, ww: float) -> tuple[float, float, float]:
     """FITPACK ``fpgivs``: (cos, sin, new diagonal) of the rotation that zeroes ``piv``."""
     store = abs(piv)
+    # Fortran's ``(ww/piv)**2`` is one multiplication; Python's ``** 2`` calls the C
+    # library's pow, which is not always the correctly rounded square (one ulp off now and
+    # then, and that ulp reaches the samples)
     if store >= ww:
-        dd = store * math.sqrt(1.0 + (ww / piv) ** 2)
+        r = ww / piv
+        dd = store * math.sqrt(1.0 + r * r)
     else:
-        dd = ww * math.sqrt(1.0 + (piv / ww) ** 2)
+        r = piv / ww
+        dd = ww * math.sqrt(1.0 + r * r)
     return ww / dd, piv / dd, dd
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.interpolate import splev, splprep
 from scipy.optimize import linear_sum_assignment
@@ -87,8 +87,17 @@ def lanes(draw: st.DrawFn) -> np.ndarray:
     return np.stack([xs, ys], axis=1)
 
 
+# Found by hypothesis on 24 Dec 2026: a Givens rotation's (ww / piv) ** 2 through the C
+# library's pow came out one ulp off the product Fortran computes, and so did the samples.
+_POW_ULP_LANE = np.array(
+    [[820, 540], [820, 530], [820, 510], [820, 500], [820, 410], [820, 400], [823, 330]],
+    dtype=np.float64,
+)
+
+
 @settings(max_examples=300, deadline=None)
 @given(lanes())
+@example(lane=_POW_ULP_LANE)
 def test_the_numpy_spline_is_scipys_bit_for_bit(lane: np.ndarray) -> None:
     degree = min(3, lane.shape[0] - 1)
     samples = 5 * (lane.shape[0] - 1) + 1
