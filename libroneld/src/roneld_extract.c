@@ -27,24 +27,20 @@ RONELD_KERNEL static uint32_t extract_max_f32(const float *p, uint32_t n)
 }
 
 /* Elements of a contiguous float segment tested together by extract_find_f32. */
-#define EXTRACT_FIND_CHUNK 16U
+#define EXTRACT_FIND_CHUNK 32U
 
 /* Index of the first element of a contiguous segment of valid probabilities
- * whose bits (sign cleared) equal `bits`, or n. Chunks are tested with a
- * vectorisable OR of comparisons before the element-by-element search. */
+ * whose bits (sign cleared) equal `bits`, or n, where no element's bits
+ * exceed `bits` (it is the segment's maximum, as the block maximum is in its
+ * row): a chunk whose largest bits are below it cannot hold it, and is
+ * passed over with the vectorised maximum before the element-by-element
+ * search. */
 RONELD_KERNEL static uint32_t extract_find_f32(const float *p, uint32_t n, uint32_t bits)
 {
     uint32_t i = 0U;
-    for (; i + EXTRACT_FIND_CHUNK <= n; i += EXTRACT_FIND_CHUNK) {
-        uint32_t hit = 0U;
-        for (uint32_t j = 0U; j < EXTRACT_FIND_CHUNK; ++j) {
-            uint32_t u;
-            (void)memcpy(&u, &p[i + j], sizeof(u));
-            hit |= (uint32_t)((u & EXTRACT_ABS_MASK) == bits);
-        }
-        if (hit != 0U) {
-            break;
-        }
+    while (i + EXTRACT_FIND_CHUNK <= n &&
+           roneld_rowmax_f32_bits(&p[i], EXTRACT_FIND_CHUNK, EXTRACT_ABS_MASK) < bits) {
+        i += EXTRACT_FIND_CHUNK;
     }
     for (; i < n; ++i) {
         uint32_t u;
