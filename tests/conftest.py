@@ -10,6 +10,11 @@ set-up and the tests fail instead of skipping quietly. The hook below turns ever
 skip whose reason starts with "CULane sample not found" (this fixture's message and
 the few tests that locate the sample themselves) into a failure under ``CI=true``.
 
+Under ``CI=true`` the property tests run derandomized (hypothesis's ``ci`` profile below): the
+same examples on every run, so that CI's verdict on a commit does not depend on the draw.
+Elsewhere each run draws new examples (and keeps any failure in ``.hypothesis/``), which is
+where the properties look for new counterexamples; ``make fuzz`` does the same for the C library.
+
 It also puts the longest test files first: ``make test`` runs the suite with pytest-xdist,
 which hands out whole files in collection order, so a long file collected last would leave
 the other worker idle at the end.
@@ -21,6 +26,7 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 _SAMPLE = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "culane-sample"
 
@@ -29,6 +35,10 @@ if "RONELD_SAMPLE_DIR" not in os.environ and _SAMPLE.is_dir():
 
 
 SAMPLE_MISSING = "CULane sample not found"
+
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI") == "true":
+    settings.load_profile("ci")
 
 #: The files that take longest (``pytest --durations``: the VM boots under TCG, the synthetic
 #: drives), run first; the other files keep their order.
