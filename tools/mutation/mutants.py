@@ -74,6 +74,18 @@ C = [
         "float quarter = (float)width / RONELD_WINDOW_DIVISOR;",
         "float quarter = (float)width / (2.0f * RONELD_WINDOW_DIVISOR);",
     ),
+    Mutant(
+        "E08",
+        "float row bound: the floor of 255 v, without stepping up to v (one ulp short)",
+        "    while ((float)b / RONELD_U8_MAX_F < v) {\n        ++b;\n    }\n",
+        "",
+    ),
+    Mutant(
+        "E09",
+        "a block row the bound rules out skips two rows, not the rest of its pair",
+        "r = (r / RONELD_ROWMAX_ROWS + 1U) * RONELD_ROWMAX_ROWS;",
+        "r += RONELD_ROWMAX_ROWS;",
+    ),
     # ------------------------------------------------------------ 2.3 lane construction
     Mutant(
         "L01",
