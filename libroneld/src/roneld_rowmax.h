@@ -255,7 +255,7 @@ static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32
 }
 #else
 /* Floats per step of the host loop: one 256-bit vector (AVX2). */
-#define RONELD_HOST_F32_STEP 8U
+#define RONELD_HOST_F32_STEP      8U
 
 /* roneld_rowmax_f32_bits_ref, with the overlapping last step of
  * roneld_rowmax_u8 instead of a scalar tail loop. */
@@ -288,8 +288,8 @@ static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32
     return m;
 }
 
-/* Runs read together by roneld_rowmax4_u8. */
-#define RONELD_HOST_STREAMS  4U
+/* Runs read together by roneld_rowmax4_u8 and roneld_rowmax4_f32_bits. */
+#define RONELD_HOST_STREAMS       4U
 
 /* out[k] = roneld_rowmax_u8 of the n contiguous bytes at p + k * stride, for
  * the RONELD_HOST_STREAMS runs k, read a step of each run in turn into an
@@ -322,6 +322,65 @@ static inline void roneld_rowmax4_u8(const uint8_t *p, size_t stride, uint32_t n
     }
 }
 
+/* Steps of one run that roneld_rowmax4_f32_bits reads before turning to the
+ * next run: 8 x 32 bytes. */
+#define RONELD_HOST_F32_RUN_STEPS 8U
+
+/* acc = the elementwise largest of acc and the `steps` steps of floats at p,
+ * their bits with `mask` applied: one run's share of roneld_rowmax4_f32_bits,
+ * written like the loop of roneld_rowmax_f32_bits (a local accumulator, one
+ * dimension), which is what lets GCC keep it in a vector register. */
+static inline void roneld_rowmax_f32_run(const float *p, uint32_t steps, uint32_t mask,
+                                         uint32_t *acc)
+{
+    uint32_t a[RONELD_HOST_F32_STEP];
+    (void)memcpy(a, acc, sizeof(a));
+    for (uint32_t s = 0U; s < steps; ++s) {
+        for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
+            uint32_t u;
+            (void)memcpy(&u, &p[(size_t)s * RONELD_HOST_F32_STEP + j], sizeof(u));
+            u &= mask;
+            a[j] = u > a[j] ? u : a[j];
+        }
+    }
+    (void)memcpy(acc, a, sizeof(a));
+}
+
+/* out[k] = roneld_rowmax_f32_bits of the n contiguous floats at p + k *
+ * stride (floats), for the RONELD_HOST_STREAMS runs k: RONELD_HOST_F32_RUN_STEPS
+ * steps of each run in turn (the float loop written step by step across the
+ * runs, as roneld_rowmax4_u8 is, does not vectorise with GCC 12), then each
+ * run's last step again, overlapping. */
+static inline void roneld_rowmax4_f32_bits(const float *p, size_t stride, uint32_t n, uint32_t mask,
+                                           uint32_t *out)
+{
+    if (n < RONELD_HOST_F32_STEP) {
+        for (uint32_t k = 0U; k < RONELD_HOST_STREAMS; ++k) {
+            out[k] = roneld_rowmax_f32_bits_ref(p + k * stride, n, mask);
+        }
+        return;
+    }
+    uint32_t acc[RONELD_HOST_STREAMS][RONELD_HOST_F32_STEP];
+    (void)memset(acc, 0, sizeof(acc));
+    uint32_t steps = n / RONELD_HOST_F32_STEP;
+    uint32_t s = 0U;
+    for (; s + RONELD_HOST_F32_RUN_STEPS <= steps; s += RONELD_HOST_F32_RUN_STEPS) {
+        for (uint32_t k = 0U; k < RONELD_HOST_STREAMS; ++k) {
+            roneld_rowmax_f32_run(p + k * stride + (size_t)s * RONELD_HOST_F32_STEP,
+                                  RONELD_HOST_F32_RUN_STEPS, mask, acc[k]);
+        }
+    }
+    for (uint32_t k = 0U; k < RONELD_HOST_STREAMS; ++k) {
+        const float *q = p + k * stride;
+        roneld_rowmax_f32_run(q + (size_t)s * RONELD_HOST_F32_STEP, steps - s, mask, acc[k]);
+        roneld_rowmax_f32_run(q + (n - RONELD_HOST_F32_STEP), 1U, mask, acc[k]);
+        uint32_t m = 0U;
+        for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
+            m = acc[k][j] > m ? acc[k][j] : m;
+        }
+        out[k] = m;
+    }
+}
 #endif
 
 #endif /* RONELD_ROWMAX_H */

@@ -186,6 +186,14 @@ RONELD_KERNEL static void threshold_pairs4_u8(const uint8_t *p, size_t stride, u
     roneld_rowmax4_u8(p, stride, n, out);
 }
 
+/* Host: the largest bit patterns, sign kept, of the n floats at p + k *
+ * stride of four float maps k (the dispatched copy of the loop). */
+RONELD_KERNEL static void threshold_pairs4_f32(const float *p, size_t stride, uint32_t n,
+                                               uint32_t *out)
+{
+    roneld_rowmax4_f32_bits(p, stride, n, THRESHOLD_ALL_BITS, out);
+}
+
 /* Host: best[k] = the maximum (U8) or the largest bit pattern, sign kept
  * (F32), of the `len` elements from element `off` of every map k (a pair of
  * rows). 8-bit maps four at a time by threshold_pairs4_u8; the rest (float
@@ -196,10 +204,13 @@ static void threshold_pair_maxima(const roneld_maps_t *maps, size_t off, uint32_
 {
     (void)memset(best, 0, RONELD_MAX_MAPS * sizeof(best[0]));
     uint32_t k0 = 0U;
-    for (; maps->dtype == RONELD_DTYPE_U8 && k0 + RONELD_HOST_STREAMS <= maps->count;
-         k0 += RONELD_HOST_STREAMS) {
+    for (; k0 + RONELD_HOST_STREAMS <= maps->count; k0 += RONELD_HOST_STREAMS) {
         size_t at = off + (size_t)k0 * maps->map_stride;
-        threshold_pairs4_u8((const uint8_t *)maps->data + at, maps->map_stride, len, &best[k0]);
+        if (maps->dtype == RONELD_DTYPE_U8) {
+            threshold_pairs4_u8((const uint8_t *)maps->data + at, maps->map_stride, len, &best[k0]);
+        } else {
+            threshold_pairs4_f32((const float *)maps->data + at, maps->map_stride, len, &best[k0]);
+        }
     }
     for (uint32_t c = 0U; c < len && k0 < maps->count; c += part) {
         uint32_t n = len - c < part ? len - c : part;

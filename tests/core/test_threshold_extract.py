@@ -142,27 +142,52 @@ def test_the_tracker_pass_reads_every_chunk_of_every_map(dtype: type) -> None:
                 assert res.n_points[k] == 1 and sum(res.n_points) == 1, (k, row, col)
 
 
-# Four uint8 maps are read in one loop, a 32-byte step of each map's pair of rows in turn, then
-# each pair's last step again (overlapping): pairs of 2 x 10 bytes (below one step), 2 x 100
-# (six steps and an overlapping seventh) and 2 x 976 (the sample's maps).
-_FOUR_WIDTHS = (10, 100, 976)
+# Four maps are read in one loop: uint8 a 32-byte step of each map's pair of rows in turn,
+# float32 eight 8-float steps (a run) of each in turn, then each pair's last step again
+# (overlapping). Pairs of 2 x 3 and 2 x 10 elements (below one step of either), 2 x 100
+# (uint8: six steps and an overlapping seventh; float32: three runs and a step), 2 x 101
+# (float32: an overlapping last step) and 2 x 976 (the sample's maps).
+_FOUR_WIDTHS = (3, 10, 100, 101, 976)
 
 
+def _four_map_cols(width: int) -> list[int]:
+    """Columns at the steps' and runs' edges of a pair of rows of this width."""
+    edges = (0, 1, 7, 8, 31, 32, 63, 64, width // 2, width - 33, width - 9, width - 2, width - 1)
+    return sorted({c for c in edges if 0 <= c < width})
+
+
+@pytest.mark.parametrize("dtype", [np.uint8, np.float32])
 @pytest.mark.parametrize("width", _FOUR_WIDTHS)
-def test_the_tracker_pass_reads_four_maps_together(width: int) -> None:
+def test_the_tracker_pass_reads_four_maps_together(dtype: type, width: int) -> None:
     """With four maps, the one pixel of a frame is found wherever it sits and counted for its
     own map only (each map has its own running maximum)."""
-    cols = sorted(
-        {c for c in (0, 1, 31, 32, width // 2, width - 33, width - 2, width - 1) if 0 <= c < width}
-    )
     for k in range(4):
         for row in _ROWS:
-            for col in cols:
+            for col in _four_map_cols(width):
                 m = np.zeros((4, 5, width), np.uint8)
                 m[k, row, col] = 201
-                res = Tracker().update(m)
+                maps = m if dtype == np.uint8 else m.astype(np.float32) / np.float32(255)
+                res = Tracker().update(maps)
                 assert res.threshold == pytest.approx(67 / 255, abs=1e-6), (k, row, col)
                 assert res.n_points[k] == 1 and sum(res.n_points) == 1, (k, row, col)
+
+
+@pytest.mark.parametrize("bad", [np.nan, -0.25, 1.5, np.inf, -0.0])
+@pytest.mark.parametrize("width", (10, 101))
+def test_the_tracker_pass_checks_every_float_of_four_maps(bad: float, width: int) -> None:
+    """An invalid float anywhere in four maps read together is found (-0.0 is valid: the
+    frame goes through)."""
+    tracker = Tracker()
+    for k in range(4):
+        for row in _ROWS:
+            for col in _four_map_cols(width):
+                maps = np.full((4, 5, width), 0.5, np.float32)
+                maps[k, row, col] = bad
+                if bad == 0.0:
+                    tracker.update(maps)
+                    continue
+                with pytest.raises(RoneldError, match="value"):
+                    tracker.update(maps)
 
 
 @pytest.mark.parametrize("bad", [np.nan, -0.25, 1.5, np.inf])
