@@ -173,9 +173,11 @@ static uint8_t threshold_pair(const roneld_maps_t *maps, uint32_t k, uint32_t r,
  * frame (pairs of 1952 B) was read so in 0.91-0.94 of the time map after map
  * takes (the C driver), and in tools/bench/streams.c 2 KiB chunks took 0.83
  * of one stream's time, 4 KiB and 8 KiB chunks longer than one stream
- * (docs/BENCHMARKS.md, "Reading the maps together"). Groups of four 8-bit
- * maps are read a 32-byte step of each in turn instead (threshold_pairs4_u8):
- * no call per chunk, and each map's maximum stays in a register. */
+ * (docs/BENCHMARKS.md, "Reading the maps together"). Groups of four maps are
+ * read in one loop instead (threshold_pairs4_u8 / _f32: a 32-byte step of
+ * each 8-bit map, eight 8-float steps of each float map, in turn): no call
+ * per chunk, and each map's maximum stays in a register; the chunks are for
+ * the maps beyond a multiple of four. */
 #define THRESHOLD_CHUNK_BYTES 2048U
 
 /* Host: the maxima of the n bytes at p + k * stride of four 8-bit maps k,
@@ -196,9 +198,8 @@ RONELD_KERNEL static void threshold_pairs4_f32(const float *p, size_t stride, ui
 
 /* Host: best[k] = the maximum (U8) or the largest bit pattern, sign kept
  * (F32), of the `len` elements from element `off` of every map k (a pair of
- * rows). 8-bit maps four at a time by threshold_pairs4_u8; the rest (float
- * maps, and 8-bit maps beyond a multiple of four) a chunk of `part` elements
- * of each map in turn. */
+ * rows). Four maps at a time by threshold_pairs4_u8 / _f32; the maps beyond a
+ * multiple of four a chunk of `part` elements of each map in turn. */
 static void threshold_pair_maxima(const roneld_maps_t *maps, size_t off, uint32_t len,
                                   uint32_t part, uint32_t *best)
 {
