@@ -127,19 +127,26 @@ _CHUNK_EDGES = (0, 1, 439, 440, 659, 660, 1099)
 _ROWS = (0, 1, 3, 4)
 
 
+def _assert_the_pixel_is_found(
+    dtype: type, count: int, width: int, k: int, row: int, col: int
+) -> None:
+    """A frame of `count` maps 5 rows high whose one pixel is at (k, row, col): the pass finds
+    it (T = 201 // 3) and its pair's bound lets the extraction find it as map k's only point."""
+    m = np.zeros((count, 5, width), np.uint8)
+    m[k, row, col] = 201
+    maps = m if dtype == np.uint8 else m.astype(np.float32) / np.float32(255)
+    res = Tracker().update(maps)
+    assert res.threshold == pytest.approx(67 / 255, abs=1e-6), (k, row, col)
+    assert res.n_points[k] == 1 and sum(res.n_points) == 1, (k, row, col)
+
+
 @pytest.mark.parametrize("dtype", [np.uint8, np.float32])
 def test_the_tracker_pass_reads_every_chunk_of_every_map(dtype: type) -> None:
-    """Wherever the one pixel of a frame sits, the pass finds it (T = 201 // 3) and its pair's
-    bound lets the extraction find it as the only point."""
+    """Wherever the one pixel of a frame of three maps sits, the pass and the extraction find it."""
     for k in range(3):
         for row in _ROWS:
             for col in _CHUNK_EDGES:
-                m = np.zeros((3, 5, _WIDE), np.uint8)
-                m[k, row, col] = 201
-                maps = m if dtype == np.uint8 else m.astype(np.float32) / np.float32(255)
-                res = Tracker().update(maps)
-                assert res.threshold == pytest.approx(67 / 255, abs=1e-6), (k, row, col)
-                assert res.n_points[k] == 1 and sum(res.n_points) == 1, (k, row, col)
+                _assert_the_pixel_is_found(dtype, 3, _WIDE, k, row, col)
 
 
 # Four maps are read in one loop: uint8 a 32-byte step of each map's pair of rows in turn,
@@ -164,12 +171,7 @@ def test_the_tracker_pass_reads_four_maps_together(dtype: type, width: int) -> N
     for k in range(4):
         for row in _ROWS:
             for col in _four_map_cols(width):
-                m = np.zeros((4, 5, width), np.uint8)
-                m[k, row, col] = 201
-                maps = m if dtype == np.uint8 else m.astype(np.float32) / np.float32(255)
-                res = Tracker().update(maps)
-                assert res.threshold == pytest.approx(67 / 255, abs=1e-6), (k, row, col)
-                assert res.n_points[k] == 1 and sum(res.n_points) == 1, (k, row, col)
+                _assert_the_pixel_is_found(dtype, 4, width, k, row, col)
 
 
 @pytest.mark.parametrize("bad", [np.nan, -0.25, 1.5, np.inf, -0.0])
