@@ -257,6 +257,36 @@ static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32
 /* Floats per step of the host loop: one 256-bit vector (AVX2). */
 #define RONELD_HOST_F32_STEP      8U
 
+/* acc = the elementwise largest of acc and the `steps` steps of floats at p,
+ * their bits with `mask` applied: the loop of roneld_rowmax_f32_bits and one
+ * run's share of roneld_rowmax4_f32_bits. A local accumulator and one
+ * dimension are what let GCC keep it in a vector register. */
+static inline void roneld_rowmax_f32_run(const float *p, uint32_t steps, uint32_t mask,
+                                         uint32_t *acc)
+{
+    uint32_t a[RONELD_HOST_F32_STEP];
+    (void)memcpy(a, acc, sizeof(a));
+    for (uint32_t s = 0U; s < steps; ++s) {
+        for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
+            uint32_t u;
+            (void)memcpy(&u, &p[(size_t)s * RONELD_HOST_F32_STEP + j], sizeof(u));
+            u &= mask;
+            a[j] = u > a[j] ? u : a[j];
+        }
+    }
+    (void)memcpy(acc, a, sizeof(a));
+}
+
+/* The largest of the RONELD_HOST_F32_STEP lanes of a float accumulator. */
+static inline uint32_t roneld_rowmax_f32_fold(const uint32_t *acc)
+{
+    uint32_t m = 0U;
+    for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
+        m = acc[j] > m ? acc[j] : m;
+    }
+    return m;
+}
+
 /* roneld_rowmax_f32_bits_ref, with the overlapping last step of
  * roneld_rowmax_u8 instead of a scalar tail loop. */
 static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32_t mask)
@@ -266,26 +296,9 @@ static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32
     }
     uint32_t acc[RONELD_HOST_F32_STEP];
     (void)memset(acc, 0, sizeof(acc));
-    uint32_t steps = n / RONELD_HOST_F32_STEP;
-    for (uint32_t s = 0U; s < steps; ++s) {
-        for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
-            uint32_t u;
-            (void)memcpy(&u, &p[(size_t)s * RONELD_HOST_F32_STEP + j], sizeof(u));
-            u &= mask;
-            acc[j] = u > acc[j] ? u : acc[j];
-        }
-    }
-    for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
-        uint32_t u;
-        (void)memcpy(&u, &p[(n - RONELD_HOST_F32_STEP) + j], sizeof(u));
-        u &= mask;
-        acc[j] = u > acc[j] ? u : acc[j];
-    }
-    uint32_t m = 0U;
-    for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
-        m = acc[j] > m ? acc[j] : m;
-    }
-    return m;
+    roneld_rowmax_f32_run(p, n / RONELD_HOST_F32_STEP, mask, acc);
+    roneld_rowmax_f32_run(p + (n - RONELD_HOST_F32_STEP), 1U, mask, acc);
+    return roneld_rowmax_f32_fold(acc);
 }
 
 /* Runs read together by roneld_rowmax4_u8 and roneld_rowmax4_f32_bits. */
@@ -326,26 +339,6 @@ static inline void roneld_rowmax4_u8(const uint8_t *p, size_t stride, uint32_t n
  * next run: 8 x 32 bytes. */
 #define RONELD_HOST_F32_RUN_STEPS 8U
 
-/* acc = the elementwise largest of acc and the `steps` steps of floats at p,
- * their bits with `mask` applied: one run's share of roneld_rowmax4_f32_bits,
- * written like the loop of roneld_rowmax_f32_bits (a local accumulator, one
- * dimension), which is what lets GCC keep it in a vector register. */
-static inline void roneld_rowmax_f32_run(const float *p, uint32_t steps, uint32_t mask,
-                                         uint32_t *acc)
-{
-    uint32_t a[RONELD_HOST_F32_STEP];
-    (void)memcpy(a, acc, sizeof(a));
-    for (uint32_t s = 0U; s < steps; ++s) {
-        for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
-            uint32_t u;
-            (void)memcpy(&u, &p[(size_t)s * RONELD_HOST_F32_STEP + j], sizeof(u));
-            u &= mask;
-            a[j] = u > a[j] ? u : a[j];
-        }
-    }
-    (void)memcpy(acc, a, sizeof(a));
-}
-
 /* out[k] = roneld_rowmax_f32_bits of the n contiguous floats at p + k *
  * stride (floats), for the RONELD_HOST_STREAMS runs k: RONELD_HOST_F32_RUN_STEPS
  * steps of each run in turn (the float loop written step by step across the
@@ -374,11 +367,7 @@ static inline void roneld_rowmax4_f32_bits(const float *p, size_t stride, uint32
         const float *q = p + k * stride;
         roneld_rowmax_f32_run(q + (size_t)s * RONELD_HOST_F32_STEP, steps - s, mask, acc[k]);
         roneld_rowmax_f32_run(q + (n - RONELD_HOST_F32_STEP), 1U, mask, acc[k]);
-        uint32_t m = 0U;
-        for (uint32_t j = 0U; j < RONELD_HOST_F32_STEP; ++j) {
-            m = acc[k][j] > m ? acc[k][j] : m;
-        }
-        out[k] = m;
+        out[k] = roneld_rowmax_f32_fold(acc[k]);
     }
 }
 #endif
