@@ -203,7 +203,6 @@ RONELD_KERNEL static void threshold_pairs4_f32(const float *p, size_t stride, ui
 static void threshold_pair_maxima(const roneld_maps_t *maps, size_t off, uint32_t len,
                                   uint32_t part, uint32_t *best)
 {
-    (void)memset(best, 0, RONELD_MAX_MAPS * sizeof(best[0]));
     uint32_t k0 = 0U;
     for (; k0 + RONELD_HOST_STREAMS <= maps->count; k0 += RONELD_HOST_STREAMS) {
         size_t at = off + (size_t)k0 * maps->map_stride;
@@ -212,6 +211,9 @@ static void threshold_pair_maxima(const roneld_maps_t *maps, size_t off, uint32_
         } else {
             threshold_pairs4_f32((const float *)maps->data + at, maps->map_stride, len, &best[k0]);
         }
+    }
+    for (uint32_t k = k0; k < maps->count; ++k) {
+        best[k] = 0U;
     }
     for (uint32_t c = 0U; c < len && k0 < maps->count; c += part) {
         uint32_t n = len - c < part ? len - c : part;
@@ -225,16 +227,12 @@ static void threshold_pair_maxima(const roneld_maps_t *maps, size_t off, uint32_
     }
 }
 
-/* Host: the 8-bit bound of a pair of rows (`len` elements from element `at`)
- * whose maximum (U8) or largest bit pattern (F32) is `best`, with *max_u8 /
- * *max_f and *bad updated as threshold_pair() does. */
-static uint8_t threshold_pair_bound(const roneld_maps_t *maps, size_t at, uint32_t len,
-                                    uint32_t best, uint32_t *max_u8, float *max_f, int *bad)
+/* Host: the 8-bit bound of a pair of float rows (`len` elements from element
+ * `at`) whose largest bit pattern, sign kept, is `best`, with *max_f and *bad
+ * updated as threshold_pair() does. */
+static uint8_t threshold_pair_bound_f32(const roneld_maps_t *maps, size_t at, uint32_t len,
+                                        uint32_t best, float *max_f, int *bad)
 {
-    if (maps->dtype == RONELD_DTYPE_U8) {
-        *max_u8 = best > *max_u8 ? best : *max_u8;
-        return (uint8_t)best;
-    }
     float m;
     if (best <= THRESHOLD_ONE_BITS) {
         (void)memcpy(&m, &best, sizeof(m));
@@ -261,10 +259,19 @@ static uint32_t threshold_pass_together(const roneld_maps_t *maps, uint8_t *rowm
         size_t off = roneld_map_offset(maps, 0U, j * RONELD_ROWMAX_ROWS, 0U);
         uint32_t best[RONELD_MAX_MAPS]; /* U8: the maximum; F32: its bits */
         threshold_pair_maxima(maps, off, len, part, best);
-        for (uint32_t k = 0U; k < maps->count; ++k) {
-            size_t at = off + (size_t)k * maps->map_stride;
-            rowmax[(size_t)k * RONELD_ROWMAX_LEN + j] =
-                threshold_pair_bound(maps, at, len, best[k], max_u8, max_f, bad);
+        if (maps->dtype == RONELD_DTYPE_U8) { /* the maxima are the bounds */
+            uint32_t top = *max_u8;
+            for (uint32_t k = 0U; k < maps->count; ++k) {
+                rowmax[(size_t)k * RONELD_ROWMAX_LEN + j] = (uint8_t)best[k];
+                top = best[k] > top ? best[k] : top;
+            }
+            *max_u8 = top;
+        } else {
+            for (uint32_t k = 0U; k < maps->count; ++k) {
+                size_t at = off + (size_t)k * maps->map_stride;
+                rowmax[(size_t)k * RONELD_ROWMAX_LEN + j] =
+                    threshold_pair_bound_f32(maps, at, len, best[k], max_f, bad);
+            }
         }
     }
     return pairs * RONELD_ROWMAX_ROWS;
