@@ -2,11 +2,11 @@
 
 Each mutant is one realistic slip (an operator, a constant, a condition, two swapped terms,
 a dropped line) defined by a source snippet and its replacement. A libroneld mutant names no
-file: the snippet is looked up in every libroneld/src/*.c file and must occur exactly once
-in exactly one of them, so the list survives functions moving between files; a Python
-mutant names its file (the snippet must occur exactly once there). The runner fails loudly
-when a snippet is missing or ambiguous: update the list in the same change that edits the
-code.
+file: the snippet is looked up in every libroneld/src/*.c and *.h file and must occur exactly
+once in exactly one of them (a header's mutant rebuilds the C files that include it), so the
+list survives functions moving between files; a Python mutant names its file (the snippet must
+occur exactly once there). The runner fails loudly when a snippet is missing or ambiguous:
+update the list in the same change that edits the code.
 
 ``ci`` marks the bounded subset that `make test` runs (the issue's seven survivors and a
 spread over every pipeline step). ``tests`` names the test group a mutant runs against (see
@@ -27,7 +27,7 @@ class Mutant:
     what: str
     find: str
     replace: str
-    file: str | None = None  # None: libroneld/src/*.c, found by the snippet
+    file: str | None = None  # None: libroneld/src/*.c or *.h, found by the snippet
     tests: str = "core"
     ci: bool = False
     equivalent: str = ""
@@ -85,6 +85,45 @@ C = [
         "a block row the bound rules out skips two rows, not the rest of its pair",
         "r = (r / RONELD_ROWMAX_ROWS + 1U) * RONELD_ROWMAX_ROWS;",
         "r += RONELD_ROWMAX_ROWS;",
+    ),
+    # ------------------------------------------------------------ 2.1, 2.2 host row maxima
+    # (roneld_rowmax.h, inline in the pass and the extraction; its Cortex-M kernels are not
+    # built on the host: `make test-m7`'s golden frames on the emulated cores hold them)
+    Mutant(
+        "H01",
+        "four 8-bit maps: the overlapping last step is not read",
+        "    for (uint32_t s = 0U; s <= steps; ++s) {\n"
+        "        /* step `steps`: the last step's worth of bytes again, overlapping */",
+        "    for (uint32_t s = 0U; s < steps; ++s) {\n"
+        "        /* step `steps`: the last step's worth of bytes again, overlapping */",
+    ),
+    Mutant(
+        "H02",
+        "four 8-bit maps: the third map's bytes read from the second map",
+        "{p, p + stride, p + 2U * stride, p + 3U * stride};",
+        "{p, p + stride, p + stride, p + 3U * stride};",
+        ci=True,
+    ),
+    Mutant(
+        "H03",
+        "one 8-bit run: the last byte of the overlapping tail step is not compared",
+        "    for (uint32_t j = 0U; j < RONELD_HOST_U8_STEP; ++j) {\n"
+        "        acc[j] = tail[j] > acc[j] ? tail[j] : acc[j];",
+        "    for (uint32_t j = 0U; j + 1U < RONELD_HOST_U8_STEP; ++j) {\n"
+        "        acc[j] = tail[j] > acc[j] ? tail[j] : acc[j];",
+    ),
+    Mutant(
+        "H04",
+        "four float maps: the steps after the last whole run are not read",
+        "        roneld_rowmax_f32_run(q + (size_t)s * RONELD_HOST_F32_STEP, steps - s, mask,"
+        " acc[k]);\n",
+        "",
+    ),
+    Mutant(
+        "H05",
+        "one float run: the overlapping last step is not read",
+        "    roneld_rowmax_f32_run(p + (n - RONELD_HOST_F32_STEP), 1U, mask, acc);\n",
+        "",
     ),
     # ------------------------------------------------------------ 2.3 lane construction
     Mutant(

@@ -227,14 +227,31 @@ def locate(m: mutant_list.Mutant) -> Path:
         if n != 1:
             raise SetupError(f"mutant {m.id}: snippet found {n} times in {m.file}")
         return path
-    hits = [(p, p.read_text().count(m.find)) for p in sorted(SRC_DIR.glob("*.c"))]
+    hits = [(p, p.read_text().count(m.find)) for p in library_sources()]
     hits = [(p, n) for p, n in hits if n]
     if len(hits) != 1 or hits[0][1] != 1:
         where = ", ".join(f"{p.name} x{n}" for p, n in hits) or "nowhere"
         raise SetupError(
-            f"mutant {m.id}: snippet must occur once in libroneld/src/*.c, found {where}:\n{m.find}"
+            f"mutant {m.id}: snippet must occur once in libroneld/src/*.c and *.h, found"
+            f" {where}:\n{m.find}"
         )
     return hits[0][0]
+
+
+def library_sources() -> list[Path]:
+    """Where a libroneld mutant's snippet may be: the library's C files and its private
+    headers (the scanning kernels of roneld_rowmax.h are inline functions)."""
+    return sorted(SRC_DIR.glob("*.c")) + sorted(SRC_DIR.glob("*.h"))
+
+
+def including(header: Path) -> list[Path]:
+    """The library's C files that include ``header`` by name (a header mutant rebuilds
+    them). SetupError when none does."""
+    line = f'#include "{header.name}"'
+    users = [p for p in sorted(SRC_DIR.glob("*.c")) if line in p.read_text()]
+    if not users:
+        raise SetupError(f"no libroneld/src/*.c file includes {header.name} directly")
+    return users
 
 
 def pytest_cmd(paths: list[str], old_suite: bool) -> list[str]:
@@ -399,12 +416,22 @@ def build_mutant(
     mutant recompiled and every extension module relinked, a Python mutant's file edited.
     SetupError when it does not build."""
     if m.file is None:
-        src = BUILD / "mut" / path.name
-        src.parent.mkdir(parents=True, exist_ok=True)
-        src.write_text(mutated)
-        obj = BUILD / "mut" / f"{path.stem}.o"
-        compile_c(src, obj, LIB_FLAGS)
-        objs = [obj if name == path.name else o for name, o in lib_objs.items()]
+        # each mutant in a directory of its own: a mutated header there is found before
+        # libroneld/src's (a quoted #include looks in the including file's directory first)
+        here = BUILD / "mut" / m.id
+        if here.exists():
+            shutil.rmtree(here)
+        here.mkdir(parents=True)
+        (here / path.name).write_text(mutated)
+        rebuilt = [path] if path.suffix == ".c" else including(path)
+        new_objs = {}
+        for c_file in rebuilt:
+            if c_file != path:
+                shutil.copy2(c_file, here / c_file.name)
+            obj = here / f"{c_file.stem}.o"
+            compile_c(here / c_file.name, obj, LIB_FLAGS)
+            new_objs[c_file.name] = obj
+        objs = [new_objs.get(name, o) for name, o in lib_objs.items()]
         link_extensions(ext_objs, objs)
     else:
         staged = STAGE / m.file
@@ -448,6 +475,10 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     chosen = choose(args)
     try:
+        ids = [m.id for m in mutant_list.ALL]
+        twice = sorted({i for i in ids if ids.count(i) > 1})
+        if twice:  # --only and the report name mutants by id
+            raise SetupError(f"mutant ids used twice: {', '.join(twice)}")
         for m in mutant_list.ALL:  # every snippet must still be found, chosen or not
             locate(m)
         lib_objs, ext_objs = prepare()
