@@ -121,6 +121,12 @@ static uint32_t extract_seg_find(const roneld_maps_t *maps, uint32_t k, uint32_t
     return left;
 }
 
+/* The first row of the pair after row r's (rows of a pair share one bound). */
+static uint32_t extract_next_pair(uint32_t r)
+{
+    return (r / RONELD_ROWMAX_ROWS + 1U) * RONELD_ROWMAX_ROWS;
+}
+
 /* 1 if the bound of row r's pair says no value there can exceed `best`
  * (U8: bounds are exact maxima; F32: bound / 255.0f >= the maximum). */
 static int extract_bound_below(const roneld_maps_t *maps, const uint8_t *bounds, uint32_t r,
@@ -146,7 +152,7 @@ static void extract_block_max(const roneld_maps_t *maps, uint32_t k, const uint8
     while (r < r1) {
         if (bounds != NULL && best >= 0.0f && extract_bound_below(maps, bounds, r, best)) {
             /* the rest of the pair shares the bound: on to the next pair */
-            r = (r / RONELD_ROWMAX_ROWS + 1U) * RONELD_ROWMAX_ROWS;
+            r = extract_next_pair(r);
             continue;
         }
         float m = extract_seg_max(maps, k, r, left, right);
@@ -186,7 +192,7 @@ static uint32_t extract_scan(const roneld_maps_t *maps, uint32_t map, const rone
     uint32_t row = 0U;
     while (row < maps->height) {
         if (bounds != NULL && bounds[row / RONELD_ROWMAX_ROWS] < scan->row_skip) {
-            row = (row / RONELD_ROWMAX_ROWS + 1U) * RONELD_ROWMAX_ROWS; /* the whole pair */
+            row = extract_next_pair(row); /* the whole pair */
             continue;
         }
         float first_max = extract_seg_max(maps, map, row, left, right);

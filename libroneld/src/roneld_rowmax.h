@@ -136,10 +136,10 @@ static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
 #define RONELD_HOST_U8_STEP 32U
 
 /* Largest of n contiguous bytes: whole steps into a step-wide accumulator,
- * then the last step's worth of bytes again, overlapping the steps already
- * read (a maximum may see a byte twice), so that no scalar tail loop runs for
- * the n % 32 bytes left over; n below one step takes the reference loop.
- * Equals roneld_rowmax_u8_ref. */
+ * then, when n is not a whole number of steps, the last step's worth of bytes
+ * again, overlapping the steps already read (a maximum may see a byte twice),
+ * so that no scalar tail loop runs for the n % 32 bytes left over; n below
+ * one step takes the reference loop. Equals roneld_rowmax_u8_ref. */
 static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
 {
     if (n < RONELD_HOST_U8_STEP) {
@@ -154,9 +154,11 @@ static inline uint8_t roneld_rowmax_u8(const uint8_t *p, uint32_t n)
             acc[j] = q[j] > acc[j] ? q[j] : acc[j];
         }
     }
-    const uint8_t *tail = p + (n - RONELD_HOST_U8_STEP);
-    for (uint32_t j = 0U; j < RONELD_HOST_U8_STEP; ++j) {
-        acc[j] = tail[j] > acc[j] ? tail[j] : acc[j];
+    if (n % RONELD_HOST_U8_STEP != 0U) {
+        const uint8_t *tail = p + (n - RONELD_HOST_U8_STEP);
+        for (uint32_t j = 0U; j < RONELD_HOST_U8_STEP; ++j) {
+            acc[j] = tail[j] > acc[j] ? tail[j] : acc[j];
+        }
     }
     return roneld_rowmax_u8_ref(acc, RONELD_HOST_U8_STEP);
 }
@@ -288,7 +290,8 @@ static inline uint32_t roneld_rowmax_f32_fold(const uint32_t *acc)
 }
 
 /* roneld_rowmax_f32_bits_ref, with the overlapping last step of
- * roneld_rowmax_u8 instead of a scalar tail loop. */
+ * roneld_rowmax_u8 (when n is not a whole number of steps) instead of a
+ * scalar tail loop. */
 static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32_t mask)
 {
     if (n < RONELD_HOST_F32_STEP) {
@@ -297,7 +300,9 @@ static inline uint32_t roneld_rowmax_f32_bits(const float *p, uint32_t n, uint32
     uint32_t acc[RONELD_HOST_F32_STEP];
     (void)memset(acc, 0, sizeof(acc));
     roneld_rowmax_f32_run(p, n / RONELD_HOST_F32_STEP, mask, acc);
-    roneld_rowmax_f32_run(p + (n - RONELD_HOST_F32_STEP), 1U, mask, acc);
+    if (n % RONELD_HOST_F32_STEP != 0U) {
+        roneld_rowmax_f32_run(p + (n - RONELD_HOST_F32_STEP), 1U, mask, acc);
+    }
     return roneld_rowmax_f32_fold(acc);
 }
 
@@ -320,7 +325,8 @@ static inline void roneld_rowmax4_u8(const uint8_t *p, size_t stride, uint32_t n
     uint8_t acc[RONELD_HOST_STREAMS][RONELD_HOST_U8_STEP];
     (void)memset(acc, 0, sizeof(acc));
     uint32_t steps = n / RONELD_HOST_U8_STEP;
-    for (uint32_t s = 0U; s <= steps; ++s) {
+    uint32_t reads = n % RONELD_HOST_U8_STEP != 0U ? steps + 1U : steps;
+    for (uint32_t s = 0U; s < reads; ++s) {
         /* step `steps`: the last step's worth of bytes again, overlapping */
         size_t o = s < steps ? (size_t)s * RONELD_HOST_U8_STEP : (size_t)n - RONELD_HOST_U8_STEP;
         for (uint32_t k = 0U; k < RONELD_HOST_STREAMS; ++k) {
@@ -342,8 +348,8 @@ static inline void roneld_rowmax4_u8(const uint8_t *p, size_t stride, uint32_t n
 /* out[k] = roneld_rowmax_f32_bits of the n contiguous floats at p + k *
  * stride (floats), for the RONELD_HOST_STREAMS runs k: RONELD_HOST_F32_RUN_STEPS
  * steps of each run in turn (the float loop written step by step across the
- * runs, as roneld_rowmax4_u8 is, does not vectorise with GCC 12), then each
- * run's last step again, overlapping. */
+ * runs, as roneld_rowmax4_u8 is, does not vectorise with GCC 12), then, when
+ * n is not a whole number of steps, each run's last step again, overlapping. */
 static inline void roneld_rowmax4_f32_bits(const float *p, size_t stride, uint32_t n, uint32_t mask,
                                            uint32_t *out)
 {
@@ -366,7 +372,9 @@ static inline void roneld_rowmax4_f32_bits(const float *p, size_t stride, uint32
     for (uint32_t k = 0U; k < RONELD_HOST_STREAMS; ++k) {
         const float *q = p + k * stride;
         roneld_rowmax_f32_run(q + (size_t)s * RONELD_HOST_F32_STEP, steps - s, mask, acc[k]);
-        roneld_rowmax_f32_run(q + (n - RONELD_HOST_F32_STEP), 1U, mask, acc[k]);
+        if (n % RONELD_HOST_F32_STEP != 0U) {
+            roneld_rowmax_f32_run(q + (n - RONELD_HOST_F32_STEP), 1U, mask, acc[k]);
+        }
         out[k] = roneld_rowmax_f32_fold(acc[k]);
     }
 }

@@ -83,7 +83,7 @@ C = [
     Mutant(
         "E09",
         "a block row the bound rules out skips two rows, not the rest of its pair",
-        "r = (r / RONELD_ROWMAX_ROWS + 1U) * RONELD_ROWMAX_ROWS;",
+        "r = extract_next_pair(r);",
         "r += RONELD_ROWMAX_ROWS;",
     ),
     # ------------------------------------------------------------ 2.1, 2.2 host row maxima
@@ -92,10 +92,8 @@ C = [
     Mutant(
         "H01",
         "four 8-bit maps: the overlapping last step is not read",
-        "    for (uint32_t s = 0U; s <= steps; ++s) {\n"
-        "        /* step `steps`: the last step's worth of bytes again, overlapping */",
-        "    for (uint32_t s = 0U; s < steps; ++s) {\n"
-        "        /* step `steps`: the last step's worth of bytes again, overlapping */",
+        "uint32_t reads = n % RONELD_HOST_U8_STEP != 0U ? steps + 1U : steps;",
+        "uint32_t reads = steps;",
     ),
     Mutant(
         "H02",
@@ -107,10 +105,10 @@ C = [
     Mutant(
         "H03",
         "one 8-bit run: the last byte of the overlapping tail step is not compared",
-        "    for (uint32_t j = 0U; j < RONELD_HOST_U8_STEP; ++j) {\n"
-        "        acc[j] = tail[j] > acc[j] ? tail[j] : acc[j];",
-        "    for (uint32_t j = 0U; j + 1U < RONELD_HOST_U8_STEP; ++j) {\n"
-        "        acc[j] = tail[j] > acc[j] ? tail[j] : acc[j];",
+        "        for (uint32_t j = 0U; j < RONELD_HOST_U8_STEP; ++j) {\n"
+        "            acc[j] = tail[j] > acc[j] ? tail[j] : acc[j];",
+        "        for (uint32_t j = 0U; j + 1U < RONELD_HOST_U8_STEP; ++j) {\n"
+        "            acc[j] = tail[j] > acc[j] ? tail[j] : acc[j];",
     ),
     Mutant(
         "H04",
@@ -122,7 +120,7 @@ C = [
     Mutant(
         "H05",
         "one float run: the overlapping last step is not read",
-        "    roneld_rowmax_f32_run(p + (n - RONELD_HOST_F32_STEP), 1U, mask, acc);\n",
+        "        roneld_rowmax_f32_run(p + (n - RONELD_HOST_F32_STEP), 1U, mask, acc);\n",
         "",
     ),
     # ------------------------------------------------------------ 2.3 lane construction
