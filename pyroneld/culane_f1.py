@@ -39,6 +39,7 @@ import numpy as np
 import numpy.typing as npt
 
 from pyroneld._metric_backend import assign, draw_polyline, spline_samples
+from pyroneld.real_numbers import real_array
 
 __all__ = [
     "CULANE_F1_IMAGE_SIZE",
@@ -93,7 +94,7 @@ def _check_options(width: int, iou_threshold: float) -> None:
 
 def _as_lane(lane: LaneLike, what: str) -> FloatArray:
     """An (N, 2) float64 array of finite (x, y); raises ValueError naming ``what``."""
-    points = np.asarray(lane, dtype=np.float64)
+    points = real_array(lane, what)
     if points.size == 0:
         return np.zeros((0, 2), dtype=np.float64)
     if points.ndim != 2 or points.shape[1] != 2:

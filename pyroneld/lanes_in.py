@@ -18,6 +18,7 @@ import numpy.typing as npt
 
 from pyroneld import _core, errors
 from pyroneld._core import Status
+from pyroneld.real_numbers import real_array
 
 __all__ = ["PreparedLanes", "SLOT_NAMES", "detector_lanes", "prepare_lanes"]
 
@@ -82,7 +83,10 @@ def _slot(value: object, i: int) -> int:
 
 
 def _column(value: object, n: int, i: int, what: str, low_open: float, high: float) -> F32Array:
-    arr = np.asarray(value, dtype=np.float64)
+    try:
+        arr = real_array(value, f"lane {i}: {what}")
+    except ValueError as error:
+        raise _arg_error(str(error)) from None
     if arr.shape != (n,):
         raise _arg_error(f"lane {i}: {what} must have shape ({n},), got {arr.shape}")
     bad = ~(np.isfinite(arr) & (arr > low_open) & (arr <= high))
@@ -176,9 +180,9 @@ def _lane_points(lane: npt.ArrayLike, i: int, w: int, h: int) -> npt.NDArray[np.
     """Lane ``i``'s (N, 2) or (N, 3) points, checked as the float32 values the library will
     see: at least one, at most MAX_INPUT_POINTS, finite, inside the w x h frame."""
     try:
-        pts = np.asarray(lane, dtype=np.float64).astype(np.float32).astype(np.float64)
-    except (TypeError, ValueError) as error:
-        raise _arg_error(f"lane {i}: not an array of numbers ({error})") from None
+        pts = real_array(lane, f"lane {i}").astype(np.float32).astype(np.float64)
+    except ValueError as error:
+        raise _arg_error(str(error)) from None
     if pts.ndim != 2 or pts.shape[1] not in (2, 3):
         raise _arg_error(f"lane {i}: expected an (N, 2) or (N, 3) array, got shape {pts.shape}")
     n = pts.shape[0]

@@ -62,6 +62,12 @@ BAD_INPUTS = {
     "unsorted rows": lambda: ([four()[1][[0, 2, 1, 3, 4, 5]]], {}),
     "duplicate row": lambda: ([np.r_[four()[1][:3], four()[1][2:3] + [5, 0]]], {}),
     "no points": lambda: ([np.zeros((0, 2))], {}),
+    # numbers numpy would change on conversion (pyroneld.real_numbers)
+    "complex points": lambda: ([four()[0] + 1j], {}),
+    "points as text": lambda: ([four()[0].astype(str)], {}),
+    "boolean points": lambda: ([four()[0] > 100], {}),
+    "a point that is None": lambda: ([[*four()[0][:-1].tolist(), [100.0, None]]], {}),
+    "complex confidences": lambda: (four()[:1], {"confidences": [np.full(len(ROWS), 0.5 + 0j)]}),
     "four columns": lambda: ([np.zeros((5, 4))], {}),
     "too many lanes": lambda: (
         [lane(100.0 + 50 * i, 0.0) for i in range(_core.MAX_INPUT_LANES + 1)],

@@ -358,6 +358,9 @@ def test_pyroneld_metrics_re_exports_it() -> None:
         (np.array([[1.0, np.nan], [2.0, 3.0]]), "non-finite"),
         (np.array([1.0, 2.0, 3.0]), r"\(N, 2\)"),
         (np.zeros((3, 3)), r"\(N, 2\)"),
+        (vertical(300) + 1j, "expected real numbers, got complex"),
+        (vertical(300).astype(str), "expected real numbers"),
+        ([[1.0, 2.0], [3.0, None]], "expected real numbers, got None"),
     ],
 )
 def test_a_malformed_lane_is_a_clear_error(lane: np.ndarray, message: str) -> None:
