@@ -60,11 +60,13 @@ fuzz-campaign: build/fuzz/fuzz_campaign
 	@cat build/fuzz/campaign-*.log | awk '/number_of_executed_units/ {n += $$2} \
 	  END {print "fuzz-campaign: " n " executions"}'
 
-# Minimise a grown corpus (FUZZ_GROWN, default the campaign's) into fuzz/corpus/: the inputs
-# that keep every feature, named by their SHA-1 as libFuzzer names them.
+# Add to fuzz/corpus/ the inputs of a grown corpus (FUZZ_GROWN, default the campaign's) that
+# bring a feature it lacks: libFuzzer's merge into a fresh copy of fuzz/corpus/, new inputs
+# named by their SHA-1 as libFuzzer names them. The inputs already there all stay, so the CI
+# replay never loses one (a merge into an empty directory would re-minimise the lot).
 FUZZ_GROWN ?= build/fuzz/campaign
 fuzz-corpus: build/fuzz/fuzz_roneld
-	@mkdir -p build/fuzz/merged
+	rm -rf build/fuzz/merged && mkdir -p build/fuzz/merged && cp fuzz/corpus/* build/fuzz/merged/
 	$< -merge=1 -max_len=$(FUZZ_MAX_LEN) -timeout=10 -rss_limit_mb=2048 build/fuzz/merged \
-	  fuzz/corpus $(FUZZ_GROWN)
-	rm -f fuzz/corpus/* && cp build/fuzz/merged/* fuzz/corpus/ && ls fuzz/corpus | wc -l
+	  $(FUZZ_GROWN)
+	cp -n build/fuzz/merged/* fuzz/corpus/ && ls fuzz/corpus | wc -l
