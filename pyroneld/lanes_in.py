@@ -44,6 +44,15 @@ def _arg_error(message: str) -> errors.ArgumentError:
     return errors.ArgumentError(message, Status.ERR_ARG)
 
 
+def _numbers(value: object, what: str) -> npt.NDArray[np.float64]:
+    """``value`` as float64 when it holds real numbers (:func:`real_array`), else the
+    ArgumentError of every other bad lane."""
+    try:
+        return real_array(value, what)
+    except ValueError as error:
+        raise _arg_error(str(error)) from None
+
+
 def _per_lane(values: Sequence[object] | None, count: int, what: str) -> list[object | None]:
     if values is None:
         return [None] * count
@@ -83,10 +92,7 @@ def _slot(value: object, i: int) -> int:
 
 
 def _column(value: object, n: int, i: int, what: str, low_open: float, high: float) -> F32Array:
-    try:
-        arr = real_array(value, f"lane {i}: {what}")
-    except ValueError as error:
-        raise _arg_error(str(error)) from None
+    arr = _numbers(value, f"lane {i}: {what}")
     if arr.shape != (n,):
         raise _arg_error(f"lane {i}: {what} must have shape ({n},), got {arr.shape}")
     bad = ~(np.isfinite(arr) & (arr > low_open) & (arr <= high))
@@ -179,10 +185,7 @@ def _slot_list(slots: Sequence[int | None] | None, count: int) -> list[int]:
 def _lane_points(lane: npt.ArrayLike, i: int, w: int, h: int) -> npt.NDArray[np.float64]:
     """Lane ``i``'s (N, 2) or (N, 3) points, checked as the float32 values the library will
     see: at least one, at most MAX_INPUT_POINTS, finite, inside the w x h frame."""
-    try:
-        pts = real_array(lane, f"lane {i}").astype(np.float32).astype(np.float64)
-    except ValueError as error:
-        raise _arg_error(str(error)) from None
+    pts = _numbers(lane, f"lane {i}").astype(np.float32).astype(np.float64)
     if pts.ndim != 2 or pts.shape[1] not in (2, 3):
         raise _arg_error(f"lane {i}: expected an (N, 2) or (N, 3) array, got shape {pts.shape}")
     n = pts.shape[0]

@@ -47,7 +47,7 @@ def real_array(value: object, what: str) -> npt.NDArray[np.float64]:
     ValueError: lane 0: expected real numbers, got complex128 values
     """
     try:
-        arr = value if isinstance(value, np.ndarray) else np.asarray(value)
+        arr = np.asarray(value)
     except ValueError as error:  # ragged nesting
         raise ValueError(f"{what}: not an array of numbers ({error})") from None
     if arr.dtype.kind == "O":
